@@ -1,0 +1,34 @@
+#pragma once
+// The command-line frame shared by every subcommand. Only cli/ sees CLI11.
+#include <iosfwd>
+#include <string>
+
+namespace CLI {
+class App;
+}
+
+namespace cfplan::cli {
+
+/// Flags every subcommand understands.
+struct GlobalOptions {
+  bool json = false;   ///< machine-readable result on stdout, nothing else on stdout
+  bool quiet = false;  ///< no summary, no progress
+};
+
+/// What a subcommand reports back to main: its exit code.
+struct RunState {
+  GlobalOptions global;
+  int exit_code = 0;
+};
+
+/// True when progress may be drawn: stderr is a terminal and neither --json nor --quiet.
+bool progressAllowed(const GlobalOptions& g);
+
+/// Runs the whole program; returns the process exit code. Never throws.
+int runMain(int argc, char** argv, std::ostream& out, std::ostream& err);
+
+// One setup function per subcommand (CLI11's "subcommands in files" shape): each adds its
+// subcommand, binds its options and registers a callback that sets state.exit_code.
+void setupValidate(CLI::App& app, RunState& state, std::ostream& out, std::ostream& err);
+
+}  // namespace cfplan::cli

@@ -1,0 +1,134 @@
+// `cfplan validate MISSION...`: read and check missions, print a summary of each.
+#include <CLI/CLI.hpp>
+
+#include <map>
+#include <memory>
+#include <ostream>
+#include <sstream>
+
+#include "cli/app.hpp"
+#include "cli/json_util.hpp"
+#include "cli/mission_reader.hpp"
+#include "core/error.hpp"
+
+namespace cfplan::cli {
+namespace {
+
+struct ValidateOptions {
+  std::vector<std::string> missions;
+};
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+std::string fmt(const Eigen::Vector3d& v) { return "[" + fmt(v.x()) + ", " + fmt(v.y()) + ", " + fmt(v.z()) + "]"; }
+
+const char* finishName(FinishMode f) {
+  switch (f) {
+    case FinishMode::kStart: return "start";
+    case FinishMode::kLast: return "last";
+    case FinishMode::kFixed: return "fixed";
+  }
+  return "?";
+}
+
+std::map<std::string, int> obstacleKinds(const Mission& m) {
+  std::map<std::string, int> kinds;
+  for (const auto& o : m.obstacles) {
+    const char* names[] = {"mesh", "box", "sphere", "cylinder"};
+    ++kinds[names[o.shape.index()]];
+  }
+  return kinds;
+}
+
+nlohmann::json summaryJson(const Mission& m, std::size_t triangles) {
+  nlohmann::json by_priority = nlohmann::json::object();
+  for (const auto& w : m.waypoints) {
+    const std::string key = std::to_string(w.priority);
+    by_priority[key] = by_priority.value(key, 0) + 1;
+  }
+  nlohmann::json j = {{"name", m.name},
+                      {"vehicle", toJson(m.vehicle)},
+                      {"limits", toJson(m.limits)},
+                      {"clearance", m.clearance_m},
+                      {"start", {{"position", toJson(m.start.position_W)}, {"yaw", m.start.yaw_rad}}},
+                      {"finish", finishName(m.finish.mode)},
+                      {"waypoints", {{"total", m.waypoints.size()}, {"by_priority", by_priority}}},
+                      {"obstacles", {{"total", m.obstacles.size()}, {"by_kind", obstacleKinds(m)}, {"mesh_triangles", triangles}}}};
+  j["workspace"] = m.workspace ? nlohmann::json{{"min", toJson(m.workspace->min_W)}, {"max", toJson(m.workspace->max_W)}}
+                               : nlohmann::json(nullptr);
+  return j;
+}
+
+void printSummary(std::ostream& out, const std::string& file, const Mission& m, std::size_t triangles) {
+  out << file << ": valid\n";
+  out << "  name        " << m.name << "\n";
+  const Vehicle& v = m.vehicle;
+  out << "  vehicle     " << v.preset << " (mass " << fmt(v.mass_kg) << " kg, radius " << fmt(v.radius_m) << " m, motor thrust "
+      << fmt(v.motor_thrust_min_N) << ".." << fmt(v.motor_thrust_max_N) << " N)\n";
+  const Limits& l = m.limits;
+  out << "  limits      velocity " << fmt(l.velocity_mps) << " m/s, acceleration " << fmt(l.acceleration_mps2)
+      << " m/s^2, roll/pitch rate " << fmt(l.roll_pitch_rate_radps) << " rad/s, yaw rate " << fmt(l.yaw_rate_radps)
+      << " rad/s, tilt " << fmt(l.tilt_rad) << " rad, motor thrust fraction " << fmt(l.motor_thrust_fraction) << "\n";
+  out << "  workspace   " << (m.workspace ? fmt(m.workspace->min_W) + " .. " + fmt(m.workspace->max_W) : "none") << "\n";
+  std::map<int, int> per_priority;
+  for (const auto& w : m.waypoints) ++per_priority[w.priority];
+  out << "  waypoints   " << m.waypoints.size();
+  const char* sep = ": ";
+  for (const auto& [p, n] : per_priority) {
+    out << sep << "priority " << p << ": " << n;
+    sep = ", ";
+  }
+  out << "\n  obstacles   " << m.obstacles.size();
+  sep = ": ";
+  for (const auto& [kind, n] : obstacleKinds(m)) {
+    out << sep << n << " " << kind;
+    if (kind == "mesh") out << " (" << triangles << " triangles)";
+    sep = ", ";
+  }
+  out << "\n  start       " << fmt(m.start.position_W) << " yaw " << fmt(m.start.yaw_rad) << ", finish: " << finishName(m.finish.mode);
+  if (m.finish.mode == FinishMode::kFixed) out << " " << fmt(m.finish.pose.position_W);
+  out << ", clearance " << fmt(m.clearance_m) << " m\n";
+}
+
+int runValidate(const ValidateOptions& o, const GlobalOptions& g, std::ostream& out, std::ostream& err) {
+  nlohmann::json files = nlohmann::json::array();
+  int valid = 0, invalid = 0;
+  for (const auto& path : o.missions) {
+    MissionReadResult r = readMission(path);
+    for (const auto& d : r.diagnostics.items()) {
+      if (!g.json && (d.severity == Severity::kError || !g.quiet)) err << d.format() << "\n";
+    }
+    if (r.mission) ++valid; else ++invalid;
+    if (g.json) {
+      nlohmann::json entry = {{"file", path}, {"valid", r.mission.has_value()}};
+      entry["diagnostics"] = nlohmann::json::array();
+      for (const auto& d : r.diagnostics.items()) entry["diagnostics"].push_back(toJson(d));
+      entry["summary"] = r.mission ? summaryJson(*r.mission, r.mesh_triangles) : nlohmann::json(nullptr);
+      files.push_back(entry);
+    } else if (r.mission && !g.quiet) {
+      printSummary(out, path, *r.mission, r.mesh_triangles);
+    } else if (!r.mission) {
+      err << path << ": invalid (" << r.diagnostics.errorCount() << " error" << (r.diagnostics.errorCount() == 1 ? "" : "s") << ")\n";
+    }
+  }
+  if (g.json) {
+    nlohmann::json doc = {{"files", files}, {"summary", {{"valid", valid}, {"invalid", invalid}}}};
+    out << doc.dump(2) << "\n";
+  }
+  return invalid > 0 ? static_cast<int>(ExitCode::kInvalidInput) : 0;
+}
+
+}  // namespace
+
+void setupValidate(CLI::App& app, RunState& state, std::ostream& out, std::ostream& err) {
+  auto options = std::make_shared<ValidateOptions>();
+  CLI::App* cmd = app.add_subcommand("validate", "read and check missions, print a summary of each");
+  cmd->add_option("MISSION", options->missions, "mission files (YAML, cfplan: 1)")->required();
+  cmd->callback([options, &state, &out, &err] { state.exit_code = runValidate(*options, state.global, out, err); });
+}
+
+}  // namespace cfplan::cli

@@ -1,0 +1,44 @@
+#pragma once
+// Small helpers shared by the subcommands that print JSON (nlohmann::json, cli/ only).
+#include <nlohmann/json.hpp>
+
+#include <Eigen/Core>
+
+#include "core/diagnostics.hpp"
+#include "core/limits.hpp"
+#include "core/vehicle.hpp"
+
+namespace cfplan::cli {
+
+inline nlohmann::json toJson(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+
+inline nlohmann::json toJson(const Diagnostic& d) {
+  return {{"severity", d.severity == Severity::kError ? "error" : "warning"},
+          {"file", d.where.file},
+          {"line", d.where.line},
+          {"column", d.where.column},
+          {"key", d.key_path},
+          {"message", d.message}};
+}
+
+inline nlohmann::json toJson(const Vehicle& v) {
+  return {{"preset", v.preset},
+          {"mass", v.mass_kg},
+          {"radius", v.radius_m},
+          {"arm_length", v.arm_length_m},
+          {"inertia", toJson(v.inertia_kgm2)},
+          {"yaw_torque_coefficient", v.yaw_torque_coefficient_m},
+          {"motor_thrust_min", v.motor_thrust_min_N},
+          {"motor_thrust_max", v.motor_thrust_max_N}};
+}
+
+inline nlohmann::json toJson(const Limits& l) {
+  return {{"velocity", l.velocity_mps},
+          {"acceleration", l.acceleration_mps2},
+          {"roll_pitch_rate", l.roll_pitch_rate_radps},
+          {"yaw_rate", l.yaw_rate_radps},
+          {"tilt", l.tilt_rad},
+          {"motor_thrust_fraction", l.motor_thrust_fraction}};
+}
+
+}  // namespace cfplan::cli

@@ -1,0 +1,719 @@
+// The one file that parses YAML. Each reader function takes the node and its key path,
+// reports every problem it finds and keeps going, so that one run lists them all.
+#include "cli/mission_reader.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <numbers>
+#include <set>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "geometry/mesh.hpp"
+
+namespace cfplan::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string describe(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Null: return "nothing";
+    case YAML::NodeType::Scalar: return n.Tag() == "!" ? "the string \"" + n.Scalar() + "\"" : "'" + n.Scalar() + "'";
+    case YAML::NodeType::Sequence: return "a list";
+    case YAML::NodeType::Map: return "a mapping";
+    default: return "an undefined value";
+  }
+}
+
+// Edit distance, for "did you mean" hints on misspelt keys.
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string join(const std::vector<std::string>& items, const char* sep = ", ") {
+  std::string out;
+  for (std::size_t i = 0; i < items.size(); ++i) out += (i ? sep : "") + items[i];
+  return out;
+}
+
+class Reader {
+ public:
+  Reader(std::string file, Diagnostics& d) : file_(std::move(file)), diag_(d) {
+    folder_ = fs::path(file_).parent_path();
+  }
+
+  SourceLocation at(const YAML::Node& n) const {
+    const YAML::Mark m = n.Mark();
+    if (m.is_null()) return {file_, 0, 0};
+    return {file_, m.line + 1, m.column + 1};
+  }
+
+  void error(const YAML::Node& n, const std::string& path, const std::string& message) {
+    diag_.error(at(n), path, message);
+  }
+  void warning(const YAML::Node& n, const std::string& path, const std::string& message) {
+    diag_.warning(at(n), path, message);
+  }
+
+  static std::string child(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
+  static std::string index(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
+
+  // Reports unknown and repeated keys of a mapping; returns false when `n` is not a mapping.
+  bool checkMapping(const YAML::Node& n, const std::string& path, const std::vector<std::string>& allowed) {
+    if (!n.IsMap()) {
+      error(n, path, "expected a mapping with keys " + join(allowed) + ", got " + describe(n));
+      return false;
+    }
+    std::set<std::string> seen;
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      const std::string key = it->first.Scalar();
+      if (!seen.insert(key).second) {
+        error(it->first, child(path, key), "key given twice");
+        continue;
+      }
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+        std::string hint;
+        std::size_t best = 3;
+        for (const auto& a : allowed) {
+          std::size_t d = editDistance(key, a);
+          if (d < best) {
+            best = d;
+            hint = a;
+          }
+        }
+        error(it->first, child(path, key),
+              "unknown key" + (hint.empty() ? "" : " (did you mean '" + hint + "'?)") + "; allowed here: " + join(allowed));
+      }
+    }
+    return true;
+  }
+
+  std::optional<double> number(const YAML::Node& n, const std::string& path) {
+    double v = 0;
+    if (!n.IsScalar() || n.Tag() == "!" || !YAML::convert<double>::decode(n, v)) {
+      error(n, path, "expected a number, got " + describe(n));
+      return std::nullopt;
+    }
+    if (!std::isfinite(v)) {
+      error(n, path, "expected a finite number, got " + n.Scalar());
+      return std::nullopt;
+    }
+    return v;
+  }
+
+  // A number with a lower bound; `strict` excludes the bound itself.
+  std::optional<double> numberAtLeast(const YAML::Node& n, const std::string& path, double bound, bool strict,
+                                      const std::string& unit = "") {
+    auto v = number(n, path);
+    if (!v) return v;
+    if (strict ? !(*v > bound) : !(*v >= bound)) {
+      error(n, path, "expected a number " + std::string(strict ? "> " : ">= ") + trim(bound) + unit + ", got " + n.Scalar());
+      return std::nullopt;
+    }
+    return v;
+  }
+
+  std::optional<long long> integer(const YAML::Node& n, const std::string& path) {
+    long long v = 0;
+    if (!n.IsScalar() || n.Tag() == "!" || !YAML::convert<long long>::decode(n, v)) {
+      error(n, path, "expected an integer, got " + describe(n));
+      return std::nullopt;
+    }
+    return v;
+  }
+
+  std::optional<std::string> string(const YAML::Node& n, const std::string& path) {
+    if (!n.IsScalar()) {
+      error(n, path, "expected a string, got " + describe(n));
+      return std::nullopt;
+    }
+    return n.Scalar();
+  }
+
+  std::optional<Eigen::Vector3d> vector3(const YAML::Node& n, const std::string& path) {
+    if (!n.IsSequence() || n.size() != 3) {
+      std::string got = n.IsSequence() ? "a list of " + std::to_string(n.size()) : describe(n);
+      error(n, path, "expected a list of 3 numbers [x, y, z], got " + got);
+      return std::nullopt;
+    }
+    Eigen::Vector3d v;
+    bool ok = true;
+    for (std::size_t i = 0; i < 3; ++i) {
+      auto c = number(n[i], index(path, i));
+      if (c) v[static_cast<Eigen::Index>(i)] = *c; else ok = false;
+    }
+    if (!ok) return std::nullopt;
+    return v;
+  }
+
+  static std::string trim(double v) {
+    std::string s = std::to_string(v);
+    while (!s.empty() && s.back() == '0') s.pop_back();
+    if (!s.empty() && s.back() == '.') s.pop_back();
+    return s;
+  }
+
+  // ---- sections ----
+
+  void vehicle(const YAML::Node& n, Mission& m) {
+    const std::string path = "vehicle";
+    auto preset_error = [&](const YAML::Node& at_node, const std::string& p, const std::string& name) {
+      error(at_node, p, "unknown vehicle preset '" + name + "', expected one of " + join(Vehicle::presetNames()));
+    };
+    if (n.IsScalar()) {
+      auto v = Vehicle::fromPreset(n.Scalar());
+      if (!v) return preset_error(n, path, n.Scalar());
+      m.vehicle = *v;
+      return;
+    }
+    if (!checkMapping(n, path, {"preset", "mass", "radius", "arm_length", "inertia", "yaw_torque_coefficient",
+                                "motor_thrust_min", "motor_thrust_max"})) {
+      return;
+    }
+    if (!n["preset"]) {
+      error(n, child(path, "preset"), "missing: a vehicle mapping starts from a preset (" + join(Vehicle::presetNames()) + ")");
+      return;
+    }
+    auto v = Vehicle::fromPreset(n["preset"].Scalar());
+    if (!v) return preset_error(n["preset"], child(path, "preset"), n["preset"].Scalar());
+    auto positive = [&](const char* key, double& target) {
+      if (const YAML::Node x = n[key]) {
+        if (auto val = numberAtLeast(x, child(path, key), 0.0, true)) target = *val;
+      }
+    };
+    positive("mass", v->mass_kg);
+    positive("radius", v->radius_m);
+    positive("arm_length", v->arm_length_m);
+    positive("yaw_torque_coefficient", v->yaw_torque_coefficient_m);
+    positive("motor_thrust_max", v->motor_thrust_max_N);
+    if (const YAML::Node x = n["motor_thrust_min"]) {
+      if (auto val = numberAtLeast(x, child(path, "motor_thrust_min"), 0.0, false)) v->motor_thrust_min_N = *val;
+    }
+    if (const YAML::Node x = n["inertia"]) {
+      if (auto j = vector3(x, child(path, "inertia"))) {
+        if ((j->array() > 0).all()) v->inertia_kgm2 = *j;
+        else error(x, child(path, "inertia"), "expected three positive numbers [Jxx, Jyy, Jzz] in kg m^2");
+      }
+    }
+    if (v->motor_thrust_min_N >= v->motor_thrust_max_N) {
+      error(n, path, "motor_thrust_min (" + trim(v->motor_thrust_min_N) + " N) must be below motor_thrust_max (" +
+                         trim(v->motor_thrust_max_N) + " N)");
+    }
+    if (4.0 * v->motor_thrust_max_N <= v->mass_kg * kGravity_mps2) {
+      error(n, path, "four motors at motor_thrust_max give " + trim(4.0 * v->motor_thrust_max_N) +
+                         " N, not enough to hover a mass of " + trim(v->mass_kg) + " kg (needs " +
+                         trim(v->mass_kg * kGravity_mps2) + " N)");
+    }
+    m.vehicle = *v;
+  }
+
+  void limits(const YAML::Node& n, Mission& m) {
+    const std::string path = "limits";
+    if (!checkMapping(n, path, {"velocity", "acceleration", "roll_pitch_rate", "yaw_rate", "tilt", "motor_thrust_fraction"})) {
+      return;
+    }
+    auto positive = [&](const char* key, double& target, const char* unit) {
+      if (const YAML::Node x = n[key]) {
+        if (auto v = numberAtLeast(x, child(path, key), 0.0, true, unit)) target = *v;
+      }
+    };
+    positive("velocity", m.limits.velocity_mps, " m/s");
+    positive("acceleration", m.limits.acceleration_mps2, " m/s^2");
+    positive("roll_pitch_rate", m.limits.roll_pitch_rate_radps, " rad/s");
+    positive("yaw_rate", m.limits.yaw_rate_radps, " rad/s");
+    if (const YAML::Node x = n["tilt"]) {
+      if (auto v = numberAtLeast(x, child(path, "tilt"), 0.0, true, " rad")) {
+        if (*v >= std::numbers::pi / 2) error(x, child(path, "tilt"), "expected a tilt below pi/2 rad (90 degrees), got " + x.Scalar());
+        else m.limits.tilt_rad = *v;
+      }
+    }
+    if (const YAML::Node x = n["motor_thrust_fraction"]) {
+      if (auto v = numberAtLeast(x, child(path, "motor_thrust_fraction"), 0.0, true)) {
+        if (*v > 1.0) error(x, child(path, "motor_thrust_fraction"), "expected a fraction in (0, 1], got " + x.Scalar());
+        else m.limits.motor_thrust_fraction = *v;
+      }
+    }
+  }
+
+  void workspace(const YAML::Node& n, Mission& m) {
+    const std::string path = "workspace";
+    if (!checkMapping(n, path, {"min", "max"})) return;
+    std::optional<Eigen::Vector3d> lo, hi;
+    if (n["min"]) lo = vector3(n["min"], child(path, "min")); else error(n, child(path, "min"), "missing: expected [x, y, z]");
+    if (n["max"]) hi = vector3(n["max"], child(path, "max")); else error(n, child(path, "max"), "missing: expected [x, y, z]");
+    if (!lo || !hi) return;
+    if (!(lo->array() < hi->array()).all()) {
+      error(n["max"], child(path, "max"), "every coordinate of max must be greater than min");
+      return;
+    }
+    m.workspace = Workspace{*lo, *hi};
+  }
+
+  std::optional<Pose> pose(const YAML::Node& n, const std::string& path) {
+    if (!checkMapping(n, path, {"position", "yaw"})) return std::nullopt;
+    Pose p;
+    bool ok = true;
+    if (!n["position"]) {
+      error(n, child(path, "position"), "missing: expected [x, y, z] in metres");
+      ok = false;
+    } else if (auto v = vector3(n["position"], child(path, "position"))) {
+      p.position_W = *v;
+    } else {
+      ok = false;
+    }
+    if (n["yaw"]) {
+      if (auto y = number(n["yaw"], child(path, "yaw"))) p.yaw_rad = *y; else ok = false;
+    }
+    if (!ok) return std::nullopt;
+    return p;
+  }
+
+  void finish(const YAML::Node& n, Mission& m) {
+    if (n.IsScalar()) {
+      if (n.Scalar() == "start") m.finish.mode = FinishMode::kStart;
+      else if (n.Scalar() == "last") m.finish.mode = FinishMode::kLast;
+      else error(n, "finish", "expected 'start', 'last' or {position: [x, y, z], yaw: y}, got " + describe(n));
+      return;
+    }
+    if (auto p = pose(n, "finish")) {
+      m.finish.mode = FinishMode::kFixed;
+      m.finish.pose = *p;
+      finish_node_ = n["position"];
+    }
+  }
+
+  void waypoints(const YAML::Node& n, Mission& m) {
+    if (!n.IsSequence()) {
+      error(n, "waypoints", "expected a list of waypoints, got " + describe(n));
+      return;
+    }
+    if (n.size() == 0) error(n, "waypoints", "expected at least one waypoint");
+    std::map<std::string, std::size_t> ids;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const YAML::Node w = n[i];
+      const std::string path = index("waypoints", i);
+      if (!checkMapping(w, path, {"id", "position", "priority", "yaw", "hold"})) continue;
+      Waypoint wp;
+      wp.where = at(w);
+      bool ok = true;
+      if (!w["id"]) {
+        error(w, child(path, "id"), "missing: every waypoint needs a unique id");
+        ok = false;
+      } else if (auto id = string(w["id"], child(path, "id"))) {
+        wp.id = *id;
+        if (wp.id.empty()) {
+          error(w["id"], child(path, "id"), "expected a non-empty id");
+          ok = false;
+        } else if (auto [it, fresh] = ids.emplace(wp.id, i); !fresh) {
+          error(w["id"], child(path, "id"), "duplicate id '" + wp.id + "' (first used by waypoints[" + std::to_string(it->second) + "])");
+          ok = false;
+        }
+      } else {
+        ok = false;
+      }
+      if (!w["position"]) {
+        error(w, child(path, "position"), "missing: expected [x, y, z] in metres");
+        ok = false;
+      } else if (auto p = vector3(w["position"], child(path, "position"))) {
+        wp.position_W = *p;
+        waypoint_nodes_.push_back({w["position"], child(path, "position"), *p, "waypoint '" + wp.id + "'"});
+      } else {
+        ok = false;
+      }
+      if (w["priority"]) {
+        if (auto pr = integer(w["priority"], child(path, "priority"))) {
+          if (*pr < 1 || *pr > 1000000) {
+            error(w["priority"], child(path, "priority"), "expected an integer >= 1, got " + w["priority"].Scalar());
+            ok = false;
+          } else {
+            wp.priority = static_cast<int>(*pr);
+          }
+        } else {
+          ok = false;
+        }
+      }
+      if (w["yaw"]) {
+        if (auto y = number(w["yaw"], child(path, "yaw"))) wp.yaw_rad = *y; else ok = false;
+      }
+      if (w["hold"]) {
+        if (auto h = numberAtLeast(w["hold"], child(path, "hold"), 0.0, false, " s")) wp.hold_s = *h; else ok = false;
+      }
+      if (ok) m.waypoints.push_back(wp);
+    }
+  }
+
+  void obstacles(const YAML::Node& n, Mission& m, std::size_t& triangles) {
+    if (!n.IsSequence()) {
+      error(n, "obstacles", "expected a list of obstacles, got " + describe(n));
+      return;
+    }
+    std::map<std::string, std::size_t> ids;
+    const std::vector<std::string> kinds = {"mesh", "box", "sphere", "cylinder"};
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const YAML::Node o = n[i];
+      const std::string path = index("obstacles", i);
+      if (!o.IsMap()) {
+        error(o, path, "expected a mapping with one of mesh, box, sphere or cylinder, got " + describe(o));
+        continue;
+      }
+      std::vector<std::string> present;
+      for (const auto& k : kinds) {
+        if (o[k]) present.push_back(k);
+      }
+      const bool is_mesh = present.size() == 1 && present[0] == "mesh";
+      std::vector<std::string> allowed = {"id", "mesh", "box", "sphere", "cylinder"};
+      if (is_mesh) allowed.insert(allowed.end(), {"scale", "position", "rotation"});
+      checkMapping(o, path, allowed);
+      if (present.size() != 1) {
+        error(o, path, present.empty() ? "expected one of mesh, box, sphere or cylinder"
+                                       : "expected exactly one of mesh, box, sphere or cylinder, got " + join(present));
+        continue;
+      }
+      Obstacle obstacle;
+      obstacle.where = at(o);
+      obstacle.id = path;
+      if (o["id"]) {
+        if (auto id = string(o["id"], child(path, "id"))) {
+          obstacle.id = *id;
+          if (auto [it, fresh] = ids.emplace(*id, i); !fresh) {
+            error(o["id"], child(path, "id"), "duplicate id '" + *id + "' (first used by obstacles[" + std::to_string(it->second) + "])");
+          }
+        }
+      }
+      const std::string kind = present[0];
+      const YAML::Node body = o[kind];
+      const std::string bpath = child(path, kind);
+      bool ok = true;
+      auto need_vec = [&](const YAML::Node& parent, const char* key, const std::string& ppath, Eigen::Vector3d& target) {
+        if (!parent[key]) {
+          error(parent, child(ppath, key), "missing: expected [x, y, z]");
+          ok = false;
+        } else if (auto v = vector3(parent[key], child(ppath, key))) {
+          target = *v;
+        } else {
+          ok = false;
+        }
+      };
+      auto opt_vec = [&](const YAML::Node& parent, const char* key, const std::string& ppath, Eigen::Vector3d& target) {
+        if (parent[key]) {
+          if (auto v = vector3(parent[key], child(ppath, key))) target = *v; else ok = false;
+        }
+      };
+      auto need_positive = [&](const YAML::Node& parent, const char* key, const std::string& ppath, double& target) {
+        if (!parent[key]) {
+          error(parent, child(ppath, key), "missing: expected a positive number in metres");
+          ok = false;
+        } else if (auto v = numberAtLeast(parent[key], child(ppath, key), 0.0, true, " m")) {
+          target = *v;
+        } else {
+          ok = false;
+        }
+      };
+      if (kind == "mesh") {
+        MeshShape mesh;
+        if (auto file = string(body, bpath)) {
+          fs::path p(*file);
+          if (p.is_relative()) p = folder_ / p;
+          mesh.path = p.lexically_normal().string();
+          try {
+            geometry::MeshReport report;
+            geometry::TriangleMesh loaded = geometry::readMesh(mesh.path, &report);
+            triangles += loaded.triangles.size();
+            for (const auto& w : report.warnings) warning(body, bpath, w);
+          } catch (const Error& e) {
+            error(body, bpath, e.what());
+            ok = false;
+          }
+        } else {
+          ok = false;
+        }
+        if (const YAML::Node s = o["scale"]) {
+          if (s.IsSequence()) {
+            if (auto v = vector3(s, child(path, "scale"))) {
+              if ((v->array() > 0).all()) mesh.scale = *v;
+              else { error(s, child(path, "scale"), "expected positive scale factors"); ok = false; }
+            } else {
+              ok = false;
+            }
+          } else if (auto v = numberAtLeast(s, child(path, "scale"), 0.0, true)) {
+            mesh.scale = Eigen::Vector3d::Constant(*v);
+          } else {
+            ok = false;
+          }
+        }
+        opt_vec(o, "position", path, mesh.position_W);
+        opt_vec(o, "rotation", path, mesh.rotation_rpy);
+        obstacle.shape = mesh;
+      } else if (kind == "box") {
+        BoxShape box;
+        if (checkMapping(body, bpath, {"center", "size", "rotation"})) {
+          need_vec(body, "center", bpath, box.center_W);
+          need_vec(body, "size", bpath, box.size);
+          if (ok && !(box.size.array() > 0).all()) {
+            error(body["size"], child(bpath, "size"), "expected three positive edge lengths in metres");
+            ok = false;
+          }
+          opt_vec(body, "rotation", bpath, box.rotation_rpy);
+        } else {
+          ok = false;
+        }
+        obstacle.shape = box;
+      } else if (kind == "sphere") {
+        SphereShape sphere;
+        if (checkMapping(body, bpath, {"center", "radius"})) {
+          need_vec(body, "center", bpath, sphere.center_W);
+          need_positive(body, "radius", bpath, sphere.radius_m);
+        } else {
+          ok = false;
+        }
+        obstacle.shape = sphere;
+      } else {
+        CylinderShape cylinder;
+        if (checkMapping(body, bpath, {"center", "radius", "height"})) {
+          need_vec(body, "center", bpath, cylinder.center_W);
+          need_positive(body, "radius", bpath, cylinder.radius_m);
+          need_positive(body, "height", bpath, cylinder.height_m);
+        } else {
+          ok = false;
+        }
+        obstacle.shape = cylinder;
+      }
+      if (ok) m.obstacles.push_back(obstacle);
+    }
+  }
+
+  void solver(const YAML::Node& n, Mission& m) {
+    const std::string path = "solver";
+    if (!checkMapping(n, path, {"seed", "order", "tsp", "trajectory"})) return;
+    if (n["seed"]) {
+      if (auto s = integer(n["seed"], child(path, "seed"))) {
+        if (*s < 0) error(n["seed"], child(path, "seed"), "expected an integer >= 0, got " + n["seed"].Scalar());
+        else m.solver.seed = static_cast<std::uint64_t>(*s);
+      }
+    }
+    if (n["order"]) {
+      const YAML::Node o = n["order"];
+      if (o.IsScalar() && o.Scalar() == "optimize") m.solver.order = OrderMode::kOptimize;
+      else if (o.IsScalar() && o.Scalar() == "as_given") m.solver.order = OrderMode::kAsGiven;
+      else error(o, child(path, "order"), "expected 'optimize' or 'as_given', got " + describe(o));
+    }
+    if (const YAML::Node t = n["tsp"]) {
+      const std::string tpath = child(path, "tsp");
+      if (checkMapping(t, tpath, {"time_limit", "population", "max_generations", "stagnation_generations"})) {
+        if (t["time_limit"]) {
+          if (auto v = numberAtLeast(t["time_limit"], child(tpath, "time_limit"), 0.0, true, " s")) m.solver.tsp.time_limit_s = *v;
+        }
+        auto count = [&](const char* key, int& target, long long minimum) {
+          if (!t[key]) return;
+          if (auto v = integer(t[key], child(tpath, key))) {
+            if (*v < minimum || *v > 100000000) error(t[key], child(tpath, key), "expected an integer >= " + std::to_string(minimum) + ", got " + t[key].Scalar());
+            else target = static_cast<int>(*v);
+          }
+        };
+        count("population", m.solver.tsp.population, 2);
+        count("max_generations", m.solver.tsp.max_generations, 1);
+        count("stagnation_generations", m.solver.tsp.stagnation_generations, 1);
+      }
+    }
+    if (const YAML::Node t = n["trajectory"]) {
+      const std::string tpath = child(path, "trajectory");
+      if (checkMapping(t, tpath, {"objective", "backend", "time_weight", "time_limit", "max_iterations"})) {
+        if (const YAML::Node o = t["objective"]) {
+          if (o.IsScalar() && o.Scalar() == "fastest") m.solver.trajectory.objective = TrajectoryObjective::kFastest;
+          else if (o.IsScalar() && o.Scalar() == "weighted") m.solver.trajectory.objective = TrajectoryObjective::kWeighted;
+          else error(o, child(tpath, "objective"), "expected 'fastest' or 'weighted', got " + describe(o));
+        }
+        if (const YAML::Node b = t["backend"]) {
+          if (b.IsScalar() && b.Scalar() == "ipopt") m.solver.trajectory.backend = TrajectoryBackend::kIpopt;
+          else if (b.IsScalar() && b.Scalar() == "nlopt") m.solver.trajectory.backend = TrajectoryBackend::kNlopt;
+          else error(b, child(tpath, "backend"), "expected 'ipopt' or 'nlopt', got " + describe(b));
+        }
+        if (t["time_weight"]) {
+          if (auto v = numberAtLeast(t["time_weight"], child(tpath, "time_weight"), 0.0, true)) m.solver.trajectory.time_weight = *v;
+        }
+        if (t["time_limit"]) {
+          if (auto v = numberAtLeast(t["time_limit"], child(tpath, "time_limit"), 0.0, true, " s")) m.solver.trajectory.time_limit_s = *v;
+        }
+        if (t["max_iterations"]) {
+          if (auto v = integer(t["max_iterations"], child(tpath, "max_iterations"))) {
+            if (*v < 1 || *v > 100000000) error(t["max_iterations"], child(tpath, "max_iterations"), "expected an integer >= 1");
+            else m.solver.trajectory.max_iterations = static_cast<int>(*v);
+          }
+        }
+      }
+    }
+  }
+
+  void output(const YAML::Node& n, Mission& m) {
+    const std::string path = "output";
+    if (!checkMapping(n, path, {"directory", "formats", "memory_bytes"})) return;
+    if (n["directory"]) {
+      if (auto d = string(n["directory"], child(path, "directory"))) {
+        if (d->empty()) error(n["directory"], child(path, "directory"), "expected a non-empty folder name");
+        else m.output.directory = *d;
+      }
+    }
+    if (const YAML::Node f = n["formats"]) {
+      const std::string fpath = child(path, "formats");
+      if (!f.IsSequence()) {
+        error(f, fpath, "expected a list of formats (poly4d, compressed, csv, json, header), got " + describe(f));
+      } else {
+        std::vector<OutputFormat> formats;
+        for (std::size_t i = 0; i < f.size(); ++i) {
+          auto parsed = f[i].IsScalar() ? parseOutputFormat(f[i].Scalar()) : std::nullopt;
+          if (!parsed) {
+            error(f[i], index(fpath, i), "unknown format " + describe(f[i]) + ", expected poly4d, compressed, csv, json or header");
+          } else if (std::find(formats.begin(), formats.end(), *parsed) != formats.end()) {
+            error(f[i], index(fpath, i), "format '" + f[i].Scalar() + "' listed twice");
+          } else {
+            formats.push_back(*parsed);
+          }
+        }
+        m.output.formats = formats;
+      }
+    }
+    if (n["memory_bytes"]) {
+      if (auto b = integer(n["memory_bytes"], child(path, "memory_bytes"))) {
+        if (*b < 132 || *b > (1LL << 30)) {
+          error(n["memory_bytes"], child(path, "memory_bytes"), "expected an integer >= 132 (one poly4d piece), got " + n["memory_bytes"].Scalar());
+        } else {
+          m.output.memory_bytes = static_cast<std::size_t>(*b);
+        }
+      }
+    }
+  }
+
+  // Rules that need several sections at once.
+  void crossChecks(Mission& m) {
+    if (!m.workspace) return;
+    auto outside = [&](const YAML::Node& n, const std::string& path, const Eigen::Vector3d& p, const std::string& what) {
+      if (!m.workspace->contains(p)) {
+        error(n, path, what + " at [" + trim(p.x()) + ", " + trim(p.y()) + ", " + trim(p.z()) + "] lies outside the workspace [" +
+                           trim(m.workspace->min_W.x()) + ", " + trim(m.workspace->min_W.y()) + ", " + trim(m.workspace->min_W.z()) +
+                           "] .. [" + trim(m.workspace->max_W.x()) + ", " + trim(m.workspace->max_W.y()) + ", " +
+                           trim(m.workspace->max_W.z()) + "]");
+      }
+    };
+    if (start_node_) outside(start_node_, "start.position", m.start.position_W, "the start");
+    if (finish_node_ && m.finish.mode == FinishMode::kFixed) outside(finish_node_, "finish.position", m.finish.pose.position_W, "the finish");
+    for (const auto& w : waypoint_nodes_) outside(w.node, w.path, w.position, w.what);
+  }
+
+  std::optional<Mission> read(const YAML::Node& root, std::size_t& triangles) {
+    if (!root.IsMap()) {
+      error(root, "", "expected a mission mapping (cfplan: 1, start, waypoints, ...), got " + describe(root));
+      return std::nullopt;
+    }
+    checkMapping(root, "", {"cfplan", "name", "vehicle", "limits", "workspace", "clearance", "start", "finish", "waypoints",
+                            "obstacles", "solver", "output"});
+    Mission m;
+    m.file = file_;
+    m.vehicle = *Vehicle::fromPreset("cf21");
+    if (!root["cfplan"]) {
+      error(root, "cfplan", "missing: the format version line 'cfplan: 1' is required");
+    } else if (auto v = integer(root["cfplan"], "cfplan"); v && *v != 1) {
+      error(root["cfplan"], "cfplan", "unsupported format version " + root["cfplan"].Scalar() + ", this cfplan reads version 1");
+    }
+    if (root["name"]) {
+      if (auto s = string(root["name"], "name")) m.name = *s;
+    }
+    if (m.name.empty()) m.name = fs::path(file_).stem().string();
+    if (root["vehicle"]) vehicle(root["vehicle"], m);
+    if (root["limits"]) limits(root["limits"], m);
+    if (root["workspace"]) workspace(root["workspace"], m);
+    if (root["clearance"]) {
+      if (auto c = numberAtLeast(root["clearance"], "clearance", 0.0, false, " m")) m.clearance_m = *c;
+    }
+    if (!root["start"]) {
+      error(root, "start", "missing: expected start: {position: [x, y, z], yaw: 0}");
+    } else if (auto p = pose(root["start"], "start")) {
+      m.start = *p;
+      start_node_ = root["start"]["position"];
+    }
+    if (root["finish"]) finish(root["finish"], m);
+    if (!root["waypoints"]) error(root, "waypoints", "missing: expected a list of waypoints");
+    else waypoints(root["waypoints"], m);
+    if (root["obstacles"] && !root["obstacles"].IsNull()) obstacles(root["obstacles"], m, triangles);
+    if (root["solver"]) solver(root["solver"], m);
+    if (root["output"]) output(root["output"], m);
+    crossChecks(m);
+    if (diag_.hasErrors()) return std::nullopt;
+    return m;
+  }
+
+ private:
+  struct PointNode {
+    YAML::Node node;
+    std::string path;
+    Eigen::Vector3d position;
+    std::string what;
+  };
+  std::string file_;
+  fs::path folder_;
+  Diagnostics& diag_;
+  YAML::Node start_node_;
+  YAML::Node finish_node_;
+  std::vector<PointNode> waypoint_nodes_;
+};
+
+}  // namespace
+
+MissionReadResult parseMission(const std::string& text, const std::string& path) {
+  MissionReadResult result;
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    result.diagnostics.error({path, e.mark.line + 1, e.mark.column + 1}, "", "not valid YAML: " + e.msg);
+    return result;
+  } catch (const YAML::Exception& e) {
+    result.diagnostics.error({path, 0, 0}, "", std::string("not valid YAML: ") + e.what());
+    return result;
+  }
+  try {
+    Reader reader(path, result.diagnostics);
+    result.mission = reader.read(root, result.mesh_triangles);
+  } catch (const YAML::Exception& e) {
+    // yaml-cpp throws on some malformed structures (e.g. aliases to nowhere).
+    result.diagnostics.error({path, e.mark.line + 1, e.mark.column + 1}, "", std::string("cannot read: ") + e.what());
+    result.mission.reset();
+  }
+  return result;
+}
+
+MissionReadResult readMission(const std::string& path) {
+  std::string text;
+  try {
+    text = readFile(path);
+  } catch (const Error& e) {
+    MissionReadResult result;
+    std::string why = e.what();
+    if (why.rfind(path + ": ", 0) == 0) why = why.substr(path.size() + 2);  // the location already names the file
+    result.diagnostics.error({path, 0, 0}, "", why);
+    return result;
+  }
+  return parseMission(text, path);
+}
+
+Mission loadMissionOrThrow(const std::string& path) {
+  MissionReadResult r = readMission(path);
+  if (!r.mission) throw InputError(r.diagnostics.format());
+  return *r.mission;
+}
+
+}  // namespace cfplan::cli

@@ -1,0 +1,54 @@
+#include "core/mission.hpp"
+
+#include <algorithm>
+
+#include "core/error.hpp"
+
+namespace cfplan {
+
+const char* formatName(OutputFormat f) {
+  switch (f) {
+    case OutputFormat::kPoly4d: return "poly4d";
+    case OutputFormat::kCompressed: return "compressed";
+    case OutputFormat::kCsv: return "csv";
+    case OutputFormat::kJson: return "json";
+    case OutputFormat::kHeader: return "header";
+  }
+  return "?";
+}
+
+std::optional<OutputFormat> parseOutputFormat(std::string_view name) {
+  for (OutputFormat f : allOutputFormats()) {
+    if (name == formatName(f)) return f;
+  }
+  return std::nullopt;
+}
+
+std::vector<OutputFormat> allOutputFormats() {
+  return {OutputFormat::kPoly4d, OutputFormat::kCompressed, OutputFormat::kCsv, OutputFormat::kJson,
+          OutputFormat::kHeader};
+}
+
+std::vector<int> Mission::priorityClasses() const {
+  std::vector<int> classes;
+  for (const auto& w : waypoints) classes.push_back(w.priority);
+  std::sort(classes.begin(), classes.end());
+  classes.erase(std::unique(classes.begin(), classes.end()), classes.end());
+  return classes;
+}
+
+Pose Mission::finishPose(std::size_t last_waypoint) const {
+  switch (finish.mode) {
+    case FinishMode::kStart: return start;
+    case FinishMode::kFixed: return finish.pose;
+    case FinishMode::kLast: {
+      if (waypoints.empty()) return start;
+      if (last_waypoint >= waypoints.size()) throw LogicError("finishPose: waypoint index out of range");
+      const Waypoint& w = waypoints[last_waypoint];
+      return {w.position_W, w.yaw_rad.value_or(0.0)};
+    }
+  }
+  return start;
+}
+
+}  // namespace cfplan

@@ -1,0 +1,153 @@
+#pragma once
+// The mission model: what a mission file (format v1) describes, in SI units.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/diagnostics.hpp"
+#include "core/limits.hpp"
+#include "core/vehicle.hpp"
+
+namespace cfplan {
+
+struct Waypoint {
+  std::string id;
+  Eigen::Vector3d position_W = Eigen::Vector3d::Zero();
+  int priority = 1;                    ///< all priority-1 points are flown before any priority 2
+  std::optional<double> yaw_rad;       ///< free when absent
+  double hold_s = 0.0;                 ///< hover time at the point (v = a = j = 0 there)
+  SourceLocation where;
+};
+
+/// A triangle mesh from a file, placed by scale, then rotation, then translation.
+struct MeshShape {
+  std::string path;                    ///< resolved against the mission file's folder
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();
+  Eigen::Vector3d position_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rotation_rpy = Eigen::Vector3d::Zero();  ///< R = Rz(yaw) Ry(pitch) Rx(roll)
+};
+
+struct BoxShape {
+  Eigen::Vector3d center_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d size = Eigen::Vector3d::Ones();          ///< full edge lengths, m
+  Eigen::Vector3d rotation_rpy = Eigen::Vector3d::Zero();
+};
+
+struct SphereShape {
+  Eigen::Vector3d center_W = Eigen::Vector3d::Zero();
+  double radius_m = 0.0;
+};
+
+/// Axis along world z, `height` in total, centred at `center_W`.
+struct CylinderShape {
+  Eigen::Vector3d center_W = Eigen::Vector3d::Zero();
+  double radius_m = 0.0;
+  double height_m = 0.0;
+};
+
+using ObstacleShape = std::variant<MeshShape, BoxShape, SphereShape, CylinderShape>;
+
+struct Obstacle {
+  std::string id;                      ///< given, or "obstacles[i]"
+  ObstacleShape shape;
+  SourceLocation where;
+};
+
+/// Axis-aligned box the whole flight must stay inside.
+struct Workspace {
+  Eigen::Vector3d min_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d max_W = Eigen::Vector3d::Zero();
+  bool contains(const Eigen::Vector3d& p) const {
+    return (p.array() >= min_W.array()).all() && (p.array() <= max_W.array()).all();
+  }
+};
+
+struct Pose {
+  Eigen::Vector3d position_W = Eigen::Vector3d::Zero();
+  double yaw_rad = 0.0;
+};
+
+enum class FinishMode {
+  kStart,  ///< return to the start (default)
+  kLast,   ///< end at the last waypoint visited
+  kFixed,  ///< a fixed landing pose
+};
+
+struct Finish {
+  FinishMode mode = FinishMode::kStart;
+  Pose pose;                           ///< used when mode == kFixed
+};
+
+enum class OrderMode {
+  kOptimize,  ///< priority TSP
+  kAsGiven,   ///< fly the list as written
+};
+
+/// Genetic-algorithm settings (`solver.tsp`).
+struct TspSettings {
+  double time_limit_s = 2.0;
+  int population = 0;                  ///< 0 = chosen from the problem size
+  int max_generations = 0;             ///< 0 = until stagnation or the time limit
+  int stagnation_generations = 0;      ///< 0 = chosen from the problem size
+};
+
+enum class TrajectoryObjective {
+  kFastest,   ///< fastest trajectory within the limits plus a small snap term
+  kWeighted,  ///< snap + time_weight * total time
+};
+
+enum class TrajectoryBackend { kIpopt, kNlopt };
+
+/// Optimiser settings (`solver.trajectory`).
+struct TrajectorySettings {
+  TrajectoryObjective objective = TrajectoryObjective::kFastest;
+  TrajectoryBackend backend = TrajectoryBackend::kIpopt;
+  double time_weight = 500.0;          ///< weighted objective: J = snap + time_weight * T
+  double time_limit_s = 10.0;          ///< budget for optimisation plus refinement
+  int max_iterations = 200;
+};
+
+struct SolverSettings {
+  std::uint64_t seed = 1;
+  OrderMode order = OrderMode::kOptimize;
+  TspSettings tsp;
+  TrajectorySettings trajectory;
+};
+
+enum class OutputFormat { kPoly4d, kCompressed, kCsv, kJson, kHeader };
+const char* formatName(OutputFormat f);
+std::optional<OutputFormat> parseOutputFormat(std::string_view name);
+std::vector<OutputFormat> allOutputFormats();
+
+struct OutputSettings {
+  std::string directory = "out";
+  std::vector<OutputFormat> formats = allOutputFormats();
+  std::size_t memory_bytes = 4096;     ///< trajectory memory per blob
+};
+
+struct Mission {
+  std::string file;                    ///< the mission file it was read from
+  std::string name;
+  Vehicle vehicle;
+  Limits limits;
+  std::optional<Workspace> workspace;
+  double clearance_m = 0.05;           ///< kept between the vehicle radius and every obstacle
+  Pose start;
+  Finish finish;
+  std::vector<Waypoint> waypoints;
+  std::vector<Obstacle> obstacles;
+  SolverSettings solver;
+  OutputSettings output;
+
+  /// Distinct priorities in ascending order.
+  std::vector<int> priorityClasses() const;
+  /// Where the flight ends: the start, the last waypoint of `order`, or the fixed pose.
+  /// `last_waypoint` is the index of the last waypoint visited (ignored unless kLast).
+  Pose finishPose(std::size_t last_waypoint) const;
+};
+
+}  // namespace cfplan

@@ -1,0 +1,70 @@
+#include "core/polynomial.hpp"
+
+#include <cmath>
+
+namespace cfplan {
+
+Polynomial Polynomial::constant(double value) {
+  Polynomial p;
+  p.c[0] = value;
+  return p;
+}
+
+Polynomial Polynomial::fromCoefficients(std::initializer_list<double> ascending) {
+  Polynomial p;
+  int k = 0;
+  for (double v : ascending) {
+    if (k >= kPolynomialCoefficients) break;
+    p.c[static_cast<std::size_t>(k++)] = v;
+  }
+  return p;
+}
+
+double Polynomial::evaluate(double t, int order) const {
+  if (order < 0 || order > kPolynomialDegree) return 0.0;
+  // Horner on the differentiated coefficients: c[k] * k!/(k-order)! * t^(k-order).
+  double result = 0.0;
+  for (int k = kPolynomialDegree; k >= order; --k) {
+    double factor = 1.0;
+    for (int m = 0; m < order; ++m) factor *= static_cast<double>(k - m);
+    result = result * t + factor * c[static_cast<std::size_t>(k)];
+  }
+  return result;
+}
+
+Polynomial Polynomial::derivative(int order) const {
+  Polynomial d;
+  if (order < 0) return *this;
+  for (int k = order; k <= kPolynomialDegree; ++k) {
+    double factor = 1.0;
+    for (int m = 0; m < order; ++m) factor *= static_cast<double>(k - m);
+    d.c[static_cast<std::size_t>(k - order)] = factor * c[static_cast<std::size_t>(k)];
+  }
+  return d;
+}
+
+Polynomial Polynomial::stretched(double scale) const {
+  Polynomial s;
+  double power = 1.0;
+  for (int k = 0; k <= kPolynomialDegree; ++k) {
+    s.c[static_cast<std::size_t>(k)] = c[static_cast<std::size_t>(k)] / power;
+    power *= scale;
+  }
+  return s;
+}
+
+int Polynomial::degree(double tolerance) const {
+  for (int k = kPolynomialDegree; k > 0; --k) {
+    if (std::abs(c[static_cast<std::size_t>(k)]) > tolerance) return k;
+  }
+  return 0;
+}
+
+bool Polynomial::isFinite() const {
+  for (double v : c) {
+    if (!std::isfinite(v)) return false;
+  }
+  return true;
+}
+
+}  // namespace cfplan

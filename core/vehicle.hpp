@@ -1,0 +1,36 @@
+#pragma once
+// Crazyflie physical parameters and the presets cf20, cf21 and cf21bl.
+// Values and sources: shared notes "vehicle-and-seed", sections 2 and 8.
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace cfplan {
+
+inline constexpr double kGravity_mps2 = 9.81;
+
+/// Rigid-body and rotor parameters of one quadrotor in the X configuration.
+struct Vehicle {
+  std::string preset;                    ///< the preset it started from ("cf21", ...)
+  double mass_kg = 0.0;
+  double arm_length_m = 0.0;             ///< centre to motor axis
+  double radius_m = 0.0;                 ///< collision sphere (props included)
+  Eigen::Vector3d inertia_kgm2 = Eigen::Vector3d::Zero();  ///< diagonal Jxx, Jyy, Jzz
+  double yaw_torque_coefficient_m = 0.0; ///< kappa: yaw torque per newton of motor thrust
+  double motor_thrust_min_N = 0.0;
+  double motor_thrust_max_N = 0.0;
+
+  /// The preset of this name, or nothing when the name is unknown.
+  static std::optional<Vehicle> fromPreset(std::string_view name);
+  static std::vector<std::string> presetNames();
+
+  /// Hover thrust per motor, N.
+  double hoverMotorThrust_N() const { return mass_kg * kGravity_mps2 / 4.0; }
+  /// Empty when valid; otherwise one message per broken rule.
+  std::vector<std::string> problems() const;
+};
+
+}  // namespace cfplan

@@ -1,0 +1,24 @@
+#pragma once
+// The firmware's uncompressed trajectory format (type 0, `struct poly4d` in pptraj.h):
+// per piece 8 float32 coefficients each for x, y, z, yaw (ascending), then the duration,
+// 132 bytes, little-endian, no padding.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/trajectory.hpp"
+
+namespace cfplan::firmware {
+
+inline constexpr std::size_t kPoly4dPieceBytes = 132;
+
+/// The bytes of every piece of `trajectory`, back to back. Throws InputError when a value
+/// does not fit a finite float32.
+std::vector<std::uint8_t> encodePoly4d(const Trajectory& trajectory);
+
+/// Reads a poly4d blob. `source` names the file in error messages, which give the piece
+/// and byte offset of the problem (wrong size, NaN/inf, non-positive duration).
+Trajectory decodePoly4d(const std::vector<std::uint8_t>& bytes, const std::string& source);
+
+}  // namespace cfplan::firmware

@@ -1,0 +1,117 @@
+// The one file that includes CGAL's mesh readers.
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/IO/polygon_soup_io.h>
+#include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <utility>
+
+#include <Eigen/Geometry>
+
+#include "core/error.hpp"
+#include "geometry/mesh.hpp"
+
+namespace cfplan::geometry {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = Kernel::Point_3;
+
+std::string lowerExtension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+}  // namespace
+
+Eigen::Vector3d TriangleMesh::boundsMin() const {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  for (const auto& v : vertices) lo = lo.cwiseMin(v);
+  return lo;
+}
+
+Eigen::Vector3d TriangleMesh::boundsMax() const {
+  Eigen::Vector3d hi = Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity());
+  for (const auto& v : vertices) hi = hi.cwiseMax(v);
+  return hi;
+}
+
+TriangleMesh readMesh(const std::string& path, MeshReport* report) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": mesh file not found or not a file");
+  const std::string ext = lowerExtension(path);
+  if (ext != ".stl" && ext != ".obj" && ext != ".off" && ext != ".ply") {
+    throw InputError(path + ": unknown mesh format '" + ext + "', expected .stl, .obj, .off or .ply");
+  }
+  std::vector<Point> points;
+  std::vector<std::vector<std::size_t>> polygons;
+  bool ok = false;
+  try {
+    ok = CGAL::IO::read_polygon_soup(path, points, polygons, CGAL::parameters::verbose(false));
+  } catch (const std::exception& e) {
+    throw InputError(path + ": cannot read mesh: " + e.what());
+  }
+  if (!ok) throw InputError(path + ": cannot read mesh: the file is not a valid " + ext.substr(1) + " file");
+  MeshReport local;
+  local.polygons_read = polygons.size();
+  // Merges duplicate points (STL stores each triangle's corners apart) and drops
+  // degenerate polygons, so that edges can be matched for the closedness test.
+  const std::size_t before = polygons.size();
+  CGAL::Polygon_mesh_processing::repair_polygon_soup(points, polygons);
+  local.degenerate_triangles_removed = before > polygons.size() ? before - polygons.size() : 0;
+
+  TriangleMesh mesh;
+  mesh.vertices.reserve(points.size());
+  for (const Point& p : points) {
+    Eigen::Vector3d v(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
+    if (!v.allFinite()) throw InputError(path + ": mesh has a vertex that is not a finite number");
+    mesh.vertices.push_back(v);
+  }
+  for (const auto& poly : polygons) {
+    for (std::size_t k = 1; k + 1 < poly.size(); ++k) {  // fan triangulation
+      mesh.triangles.push_back({static_cast<int>(poly[0]), static_cast<int>(poly[k]), static_cast<int>(poly[k + 1])});
+    }
+  }
+  if (mesh.triangles.empty()) throw InputError(path + ": mesh holds no triangle");
+
+  std::map<std::pair<int, int>, int> edge_use;
+  for (const auto& t : mesh.triangles) {
+    for (int e = 0; e < 3; ++e) {
+      int a = t[static_cast<std::size_t>(e)], b = t[static_cast<std::size_t>((e + 1) % 3)];
+      ++edge_use[{std::min(a, b), std::max(a, b)}];
+    }
+  }
+  local.closed = std::all_of(edge_use.begin(), edge_use.end(), [](const auto& kv) { return kv.second == 2; });
+  if (!local.closed) {
+    local.warnings.push_back(path + ": mesh is not closed; distances are to its surface only, its inside is not detected");
+  }
+  if (local.degenerate_triangles_removed > 0) {
+    local.warnings.push_back(path + ": removed " + std::to_string(local.degenerate_triangles_removed) +
+                             " degenerate or duplicate polygons");
+  }
+  if (report) *report = std::move(local);
+  return mesh;
+}
+
+Eigen::Matrix3d rotationFromRpy(const Eigen::Vector3d& rpy) {
+  return (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+TriangleMesh placeMesh(const TriangleMesh& mesh, const MeshShape& placement) {
+  TriangleMesh out = mesh;
+  const Eigen::Matrix3d R = rotationFromRpy(placement.rotation_rpy);
+  for (auto& v : out.vertices) v = R * v.cwiseProduct(placement.scale) + placement.position_W;
+  // A mirroring scale flips the winding; keep outward normals outward.
+  if (placement.scale.prod() < 0) {
+    for (auto& t : out.triangles) std::swap(t[1], t[2]);
+  }
+  return out;
+}
+
+}  // namespace cfplan::geometry

@@ -1,0 +1,28 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One GoogleTest executable per folder under test; sources are globbed so that a new
+# test file needs no CMake edit.
+function(cfplan_add_test_folder folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  set(target cfplan_${folder}_tests)
+  add_executable(${target} ${sources})
+  target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main cfplan_warnings)
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${target} PRIVATE
+    CFPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    CFPLAN_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+    CFPLAN_BINARY="$<TARGET_FILE:cfplan>"
+    CFPLAN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  add_dependencies(${target} cfplan)
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder})
+endfunction()
+
+cfplan_add_test_folder(core cfplan_core)
+cfplan_add_test_folder(geometry cfplan_geometry)
+cfplan_add_test_folder(solvers cfplan_solvers)
+cfplan_add_test_folder(export cfplan_export)
+cfplan_add_test_folder(cli cfplan_app)
