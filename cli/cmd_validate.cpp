@@ -44,13 +44,13 @@ std::map<std::string, int> obstacleKinds(const Mission& m) {
   return kinds;
 }
 
-nlohmann::json summaryJson(const Mission& m, std::size_t triangles) {
-  nlohmann::json by_priority = nlohmann::json::object();
+Json summaryJson(const Mission& m, std::size_t triangles) {
+  Json by_priority = Json::object();
   for (const auto& w : m.waypoints) {
     const std::string key = std::to_string(w.priority);
     by_priority[key] = by_priority.value(key, 0) + 1;
   }
-  nlohmann::json j = {{"name", m.name},
+  Json j = {{"name", m.name},
                       {"vehicle", toJson(m.vehicle)},
                       {"limits", toJson(m.limits)},
                       {"clearance", m.clearance_m},
@@ -58,8 +58,8 @@ nlohmann::json summaryJson(const Mission& m, std::size_t triangles) {
                       {"finish", finishName(m.finish.mode)},
                       {"waypoints", {{"total", m.waypoints.size()}, {"by_priority", by_priority}}},
                       {"obstacles", {{"total", m.obstacles.size()}, {"by_kind", obstacleKinds(m)}, {"mesh_triangles", triangles}}}};
-  j["workspace"] = m.workspace ? nlohmann::json{{"min", toJson(m.workspace->min_W)}, {"max", toJson(m.workspace->max_W)}}
-                               : nlohmann::json(nullptr);
+  j["workspace"] = m.workspace ? Json{{"min", toJson(m.workspace->min_W)}, {"max", toJson(m.workspace->max_W)}}
+                               : Json(nullptr);
   return j;
 }
 
@@ -95,7 +95,7 @@ void printSummary(std::ostream& out, const std::string& file, const Mission& m, 
 }
 
 int runValidate(const ValidateOptions& o, const GlobalOptions& g, std::ostream& out, std::ostream& err) {
-  nlohmann::json files = nlohmann::json::array();
+  Json files = Json::array();
   int valid = 0, invalid = 0;
   for (const auto& path : o.missions) {
     MissionReadResult r = readMission(path);
@@ -104,10 +104,10 @@ int runValidate(const ValidateOptions& o, const GlobalOptions& g, std::ostream& 
     }
     if (r.mission) ++valid; else ++invalid;
     if (g.json) {
-      nlohmann::json entry = {{"file", path}, {"valid", r.mission.has_value()}};
-      entry["diagnostics"] = nlohmann::json::array();
+      Json entry = {{"file", path}, {"valid", r.mission.has_value()}};
+      entry["diagnostics"] = Json::array();
       for (const auto& d : r.diagnostics.items()) entry["diagnostics"].push_back(toJson(d));
-      entry["summary"] = r.mission ? summaryJson(*r.mission, r.mesh_triangles) : nlohmann::json(nullptr);
+      entry["summary"] = r.mission ? summaryJson(*r.mission, r.mesh_triangles) : Json(nullptr);
       files.push_back(entry);
     } else if (r.mission && !g.quiet) {
       printSummary(out, path, *r.mission, r.mesh_triangles);
@@ -116,7 +116,7 @@ int runValidate(const ValidateOptions& o, const GlobalOptions& g, std::ostream& 
     }
   }
   if (g.json) {
-    nlohmann::json doc = {{"files", files}, {"summary", {{"valid", valid}, {"invalid", invalid}}}};
+    Json doc = {{"files", files}, {"summary", {{"valid", valid}, {"invalid", invalid}}}};
     out << doc.dump(2) << "\n";
   }
   return invalid > 0 ? static_cast<int>(ExitCode::kInvalidInput) : 0;

@@ -1,5 +1,5 @@
 #pragma once
-// Small helpers shared by the subcommands that print JSON (nlohmann::json, cli/ only).
+// Small helpers shared by the subcommands that print JSON (Json, cli/ only).
 #include <nlohmann/json.hpp>
 
 #include <Eigen/Core>
@@ -10,9 +10,12 @@
 
 namespace cfplan::cli {
 
-inline nlohmann::json toJson(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+/// Keys keep the order they are written in, which reads better than sorted keys.
+using Json = nlohmann::ordered_json;
 
-inline nlohmann::json toJson(const Diagnostic& d) {
+inline Json toJson(const Eigen::Vector3d& v) { return Json::array({v.x(), v.y(), v.z()}); }
+
+inline Json toJson(const Diagnostic& d) {
   return {{"severity", d.severity == Severity::kError ? "error" : "warning"},
           {"file", d.where.file},
           {"line", d.where.line},
@@ -21,7 +24,7 @@ inline nlohmann::json toJson(const Diagnostic& d) {
           {"message", d.message}};
 }
 
-inline nlohmann::json toJson(const Vehicle& v) {
+inline Json toJson(const Vehicle& v) {
   return {{"preset", v.preset},
           {"mass", v.mass_kg},
           {"radius", v.radius_m},
@@ -32,7 +35,7 @@ inline nlohmann::json toJson(const Vehicle& v) {
           {"motor_thrust_max", v.motor_thrust_max_N}};
 }
 
-inline nlohmann::json toJson(const Limits& l) {
+inline Json toJson(const Limits& l) {
   return {{"velocity", l.velocity_mps},
           {"acceleration", l.acceleration_mps2},
           {"roll_pitch_rate", l.roll_pitch_rate_radps},

@@ -78,16 +78,20 @@ TriangleMesh readMesh(const std::string& path, MeshReport* report) {
   }
   if (mesh.triangles.empty()) throw InputError(path + ": mesh holds no triangle");
 
-  std::map<std::pair<int, int>, int> edge_use;
+  // Closed and consistently oriented: every directed edge a->b is matched by as many b->a.
+  // (Counting undirected uses would call a union of touching closed boxes open.)
+  std::map<std::pair<int, int>, int> directed;
   for (const auto& t : mesh.triangles) {
     for (int e = 0; e < 3; ++e) {
-      int a = t[static_cast<std::size_t>(e)], b = t[static_cast<std::size_t>((e + 1) % 3)];
-      ++edge_use[{std::min(a, b), std::max(a, b)}];
+      ++directed[{t[static_cast<std::size_t>(e)], t[static_cast<std::size_t>((e + 1) % 3)]}];
     }
   }
-  local.closed = std::all_of(edge_use.begin(), edge_use.end(), [](const auto& kv) { return kv.second == 2; });
+  local.closed = std::all_of(directed.begin(), directed.end(), [&](const auto& kv) {
+    auto it = directed.find({kv.first.second, kv.first.first});
+    return it != directed.end() && it->second == kv.second;
+  });
   if (!local.closed) {
-    local.warnings.push_back(path + ": mesh is not closed; distances are to its surface only, its inside is not detected");
+    local.warnings.push_back(path + ": mesh is not closed (or its triangles are not consistently oriented); distances are to its surface only, its inside is not detected");
   }
   if (local.degenerate_triangles_removed > 0) {
     local.warnings.push_back(path + ": removed " + std::to_string(local.degenerate_triangles_removed) +

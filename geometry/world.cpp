@@ -105,13 +105,15 @@ std::optional<ObstacleDistance> CollisionWorld::nearest(const Eigen::Vector3d& c
     request.enable_nearest_points = true;
     request.enable_signed_distance = true;
     fcl::DistanceResultd result;
-    fcl::distance(&probe, impl_->objects[i].get(), request, result);
+    // Obstacle first: FCL's mesh-shape distance is registered in that order, and its nearest
+    // points come back in that order too.
+    fcl::distance(impl_->objects[i].get(), &probe, request, result);
     if (!best || result.min_distance < best->distance_m) {
       ObstacleDistance d;
       d.obstacle = i;
       d.distance_m = result.min_distance;
-      d.nearest_on_sphere_W = result.nearest_points[0];
-      d.nearest_on_obstacle_W = result.nearest_points[1];
+      d.nearest_on_obstacle_W = result.nearest_points[0];
+      d.nearest_on_sphere_W = result.nearest_points[1];
       best = d;
     }
   }

@@ -10,7 +10,7 @@ function(cfplan_add_test_folder folder)
   endif()
   set(target cfplan_${folder}_tests)
   add_executable(${target} ${sources})
-  target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main cfplan_warnings)
+  target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json Threads::Threads cfplan_warnings)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${target} PRIVATE
     CFPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -1,0 +1,4 @@
+# expect: key= line=2
+- just
+- a list
+

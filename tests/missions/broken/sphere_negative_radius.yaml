@@ -1,0 +1,8 @@
+# expect: key=obstacles[0].sphere.radius line=7
+cfplan: 1
+start: {position: [0, 0, 0.5]}
+waypoints:
+  - {id: a, position: [1, 0, 1]}
+obstacles:
+  - sphere: {center: [2, 0, 1], radius: -1}
+

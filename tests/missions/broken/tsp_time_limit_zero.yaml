@@ -1,0 +1,7 @@
+# expect: key=solver.tsp.time_limit line=6
+cfplan: 1
+start: {position: [0, 0, 0.5]}
+waypoints:
+  - {id: a, position: [1, 0, 1]}
+solver: {tsp: {time_limit: 0}}
+

@@ -1,0 +1,7 @@
+# expect: key=vehicle.mas line=3
+cfplan: 1
+vehicle: {preset: cf21, mas: 0.03}
+start: {position: [0, 0, 0.5]}
+waypoints:
+  - {id: a, position: [1, 0, 1]}
+
