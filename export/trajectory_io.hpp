@@ -1,0 +1,66 @@
+#pragma once
+// Read any trajectory file and write any format: the entry points `cfplan export`,
+// `cfplan info` and `cfplan check` call.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/mission.hpp"
+#include "core/trajectory.hpp"
+#include "export/compressed.hpp"
+#include "export/json_trajectory.hpp"
+#include "export/memory_plan.hpp"
+
+namespace cfplan::firmware {
+
+/// The format a file name implies: .csv, .bin/.poly4d (poly4d), .cbin/.compressed,
+/// .json, .h/.hpp (header). Nothing for other extensions.
+std::optional<OutputFormat> formatFromExtension(const std::string& path);
+
+struct LoadedTrajectory {
+  Trajectory trajectory;
+  TrajectoryMetadata metadata;  ///< only the JSON format carries any
+  OutputFormat format = OutputFormat::kJson;
+};
+
+/// Reads `bytes` (the contents of `source`) in `format`; a header cannot be read back.
+LoadedTrajectory parseTrajectory(const std::string& bytes, OutputFormat format, const std::string& source);
+
+/// Reads a trajectory file in the format its extension implies, or `forced`. Throws
+/// InputError naming the file for an unknown extension or unreadable content.
+LoadedTrajectory readTrajectoryFile(const std::string& path, std::optional<OutputFormat> forced = std::nullopt);
+
+struct WriteOptions {
+  TrajectoryMetadata metadata;
+  MemoryPlanOptions memory;
+  CompressedOptions compressed;
+  std::string header_symbol = "cfplan_trajectory";
+  bool always_write_manifest = false;  ///< a manifest even when one blob suffices
+};
+
+struct WrittenFile {
+  std::string path;
+  OutputFormat format = OutputFormat::kJson;
+  std::size_t bytes = 0;
+};
+
+struct WriteResult {
+  std::vector<WrittenFile> files;           ///< every data file, blobs in order
+  std::optional<std::string> manifest_path;
+  std::size_t blobs = 1;
+  std::optional<double> position_deviation_bound_m;  ///< compressed only
+  std::optional<double> yaw_deviation_bound_rad;
+};
+
+/// The content of `format` for the whole trajectory in one file (firmware formats: one
+/// blob, however large; compressed refuses beyond the tolerance).
+std::string serialiseTrajectory(const Trajectory& trajectory, OutputFormat format, const WriteOptions& options);
+
+/// Writes `trajectory` to `path` in `format`, atomically (temp file + rename). poly4d and
+/// compressed trajectories that do not fit options.memory are split into blobs named
+/// `<stem>-<k><ext>` beside `path`, with `<stem>.manifest.json`. Throws InputError for
+/// input that the format cannot hold and OutputError when a file cannot be written.
+WriteResult writeTrajectoryFile(const std::string& path, const Trajectory& trajectory, OutputFormat format,
+                                const WriteOptions& options);
+
+}  // namespace cfplan::firmware
