@@ -25,6 +25,7 @@ int runMain(int argc, char** argv, std::ostream& out, std::ostream& err) {
   app.add_flag("-q,--quiet", state.global.quiet, "no summary and no progress; errors still go to stderr");
 
   setupValidate(app, state, out, err);
+  setupOrder(app, state, out, err);
 
   try {
     app.parse(argc, argv);

@@ -30,5 +30,6 @@ int runMain(int argc, char** argv, std::ostream& out, std::ostream& err);
 // One setup function per subcommand (CLI11's "subcommands in files" shape): each adds its
 // subcommand, binds its options and registers a callback that sets state.exit_code.
 void setupValidate(CLI::App& app, RunState& state, std::ostream& out, std::ostream& err);
+void setupOrder(CLI::App& app, RunState& state, std::ostream& out, std::ostream& err);
 
 }  // namespace cfplan::cli

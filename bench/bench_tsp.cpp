@@ -1,0 +1,139 @@
+// Waypoint-ordering GA against the TSPLIB instances with known optima (shared/data/tsplib):
+// one class, closed tour, TSPLIB rounding (nint of the Euclidean distance). For each instance,
+// 5 seeds; the table gives the median and worst gap to the optimum and the median wall time.
+// Then the priority variant: the same instances with start = node 1 and the other nodes split
+// into 3 classes by index blocks, against the best tour any of the runs found (plus one long run).
+//
+// Usage: bench_tsp [--seeds N] [--priority-only | --plain-only] [instance ...]
+// Targets (issue 6): median gap <= 0.05 % within 0.5 s up to 200 nodes, <= 0.5 % within 10 s
+// for rat783 and pr1002.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "solvers/tsp.hpp"
+#include "solvers/tsplib.hpp"
+
+namespace {
+
+using cfplan::solvers::RouteEnd;
+using cfplan::solvers::solveTsp;
+using cfplan::solvers::TspOptions;
+using cfplan::solvers::TspProblem;
+
+struct Instance {
+  const char* name;
+  double optimum;
+};
+
+// Known optima from shared/data/tsplib/README.md.
+const Instance kInstances[] = {
+    {"eil51", 426},     {"berlin52", 7542},  {"st70", 675},      {"eil101", 629},
+    {"kroA100", 21282}, {"ch150", 6528},     {"kroA200", 29368}, {"a280", 2579},
+    {"lin318", 42029},  {"pr439", 107217},   {"pcb442", 50778},  {"rat575", 6773},
+    {"rat783", 8806},   {"pr1002", 259045},
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double budgetFor(std::size_t n) { return n <= 200 ? 0.5 : 10.0; }
+
+struct Run {
+  double length = 0.0;
+  double seconds = 0.0;
+  int generations = 0;
+};
+
+Run solveOnce(const TspProblem& p, std::uint64_t seed, double budget_s, int population = 0) {
+  TspOptions o;
+  o.seed = seed;
+  o.time_limit_s = budget_s;
+  o.population = population;
+  const auto s = solveTsp(p, o);
+  return {s.length_m, s.seconds, s.generations};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int seeds = 5;
+  bool plain = true, priority = true;
+  std::vector<std::string> only;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--seeds" && i + 1 < argc) seeds = std::atoi(argv[++i]);
+    else if (a == "--priority-only") plain = false;
+    else if (a == "--plain-only") priority = false;
+    else only.push_back(a);
+  }
+  const std::string dir = std::string(CFPLAN_SHARED_DIR) + "/data/tsplib/";
+  const auto wanted = [&](const char* name) {
+    return only.empty() || std::find(only.begin(), only.end(), name) != only.end();
+  };
+
+  if (plain) {
+    std::printf("Plain TSP (closed tour, TSPLIB rounding), %d seeds per instance\n", seeds);
+    std::printf("%-9s %5s %8s %10s %9s %9s %6s %8s %6s\n", "instance", "N", "opt", "median", "gap_med%",
+                "gap_max%", "hits", "med_s", "gens");
+    for (const auto& inst : kInstances) {
+      if (!wanted(inst.name)) continue;
+      const auto tsp = cfplan::solvers::readTsplib(dir + inst.name + ".tsp");
+      const auto p = TspProblem::closedTour(tsp.roundedDistances());
+      std::vector<double> gaps, times, lens, gens;
+      int hits = 0;
+      for (int s = 1; s <= seeds; ++s) {
+        const Run r = solveOnce(p, static_cast<std::uint64_t>(s), budgetFor(tsp.points.size()));
+        const double gap = 100.0 * (r.length - inst.optimum) / inst.optimum;
+        gaps.push_back(gap);
+        times.push_back(r.seconds);
+        lens.push_back(r.length);
+        gens.push_back(r.generations);
+        hits += r.length <= inst.optimum + 0.5;
+      }
+      std::printf("%-9s %5zu %8.0f %10.1f %9.3f %9.3f %3d/%-2d %8.3f %6.0f\n", inst.name, tsp.points.size(),
+                  inst.optimum, median(lens), median(gaps), *std::max_element(gaps.begin(), gaps.end()), hits,
+                  seeds, median(times), median(gens));
+      std::fflush(stdout);
+    }
+  }
+
+  if (priority) {
+    std::printf("\nPriority variant (start = node 1, 3 classes by index blocks, return), %d seeds\n", seeds);
+    std::printf("%-9s %5s %12s %10s %9s %9s %6s %8s\n", "instance", "N", "ref", "median", "gap_med%", "gap_max%",
+                "hits", "med_s");
+    for (const auto& inst : kInstances) {
+      if (!wanted(inst.name)) continue;
+      const auto tsp = cfplan::solvers::readTsplib(dir + inst.name + ".tsp");
+      const std::size_t n = tsp.points.size();
+      std::vector<int> pr(n - 1);
+      for (std::size_t i = 0; i < n - 1; ++i) pr[i] = 1 + static_cast<int>(3 * i / (n - 1));
+      const auto p = TspProblem::fromMatrix(tsp.roundedDistances(), RouteEnd::kReturnToStart, pr);
+      std::vector<double> lens, times;
+      for (int s = 1; s <= seeds; ++s) {
+        const Run r = solveOnce(p, static_cast<std::uint64_t>(s), budgetFor(n));
+        lens.push_back(r.length);
+        times.push_back(r.seconds);
+      }
+      // Reference: the best of these runs and of one long run with a larger population.
+      const Run long_run = solveOnce(p, 1000, 4 * budgetFor(n), 300);
+      const double ref = std::min(long_run.length, *std::min_element(lens.begin(), lens.end()));
+      std::vector<double> gaps;
+      int hits = 0;
+      for (double l : lens) {
+        gaps.push_back(100.0 * (l - ref) / ref);
+        hits += l <= ref + 0.5;
+      }
+      std::printf("%-9s %5zu %12.1f %10.1f %9.3f %9.3f %3d/%-2d %8.3f\n", inst.name, n, ref, median(lens),
+                  median(gaps), *std::max_element(gaps.begin(), gaps.end()), hits, seeds, median(times));
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}

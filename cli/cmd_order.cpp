@@ -1,0 +1,121 @@
+// `cfplan order MISSION`: order the waypoints only (the priority TSP), with straight-line
+// distances, and print the order, the route length and the length per priority class.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <iomanip>
+#include <memory>
+#include <optional>
+#include <ostream>
+#include <sstream>
+
+#include "cli/app.hpp"
+#include "cli/json_util.hpp"
+#include "cli/mission_reader.hpp"
+#include "core/error.hpp"
+#include "solvers/tsp.hpp"
+#include "solvers/tsp_mission.hpp"
+
+namespace cfplan::cli {
+namespace {
+
+struct OrderOptions {
+  std::string mission;
+  std::optional<std::uint64_t> seed;       ///< overrides solver.seed
+  std::optional<double> time_limit_s;      ///< overrides solver.tsp.time_limit
+};
+
+const char* finishName(FinishMode f) {
+  switch (f) {
+    case FinishMode::kStart: return "start";
+    case FinishMode::kLast: return "last";
+    case FinishMode::kFixed: return "fixed";
+  }
+  return "?";
+}
+
+std::string metres(double v) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(3) << v;
+  return s.str();
+}
+
+int runOrder(const OrderOptions& o, const GlobalOptions& g, std::ostream& out, std::ostream& err) {
+  const Mission mission = loadMissionOrThrow(o.mission);
+  const solvers::TspProblem problem = solvers::missionProblem(mission);
+  solvers::TspOptions options = solvers::missionOptions(mission);
+  if (o.seed) options.seed = *o.seed;
+  if (o.time_limit_s) options.time_limit_s = *o.time_limit_s;
+  const bool as_given = mission.solver.order == OrderMode::kAsGiven;
+
+  solvers::TspSummary s;
+  if (as_given) {
+    s = solvers::summarizeOrder(problem, problem.waypoints);
+  } else {
+    const bool progress = progressAllowed(g);
+    if (progress) {
+      options.progress = [&err](const solvers::TspProgress& p) {
+        err << "\rordering: generation " << p.generation << ", best " << metres(p.best_length_m) << " m" << std::flush;
+      };
+    }
+    s = solvers::solveTsp(problem, options);
+    if (progress) err << "\r\033[K" << std::flush;  // clear the progress line
+  }
+  const auto id = [&](std::size_t node) { return mission.waypoints[node - 1].id; };
+
+  if (g.json) {
+    Json order = Json::array();
+    for (std::size_t v : s.order) order.push_back(id(v));
+    Json classes = Json::array();
+    for (const auto& c : s.classes) {
+      Json ids = Json::array();
+      for (std::size_t v : c.order) ids.push_back(id(v));
+      classes.push_back({{"priority", c.priority}, {"order", ids}, {"length_m", c.length_m}});
+    }
+    Json doc = {{"order", order}, {"length_m", s.length_m}, {"classes", classes}};
+    doc["final_leg_m"] = s.final_leg_m;
+    doc["finish"] = finishName(mission.finish.mode);
+    doc["mode"] = as_given ? "as_given" : "optimize";
+    if (!as_given) {
+      doc["seed"] = options.seed;
+      doc["generations"] = s.generations;
+      doc["termination"] = solvers::terminationName(s.termination);
+    }
+    out << doc.dump(2) << "\n";
+    return 0;
+  }
+  if (g.quiet) return 0;
+  out << o.mission << ": " << s.order.size() << " waypoints, finish " << finishName(mission.finish.mode)
+      << (as_given ? ", order as given" : "") << "\n";
+  out << "  order     ";
+  for (std::size_t i = 0; i < s.order.size(); ++i) out << (i ? " " : "") << id(s.order[i]);
+  out << "\n  length    " << metres(s.length_m) << " m\n";
+  for (const auto& c : s.classes) {
+    out << "  priority " << c.priority << "  " << metres(c.length_m) << " m (" << c.order.size()
+        << (c.order.size() == 1 ? " waypoint" : " waypoints") << ")\n";
+  }
+  if (mission.finish.mode != FinishMode::kLast) out << "  final leg " << metres(s.final_leg_m) << " m\n";
+  if (!as_given && s.termination == solvers::TspTermination::kTrivial) {
+    out << "  solver    at most two waypoints: solved exactly\n";
+  } else if (!as_given) {
+    out << "  solver    seed " << options.seed << ", " << s.generations << " generations, stopped by "
+        << solvers::terminationName(s.termination) << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+void setupOrder(CLI::App& app, RunState& state, std::ostream& out, std::ostream& err) {
+  auto options = std::make_shared<OrderOptions>();
+  CLI::App* cmd = app.add_subcommand("order", "order the waypoints only (priority TSP, straight-line distances)");
+  cmd->add_option("MISSION", options->mission, "mission file (YAML, cfplan: 1)")->required();
+  cmd->add_option("--seed", options->seed, "random seed of the genetic algorithm (default: solver.seed)");
+  cmd->add_option("--time-limit", options->time_limit_s,
+                  "seconds for the genetic algorithm (default: solver.tsp.time_limit); a run cut by the "
+                  "clock may differ between runs")
+      ->check(CLI::PositiveNumber);
+  cmd->callback([options, &state, &out, &err] { state.exit_code = runOrder(*options, state.global, out, err); });
+}
+
+}  // namespace cfplan::cli
