@@ -1,0 +1,99 @@
+#pragma once
+// The flatness map written once for any scalar type: double for point evaluation and
+// Interval for enclosures over a time interval (used by the certified checker).
+// Only core/*.cpp include this file.
+#include <array>
+#include <cmath>
+
+#include "core/interval.hpp"
+#include "core/vehicle.hpp"
+
+namespace cfplan::detail {
+
+template <class S>
+struct Vec3 {
+  S x, y, z;
+  friend Vec3 operator+(const Vec3& a, const Vec3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+  friend Vec3 operator-(const Vec3& a, const Vec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+  friend Vec3 operator*(const S& s, const Vec3& a) { return {s * a.x, s * a.y, s * a.z}; }
+};
+
+template <class S>
+S dot(const Vec3<S>& a, const Vec3<S>& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+
+template <class S>
+Vec3<S> cross(const Vec3<S>& a, const Vec3<S>& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+
+template <class S>
+S norm2(const Vec3<S>& a) { return sqr(a.x) + sqr(a.y) + sqr(a.z); }
+
+/// Inputs of the map: acceleration, jerk, snap (world frame) and yaw with two derivatives.
+template <class S>
+struct FlatInputs {
+  Vec3<S> a, j, s;
+  S yaw, yaw_rate, yaw_acc;
+};
+
+template <class S>
+struct FlatResult {
+  S c;                 // mass-normalised thrust
+  Vec3<S> x_B, y_B, z_B;
+  S omega_x, omega_y, omega_z;
+  S alpha_x, alpha_y, alpha_z;
+  std::array<S, 4> motor;  // N
+};
+
+/// Sections 6.1-6.3 of the vehicle notes (ZYX / y_C convention). The caller guarantees
+/// c > 0 (checked separately as the free-fall limit); with intervals, a c that may reach
+/// zero makes every quantity unbounded, which the checker reports as indeterminate.
+template <class S>
+FlatResult<S> flatness(const FlatInputs<S>& in, const Vehicle& v) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  FlatResult<S> r;
+  const Vec3<S> t{in.a.x, in.a.y, in.a.z + S(kGravity_mps2)};
+  r.c = sqrt(norm2(t));
+  const S inv_c = S(1.0) / r.c;
+  r.z_B = inv_c * t;
+  const S cy = cos(in.yaw), sy = sin(in.yaw);
+  const Vec3<S> x_C{cy, sy, S(0.0)};
+  const Vec3<S> y_C{-sy, cy, S(0.0)};
+  const Vec3<S> yc_x_zb = cross(y_C, r.z_B);
+  const S yc_dot_yb = sqrt(norm2(yc_x_zb));  // = y_C . y_B = |y_C x z_B|
+  r.x_B = (S(1.0) / yc_dot_yb) * yc_x_zb;
+  r.y_B = cross(r.z_B, r.x_B);
+
+  const S c_dot = dot(r.z_B, in.j);
+  r.omega_x = -dot(r.y_B, in.j) * inv_c;
+  r.omega_y = dot(r.x_B, in.j) * inv_c;
+  const S xc_xb = dot(x_C, r.x_B);
+  const S yc_zb = dot(y_C, r.z_B);
+  r.omega_z = (in.yaw_rate * xc_xb + r.omega_y * yc_zb) / yc_dot_yb;
+
+  r.alpha_x = (-dot(r.y_B, in.s) - S(2.0) * c_dot * r.omega_x) * inv_c + r.omega_y * r.omega_z;
+  r.alpha_y = (dot(r.x_B, in.s) - S(2.0) * c_dot * r.omega_y) * inv_c - r.omega_x * r.omega_z;
+  const S xc_yb = dot(x_C, r.y_B);
+  const S xc_zb = dot(x_C, r.z_B);
+  r.alpha_z = (in.yaw_acc * xc_xb + S(2.0) * in.yaw_rate * (r.omega_z * xc_yb - r.omega_y * xc_zb) -
+               r.omega_x * r.omega_y * yc_dot_yb - r.omega_x * r.omega_z * yc_zb + r.alpha_y * yc_zb) /
+              yc_dot_yb;
+
+  // tau = J alpha + omega x J omega (diagonal J), then the inverse X mixer.
+  const double jx = v.inertia_kgm2.x(), jy = v.inertia_kgm2.y(), jz = v.inertia_kgm2.z();
+  const S tau_x = S(jx) * r.alpha_x + (S(jz - jy)) * r.omega_y * r.omega_z;
+  const S tau_y = S(jy) * r.alpha_y + (S(jx - jz)) * r.omega_z * r.omega_x;
+  const S tau_z = S(jz) * r.alpha_z + (S(jy - jx)) * r.omega_x * r.omega_y;
+  const S thrust = S(v.mass_kg) * r.c;
+  const double arm = v.arm_length_m / std::sqrt(2.0);
+  const S qt = S(0.25) * thrust;
+  const S qx = tau_x * S(0.25 / arm);
+  const S qy = tau_y * S(0.25 / arm);
+  const S qz = tau_z * S(0.25 / v.yaw_torque_coefficient_m);
+  r.motor = {qt - qx - qy - qz, qt - qx + qy + qz, qt + qx + qy - qz, qt + qx - qy + qz};
+  return r;
+}
+
+}  // namespace cfplan::detail

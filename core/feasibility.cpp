@@ -1,0 +1,370 @@
+// Certified checks by branch and bound over time. Each limit is a quantity q(t) whose
+// maximum over a segment must stay below a bound. An enclosure gives bounds of q over a
+// subinterval; the subinterval with the highest upper bound is split until the bounds meet
+// (peak found to peak_tolerance), a point value exceeds the limit (witness), or the budget
+// ends (indeterminate).
+//
+// Why these enclosures: speed^2, |a|^2 and |a + g e3|^2 are polynomials, and so are the
+// numerator |j x (a + g e3)|^2 and denominator |a + g e3|^4 of the squared roll/pitch
+// rate, and the tilt cosine's parts. For polynomials we use Bernstein coefficients (the
+// convex-hull property): exact at the ends and quadratically tight under subdivision, with
+// no root finding that can lose roots to rounding (the failure mode of companion-matrix or
+// Sturm approaches at degree 18-20). Yaw rate and motor thrusts involve the normalised
+// heading, so they are enclosed by interval arithmetic on the flatness map, fed with
+// Bernstein ranges of each flat-output derivative; that is linearly tight, so it needs more
+// splits, but it is conservative, which sampling never is.
+#include "core/feasibility.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <queue>
+
+#include "core/detail/flatness_impl.hpp"
+#include "core/flatness.hpp"
+#include "core/power_polynomial.hpp"
+
+namespace cfplan {
+namespace {
+
+struct Box {
+  double upper;
+  double t0, t1;
+  bool operator<(const Box& o) const { return upper < o.upper; }
+};
+
+struct PeakResult {
+  Verdict verdict = Verdict::kSatisfied;
+  double upper = 0.0;
+  double attained = -std::numeric_limits<double>::infinity();
+  double t_attained = 0.0;
+};
+
+// Maximises q over [0, T]: enclose(t0, t1) -> Interval, value(t) -> double.
+template <class Enclose, class Value>
+PeakResult certifyMaximum(Enclose&& enclose, Value&& value, double T, double limit, double abs_floor,
+                          const FeasibilityOptions& o) {
+  PeakResult r;
+  const double scale = std::max(std::abs(limit), abs_floor);
+  const double accept = limit + o.relative_tolerance * scale;
+  auto consider = [&](double t) {
+    const double v = value(t);
+    if (std::isnan(v)) return;
+    if (v > r.attained) {
+      r.attained = v;
+      r.t_attained = t;
+    }
+  };
+  consider(0.0);
+  consider(T);
+  consider(0.5 * T);
+  std::priority_queue<Box> heap;
+  Interval whole = enclose(0.0, T);
+  heap.push({std::isnan(whole.hi) ? std::numeric_limits<double>::infinity() : whole.hi, 0.0, T});
+  int examined = 1;
+  // Upper bounds of subintervals dropped because they cannot beat the peak by more than the
+  // tolerance: they still bound the quantity, so the certified peak includes them.
+  double dropped_upper = -std::numeric_limits<double>::infinity();
+  auto bound = [&] { return std::max({heap.empty() ? r.attained : heap.top().upper, r.attained, dropped_upper}); };
+  while (!heap.empty()) {
+    const Box top = heap.top();
+    if (bound() - r.attained <= o.peak_tolerance * scale) break;  // peak pinned down
+    if (examined >= o.max_subintervals) break;
+    heap.pop();
+    const double mid = 0.5 * (top.t0 + top.t1);
+    if (!(mid > top.t0 && mid < top.t1)) {  // cannot split further in floating point
+      dropped_upper = std::max(dropped_upper, top.upper);
+      continue;
+    }
+    consider(mid);
+    for (const auto& [a, b] : {std::pair{top.t0, mid}, std::pair{mid, top.t1}}) {
+      const Interval e = enclose(a, b);
+      const double hi = std::isnan(e.hi) ? std::numeric_limits<double>::infinity() : e.hi;
+      if (hi > r.attained + o.peak_tolerance * scale * 0.5) heap.push({hi, a, b});
+      else dropped_upper = std::max(dropped_upper, hi);
+      ++examined;
+    }
+  }
+  r.upper = bound();
+  if (r.attained > accept) r.verdict = Verdict::kViolated;
+  else if (r.upper <= accept) r.verdict = Verdict::kSatisfied;
+  else r.verdict = Verdict::kIndeterminate;
+  return r;
+}
+
+// Polynomials of one segment, built once.
+struct SegmentPolys {
+  std::array<PowerPolynomial, 3> p, v, a, j, s;
+  PowerPolynomial yaw, yaw_rate, yaw_acc;
+  PowerPolynomial speed2, accel2, thrust2;  // |v|^2, |a|^2, |a + g e3|^2
+  PowerPolynomial tz;                      // a_z + g
+  PowerPolynomial rate_num;                // |j x (a + g e3)|^2
+
+  explicit SegmentPolys(const Segment& seg) {
+    for (int k = 0; k < 3; ++k) {
+      const Polynomial& q = seg.axes[static_cast<std::size_t>(k)];
+      p[k] = PowerPolynomial(q);
+      v[k] = PowerPolynomial(q.derivative(1));
+      a[k] = PowerPolynomial(q.derivative(2));
+      j[k] = PowerPolynomial(q.derivative(3));
+      s[k] = PowerPolynomial(q.derivative(4));
+    }
+    yaw = PowerPolynomial(seg.axes[3]);
+    yaw_rate = PowerPolynomial(seg.axes[3].derivative(1));
+    yaw_acc = PowerPolynomial(seg.axes[3].derivative(2));
+    speed2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    accel2 = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
+    tz = a[2] + PowerPolynomial(std::vector<double>{kGravity_mps2});
+    thrust2 = a[0] * a[0] + a[1] * a[1] + tz * tz;
+    // j x t with t = (a_x, a_y, a_z + g)
+    const PowerPolynomial cx = j[1] * tz - j[2] * a[1];
+    const PowerPolynomial cy = j[2] * a[0] - j[0] * tz;
+    const PowerPolynomial cz = j[0] * a[1] - j[1] * a[0];
+    rate_num = cx * cx + cy * cy + cz * cz;
+  }
+
+  detail::FlatInputs<Interval> enclose(double t0, double t1) const {
+    auto r = [&](const PowerPolynomial& q) { return bernsteinRange(q, t0, t1); };
+    return {{r(a[0]), r(a[1]), r(a[2])}, {r(j[0]), r(j[1]), r(j[2])}, {r(s[0]), r(s[1]), r(s[2])},
+            r(yaw), r(yaw_rate), r(yaw_acc)};
+  }
+};
+
+struct Spec {
+  const char* name;
+  const char* unit;
+  double limit;
+  bool lower;  // the quantity must stay above `limit`
+};
+
+LimitCheck toCheck(const Spec& spec, const PeakResult& r, double segment_start, std::size_t segment) {
+  LimitCheck c;
+  c.name = spec.name;
+  c.unit = spec.unit;
+  c.verdict = r.verdict;
+  c.segment = segment;
+  c.time_s = segment_start + r.t_attained;
+  if (spec.lower) {  // maximised the negated quantity
+    c.limit = -spec.limit;
+    c.peak = -r.upper;
+    c.attained = -r.attained;
+  } else {
+    c.limit = spec.limit;
+    c.peak = r.upper;
+    c.attained = r.attained;
+  }
+  return c;
+}
+
+// For the report: a lower-bound check's margin is peak - limit, so flip it for aggregation.
+bool isLowerCheck(const std::string& name) { return name == "thrust_min" || name == "motor_thrust_min"; }
+
+double severity(const LimitCheck& c) {
+  // How far into (positive) or away from (negative) the limit, in units of the limit.
+  const double scale = std::max(std::abs(c.limit), 1e-9);
+  return isLowerCheck(c.name) ? (c.limit - c.peak) / scale : (c.peak - c.limit) / scale;
+}
+
+}  // namespace
+
+const char* verdictName(Verdict v) {
+  switch (v) {
+    case Verdict::kSatisfied: return "satisfied";
+    case Verdict::kViolated: return "violated";
+    case Verdict::kIndeterminate: return "indeterminate";
+  }
+  return "?";
+}
+
+std::vector<std::string> checkNames() {
+  return {"velocity", "acceleration", "thrust_min", "tilt", "roll_pitch_rate", "yaw_rate", "motor_thrust_max",
+          "motor_thrust_min", "workspace", "continuity"};
+}
+
+bool FeasibilityReport::feasible() const { return overall() == Verdict::kSatisfied; }
+
+Verdict FeasibilityReport::overall() const {
+  bool indeterminate = false;
+  for (const auto& c : checks) {
+    if (c.verdict == Verdict::kViolated) return Verdict::kViolated;
+    if (c.verdict == Verdict::kIndeterminate) indeterminate = true;
+  }
+  return indeterminate ? Verdict::kIndeterminate : Verdict::kSatisfied;
+}
+
+const LimitCheck* FeasibilityReport::find(const std::string& name) const {
+  for (const auto& c : checks) {
+    if (c.name == name) return &c;
+  }
+  return nullptr;
+}
+
+FeasibilityReport checkFeasibility(const Trajectory& trajectory, const Vehicle& vehicle, const Limits& limits,
+                                   const std::optional<Workspace>& workspace, const FeasibilityOptions& o) {
+  FeasibilityReport report;
+  const double c_min = o.min_thrust_fraction_of_g * kGravity_mps2;
+  const double f_max = limits.motor_thrust_fraction * vehicle.motor_thrust_max_N;
+  const double f_min = vehicle.motor_thrust_min_N;
+
+  for (std::size_t i = 0; i < trajectory.size(); ++i) {
+    const Segment& seg = trajectory.segment(i);
+    const double T = seg.duration_s;
+    const double t_start = trajectory.startTime(i);
+    const SegmentPolys P(seg);
+    auto add = [&](const Spec& spec, const PeakResult& r) { report.per_segment.push_back(toCheck(spec, r, t_start, i)); };
+
+    // velocity: sqrt of the Bernstein range of |v|^2
+    {
+      Spec spec{"velocity", "m/s", limits.velocity_mps, false};
+      add(spec, certifyMaximum([&](double a, double b) { return sqrt(bernsteinRange(P.speed2, a, b)); },
+                               [&](double t) { return std::sqrt(std::max(0.0, P.speed2.evaluate(t))); }, T,
+                               spec.limit, 1e-9, o));
+    }
+    {
+      Spec spec{"acceleration", "m/s^2", limits.acceleration_mps2, false};
+      add(spec, certifyMaximum([&](double a, double b) { return sqrt(bernsteinRange(P.accel2, a, b)); },
+                               [&](double t) { return std::sqrt(std::max(0.0, P.accel2.evaluate(t))); }, T,
+                               spec.limit, 1e-9, o));
+    }
+    // free fall: the mass-normalised thrust |a + g e3| must stay above c_min
+    {
+      Spec spec{"thrust_min", "m/s^2", -c_min, true};
+      add(spec, certifyMaximum([&](double a, double b) { return -sqrt(bernsteinRange(P.thrust2, a, b)); },
+                               [&](double t) { return -std::sqrt(std::max(0.0, P.thrust2.evaluate(t))); }, T,
+                               spec.limit, 1e-9, o));
+    }
+    // tilt = acos(t_z / |t|); acos is decreasing, so the upper bound comes from the lowest cosine
+    {
+      Spec spec{"tilt", "rad", limits.tilt_rad, false};
+      auto enclose = [&](double a, double b) {
+        const Interval cosine = bernsteinRange(P.tz, a, b) / sqrt(bernsteinRange(P.thrust2, a, b));
+        return Interval(std::acos(std::clamp(cosine.hi, -1.0, 1.0)), std::acos(std::clamp(cosine.lo, -1.0, 1.0)));
+      };
+      auto value = [&](double t) {
+        const double c = std::sqrt(P.thrust2.evaluate(t));
+        return c > 0 ? std::acos(std::clamp(P.tz.evaluate(t) / c, -1.0, 1.0)) : std::numbers::pi;
+      };
+      add(spec, certifyMaximum(enclose, value, T, spec.limit, 1e-9, o));
+    }
+    // roll/pitch rate: |omega_xy| = |j x t| / |t|^2 (independent of yaw)
+    {
+      Spec spec{"roll_pitch_rate", "rad/s", limits.roll_pitch_rate_radps, false};
+      auto enclose = [&](double a, double b) {
+        return sqrt(bernsteinRange(P.rate_num, a, b)) / bernsteinRange(P.thrust2, a, b);
+      };
+      auto value = [&](double t) {
+        const double d = P.thrust2.evaluate(t);
+        return d > 0 ? std::sqrt(std::max(0.0, P.rate_num.evaluate(t))) / d : std::numeric_limits<double>::infinity();
+      };
+      add(spec, certifyMaximum(enclose, value, T, spec.limit, 1e-9, o));
+    }
+    // yaw rate and motor thrusts: interval flatness map
+    {
+      Spec spec{"yaw_rate", "rad/s", limits.yaw_rate_radps, false};
+      auto enclose = [&](double a, double b) { return abs(detail::flatness(P.enclose(a, b), vehicle).omega_z); };
+      auto value = [&](double t) {
+        FlatnessOutputs f = flatnessMap(seg.state(t), vehicle);
+        return f.defined ? std::abs(f.omega_B.z()) : std::numeric_limits<double>::infinity();
+      };
+      add(spec, certifyMaximum(enclose, value, T, spec.limit, 1e-9, o));
+    }
+    {
+      Spec spec{"motor_thrust_max", "N", f_max, false};
+      auto enclose = [&](double a, double b) {
+        const auto m = detail::flatness(P.enclose(a, b), vehicle).motor;
+        Interval r = m[0];
+        for (int k = 1; k < 4; ++k) r = Interval(std::max(r.lo, m[static_cast<std::size_t>(k)].lo), std::max(r.hi, m[static_cast<std::size_t>(k)].hi));
+        return r;
+      };
+      auto value = [&](double t) {
+        FlatnessOutputs f = flatnessMap(seg.state(t), vehicle);
+        return f.defined ? f.motor_thrust_N.maxCoeff() : std::numeric_limits<double>::infinity();
+      };
+      add(spec, certifyMaximum(enclose, value, T, spec.limit, 1e-9, o));
+    }
+    {
+      Spec spec{"motor_thrust_min", "N", -f_min, true};
+      auto enclose = [&](double a, double b) {
+        const auto m = detail::flatness(P.enclose(a, b), vehicle).motor;
+        Interval r = -m[0];
+        for (int k = 1; k < 4; ++k) {
+          const Interval n = -m[static_cast<std::size_t>(k)];
+          r = Interval(std::max(r.lo, n.lo), std::max(r.hi, n.hi));
+        }
+        return r;
+      };
+      auto value = [&](double t) {
+        FlatnessOutputs f = flatnessMap(seg.state(t), vehicle);
+        return f.defined ? -f.motor_thrust_N.minCoeff() : std::numeric_limits<double>::infinity();
+      };
+      add(spec, certifyMaximum(enclose, value, T, spec.limit, 1e-6, o));
+    }
+    // workspace: the largest excursion outside the box (negative = inside with margin)
+    if (workspace) {
+      Spec spec{"workspace", "m", 0.0, false};
+      auto enclose = [&](double a, double b) {
+        Interval r(-std::numeric_limits<double>::infinity());
+        for (int k = 0; k < 3; ++k) {
+          const Interval p = bernsteinRange(P.p[static_cast<std::size_t>(k)], a, b);
+          r = Interval(std::max({r.lo, p.lo - workspace->max_W[k], workspace->min_W[k] - p.hi}),
+                       std::max({r.hi, p.hi - workspace->max_W[k], workspace->min_W[k] - p.lo}));
+        }
+        return r;
+      };
+      auto value = [&](double t) {
+        double worst = -std::numeric_limits<double>::infinity();
+        for (int k = 0; k < 3; ++k) {
+          const double p = P.p[static_cast<std::size_t>(k)].evaluate(t);
+          worst = std::max({worst, p - workspace->max_W[k], workspace->min_W[k] - p});
+        }
+        return worst;
+      };
+      add(spec, certifyMaximum(enclose, value, T, spec.limit, 1e-3, o));
+    }
+  }
+
+  // continuity of position .. jerk (all four axes) at the joins
+  for (const JoinContinuity& j : trajectory.continuity()) {
+    LimitCheck c;
+    c.name = "continuity";
+    c.unit = "";
+    c.limit = o.continuity_tolerance;
+    c.segment = j.join + 1;
+    c.time_s = trajectory.startTime(j.join + 1);
+    c.peak = c.attained = *std::max_element(j.jump.begin(), j.jump.begin() + 4);
+    c.verdict = c.peak > c.limit ? Verdict::kViolated : Verdict::kSatisfied;
+    report.per_segment.push_back(c);
+  }
+
+  // Aggregate: per limit the worst segment; a violation beats indeterminate beats satisfied.
+  for (const std::string& name : checkNames()) {
+    const LimitCheck* worst = nullptr;
+    bool any_violated = false, any_indeterminate = false;
+    for (const auto& c : report.per_segment) {
+      if (c.name != name) continue;
+      any_violated |= c.verdict == Verdict::kViolated;
+      any_indeterminate |= c.verdict == Verdict::kIndeterminate;
+      if (!worst || severity(c) > severity(*worst)) worst = &c;
+    }
+    if (!worst) {
+      if (name == "continuity") {
+        LimitCheck c;
+        c.name = name;
+        c.limit = o.continuity_tolerance;
+        report.checks.push_back(c);
+      }
+      continue;
+    }
+    LimitCheck agg = *worst;
+    if (any_violated && agg.verdict != Verdict::kViolated) {
+      for (const auto& c : report.per_segment) {
+        if (c.name == name && c.verdict == Verdict::kViolated) agg = c;
+      }
+    }
+    agg.verdict = any_violated ? Verdict::kViolated : any_indeterminate ? Verdict::kIndeterminate : Verdict::kSatisfied;
+    report.checks.push_back(agg);
+  }
+  return report;
+}
+
+}  // namespace cfplan

@@ -1,0 +1,68 @@
+#pragma once
+// Certified feasibility of a trajectory against the vehicle and its limits, over the whole
+// curve rather than at samples. Every limit of every segment gets one of three verdicts:
+// satisfied (an enclosure proves it over the whole segment, within kRelativeTolerance),
+// violated (a witness time where the value exceeds the limit) or indeterminate (the
+// subdivision budget ran out before either could be shown — never silently "satisfied").
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/limits.hpp"
+#include "core/mission.hpp"
+#include "core/trajectory.hpp"
+#include "core/vehicle.hpp"
+
+namespace cfplan {
+
+enum class Verdict { kSatisfied, kViolated, kIndeterminate };
+const char* verdictName(Verdict v);
+
+/// The outcome for one limit, over one segment or (in a report) the whole trajectory.
+struct LimitCheck {
+  std::string name;             ///< "velocity", "acceleration", "tilt", ... (see checkNames())
+  Verdict verdict = Verdict::kSatisfied;
+  double peak = 0.0;            ///< certified upper bound of the quantity (>= every value on the curve)
+  double attained = 0.0;        ///< largest value actually found on the curve, at time_s
+  double limit = 0.0;
+  double time_s = 0.0;          ///< absolute time of `attained` (the witness when violated)
+  std::size_t segment = 0;
+  std::string unit;
+  /// limit - peak: positive when satisfied with room to spare.
+  double margin() const { return limit - peak; }
+  bool ok() const { return verdict == Verdict::kSatisfied; }
+};
+
+struct FeasibilityOptions {
+  /// Enclosures within this fraction of the limit count as meeting it (absorbs rounding).
+  double relative_tolerance = 1e-9;
+  /// Refine each peak until its bounds agree to this fraction of the limit.
+  double peak_tolerance = 1e-4;
+  /// Subintervals examined per segment and limit before the verdict is indeterminate.
+  int max_subintervals = 4096;
+  /// Jumps of position .. jerk at the joins above this (m, m/s, ...) are violations.
+  double continuity_tolerance = 1e-6;
+  /// Collective thrust must stay above this fraction of g: below it the attitude is
+  /// undefined (free fall) and the Crazyflie cannot follow.
+  double min_thrust_fraction_of_g = 0.1;
+};
+
+struct FeasibilityReport {
+  std::vector<LimitCheck> checks;        ///< one per limit, worst over all segments
+  std::vector<LimitCheck> per_segment;   ///< one per limit and segment
+  bool feasible() const;                 ///< every check satisfied
+  /// Violated if any is violated, else indeterminate if any is, else satisfied.
+  Verdict overall() const;
+  const LimitCheck* find(const std::string& name) const;
+};
+
+/// The names of the limits checked, in report order.
+std::vector<std::string> checkNames();
+
+/// Checks `trajectory` as flown at timescale 1; for another timescale, check
+/// `trajectory.stretched(scale)`.
+FeasibilityReport checkFeasibility(const Trajectory& trajectory, const Vehicle& vehicle, const Limits& limits,
+                                   const std::optional<Workspace>& workspace, const FeasibilityOptions& options = {});
+
+}  // namespace cfplan

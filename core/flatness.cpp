@@ -1,0 +1,50 @@
+#include "core/flatness.hpp"
+
+#include <cmath>
+
+#include "core/detail/flatness_impl.hpp"
+
+namespace cfplan {
+namespace {
+
+detail::Vec3<double> v3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+Eigen::Vector3d e3(const detail::Vec3<double>& v) { return {v.x, v.y, v.z}; }
+
+}  // namespace
+
+Eigen::Vector4d motorThrusts(double thrust_N, const Eigen::Vector3d& torque_B, const Vehicle& v) {
+  const double arm = v.arm_length_m / std::sqrt(2.0);
+  const double qt = thrust_N / 4, qx = torque_B.x() / (4 * arm), qy = torque_B.y() / (4 * arm),
+               qz = torque_B.z() / (4 * v.yaw_torque_coefficient_m);
+  return {qt - qx - qy - qz, qt - qx + qy + qz, qt + qx + qy - qz, qt + qx - qy + qz};
+}
+
+FlatnessOutputs flatnessMap(const FlatState& s, const Vehicle& v) {
+  FlatnessOutputs out;
+  const Eigen::Vector3d t = s.acceleration_W + Eigen::Vector3d(0, 0, kGravity_mps2);
+  out.normalised_thrust_mps2 = t.norm();
+  out.thrust_N = v.mass_kg * out.normalised_thrust_mps2;
+  if (out.normalised_thrust_mps2 < kMinNormalisedThrust_mps2) return out;  // free fall: attitude undefined
+  const Eigen::Vector3d z_B = t / out.normalised_thrust_mps2;
+  out.tilt_rad = std::acos(std::clamp(z_B.z(), -1.0, 1.0));
+  const Eigen::Vector3d y_C(-std::sin(s.yaw_rad), std::cos(s.yaw_rad), 0.0);
+  if (y_C.cross(z_B).norm() < 1e-9) return out;  // heading singularity: z_B parallel to y_C
+
+  detail::FlatInputs<double> in{v3(s.acceleration_W), v3(s.jerk_W), v3(s.snap_W), s.yaw_rad, s.yaw_rate_radps,
+                                s.yaw_acceleration_radps2};
+  const detail::FlatResult<double> r = detail::flatness(in, v);
+  out.defined = true;
+  out.R_WB.col(0) = e3(r.x_B);
+  out.R_WB.col(1) = e3(r.y_B);
+  out.R_WB.col(2) = e3(r.z_B);
+  out.q_WB = Eigen::Quaterniond(out.R_WB);  // Eigen uses Shepperd's largest-diagonal method
+  if (out.q_WB.w() < 0) out.q_WB.coeffs() *= -1.0;
+  out.omega_B = {r.omega_x, r.omega_y, r.omega_z};
+  out.alpha_B = {r.alpha_x, r.alpha_y, r.alpha_z};
+  const Eigen::Vector3d J = v.inertia_kgm2;
+  out.torque_B = J.cwiseProduct(out.alpha_B) + out.omega_B.cross(J.cwiseProduct(out.omega_B));
+  out.motor_thrust_N = {r.motor[0], r.motor[1], r.motor[2], r.motor[3]};
+  return out;
+}
+
+}  // namespace cfplan

@@ -1,0 +1,73 @@
+#include "core/power_polynomial.hpp"
+
+#include <algorithm>
+#include <array>
+
+namespace cfplan {
+
+double PowerPolynomial::evaluate(double t) const {
+  double r = 0.0;
+  for (auto it = c.rbegin(); it != c.rend(); ++it) r = r * t + *it;
+  return r;
+}
+
+PowerPolynomial operator+(const PowerPolynomial& a, const PowerPolynomial& b) {
+  PowerPolynomial r;
+  r.c.assign(std::max(a.c.size(), b.c.size()), 0.0);
+  for (std::size_t i = 0; i < a.c.size(); ++i) r.c[i] += a.c[i];
+  for (std::size_t i = 0; i < b.c.size(); ++i) r.c[i] += b.c[i];
+  return r;
+}
+
+PowerPolynomial operator-(const PowerPolynomial& a, const PowerPolynomial& b) { return a + (-1.0) * b; }
+
+PowerPolynomial operator*(const PowerPolynomial& a, const PowerPolynomial& b) {
+  PowerPolynomial r;
+  if (a.c.empty() || b.c.empty()) return r;
+  r.c.assign(a.c.size() + b.c.size() - 1, 0.0);
+  for (std::size_t i = 0; i < a.c.size(); ++i) {
+    if (a.c[i] == 0.0) continue;
+    for (std::size_t j = 0; j < b.c.size(); ++j) r.c[i + j] += a.c[i] * b.c[j];
+  }
+  return r;
+}
+
+PowerPolynomial operator*(double s, const PowerPolynomial& a) {
+  PowerPolynomial r = a;
+  for (double& v : r.c) v *= s;
+  return r;
+}
+
+Interval bernsteinRange(const PowerPolynomial& p, double t0, double t1) {
+  const std::size_t n1 = p.c.size();
+  if (n1 == 0) return {0.0, 0.0};
+  if (n1 == 1) return {p.c[0], p.c[0]};
+  // q(u) = p(t0 + h u): Taylor shift to t0 (Horner-like, O(n^2)), then scale by h^k.
+  std::vector<double> q(p.c);
+  for (std::size_t i = 0; i < n1; ++i) {
+    for (std::size_t k = n1 - 1; k > i; --k) q[k - 1] += t0 * q[k];
+  }
+  const double h = t1 - t0;
+  double hk = 1.0;
+  for (std::size_t k = 0; k < n1; ++k) {
+    q[k] *= hk;
+    hk *= h;
+  }
+  // Bernstein coefficients b_i = sum_{k<=i} C(i,k)/C(n,k) q_k, by the difference-table form:
+  // repeatedly accumulate, which is the same as the de Casteljau-style conversion.
+  const std::size_t n = n1 - 1;
+  // b = q / C(n, k) then prefix sums n times (standard power -> Bernstein conversion).
+  std::vector<double> b(n1);
+  double binom = 1.0;  // C(n, k)
+  for (std::size_t k = 0; k <= n; ++k) {
+    b[k] = q[k] / binom;
+    binom = binom * static_cast<double>(n - k) / static_cast<double>(k + 1);
+  }
+  for (std::size_t level = 1; level <= n; ++level) {
+    for (std::size_t i = n; i >= level; --i) b[i] += b[i - 1];
+  }
+  auto [lo, hi] = std::minmax_element(b.begin(), b.end());
+  return {*lo, *hi};
+}
+
+}  // namespace cfplan

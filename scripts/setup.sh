@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Shared set-up for scripts/demo and scripts/test: installs the Debian packages cfplan
+# needs (only those missing, non-interactively), then configures and builds.
+#   scripts/setup.sh BUILD_DIR [extra cmake arguments...]
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake pkg-config ccache git
+  libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
+  libnlopt-dev libnlopt-cxx-dev coinor-libipopt-dev
+  libfcl-dev libcgal-dev
+  libgtest-dev libbenchmark-dev
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "cfplan setup: installing ${missing[*]}" >&2
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+  $SUDO env DEBIAN_FRONTEND=noninteractive apt-get update -qq
+  $SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="$1"
+shift
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+# Two jobs: the machines this runs on have two cores; CGAL units need about 1 GiB each.
+cmake --build "$build" -j "${CFPLAN_JOBS:-2}"

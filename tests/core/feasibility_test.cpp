@@ -1,0 +1,216 @@
+#include "core/feasibility.hpp"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "core/flatness.hpp"
+
+namespace cfplan {
+namespace {
+
+const Vehicle kCf21 = *Vehicle::fromPreset("cf21");
+
+// Rest-to-rest degree-7 straight line along x: p(s) = L (35 s^4 - 84 s^5 + 70 s^6 - 20 s^7),
+// s = t/T. Its peak speed is 2.1875 L / T at s = 1/2 and its peak acceleration
+// 7.513188404399293 L / T^2 (at s = (1 - 1/sqrt(5))/2... found by the test itself below).
+Segment restToRestLine(double L, double T, double z = 1.0) {
+  Segment s;
+  s.duration_s = T;
+  const double k[8] = {0, 0, 0, 0, 35, -84, 70, -20};
+  for (int i = 0; i < 8; ++i) s[Axis::kX].c[static_cast<std::size_t>(i)] = L * k[i] / std::pow(T, i);
+  s[Axis::kZ] = Polynomial::constant(z);
+  return s;
+}
+
+double sampledMax(const Trajectory& t, int samples, auto&& f) {
+  double m = -1e300;
+  for (int i = 0; i <= samples; ++i) m = std::max(m, f(t.state(t.duration_s() * i / samples)));
+  return m;
+}
+
+TEST(Feasibility, HoverSatisfiesEveryLimit) {
+  Segment s;
+  s.duration_s = 3.0;
+  s[Axis::kZ] = Polynomial::constant(1.0);
+  FeasibilityReport r = checkFeasibility(Trajectory({s}), kCf21, Limits{}, Workspace{{-1, -1, 0}, {1, 1, 2}});
+  EXPECT_TRUE(r.feasible());
+  for (const auto& c : r.checks) EXPECT_EQ(c.verdict, Verdict::kSatisfied) << c.name;
+  EXPECT_NEAR(r.find("motor_thrust_max")->peak, kCf21.hoverMotorThrust_N(), 1e-6);
+  EXPECT_NEAR(r.find("velocity")->peak, 0.0, 1e-9);
+}
+
+TEST(Feasibility, FindsTheAnalyticPeakSpeedOfARestToRestLine) {
+  const double L = 2.0, T = 3.0;
+  Trajectory t({restToRestLine(L, T)});
+  Limits limits;
+  limits.velocity_mps = 10.0;
+  FeasibilityReport r = checkFeasibility(t, kCf21, limits, std::nullopt);
+  const LimitCheck* v = r.find("velocity");
+  ASSERT_NE(v, nullptr);
+  EXPECT_EQ(v->verdict, Verdict::kSatisfied);
+  EXPECT_NEAR(v->attained, 2.1875 * L / T, 1e-6);
+  EXPECT_GE(v->peak, 2.1875 * L / T - 1e-12);
+  EXPECT_LE(v->peak - v->attained, 1e-4 * limits.velocity_mps + 1e-12);
+  EXPECT_NEAR(v->time_s, T / 2, 1e-2);
+}
+
+TEST(Feasibility, ALimitJustBelowThePeakIsViolatedWithAWitness) {
+  const double L = 2.0, T = 3.0, peak = 2.1875 * L / T;
+  Trajectory t({restToRestLine(L, T)});
+  Limits limits;
+  limits.velocity_mps = peak * (1 - 1e-5);
+  FeasibilityReport r = checkFeasibility(t, kCf21, limits, std::nullopt);
+  const LimitCheck* v = r.find("velocity");
+  EXPECT_EQ(v->verdict, Verdict::kViolated);
+  EXPECT_GT(t.state(v->time_s).velocity_W.norm(), limits.velocity_mps);  // the witness is real
+  EXPECT_FALSE(r.feasible());
+  limits.velocity_mps = peak * (1 + 1e-5);
+  EXPECT_EQ(checkFeasibility(t, kCf21, limits, std::nullopt).find("velocity")->verdict, Verdict::kSatisfied);
+}
+
+TEST(Feasibility, CatchesAPeakBetweenTheSamplesOfAFixedGrid) {
+  // A 1.003 s line sampled every 10 ms puts no sample within 1.5 ms of the peak at 0.5015 s.
+  const double L = 1.0, T = 1.003;
+  Trajectory t({restToRestLine(L, T)});
+  double grid_peak = 0.0;
+  for (double ts = 0.0; ts <= T; ts += 0.01) grid_peak = std::max(grid_peak, t.state(ts).velocity_W.norm());
+  const double true_peak = 2.1875 * L / T;
+  ASSERT_LT(grid_peak, true_peak);
+  Limits limits;
+  limits.velocity_mps = 0.5 * (grid_peak + true_peak);  // sampling says fine, it is not
+  limits.acceleration_mps2 = 100;
+  EXPECT_EQ(checkFeasibility(t, kCf21, limits, std::nullopt).find("velocity")->verdict, Verdict::kViolated);
+}
+
+TEST(Feasibility, TiltAndRollPitchRateMatchTheFlatnessMapAtTheWitness) {
+  Trajectory t({restToRestLine(1.5, 1.2)});
+  Limits limits;
+  limits.tilt_rad = 0.05;
+  limits.roll_pitch_rate_radps = 0.5;
+  limits.acceleration_mps2 = 100;
+  limits.velocity_mps = 100;
+  FeasibilityReport r = checkFeasibility(t, kCf21, limits, std::nullopt);
+  const LimitCheck* tilt = r.find("tilt");
+  ASSERT_EQ(tilt->verdict, Verdict::kViolated);
+  EXPECT_NEAR(flatnessMap(t.state(tilt->time_s), kCf21).tilt_rad, tilt->attained, 1e-9);
+  const LimitCheck* rate = r.find("roll_pitch_rate");
+  ASSERT_EQ(rate->verdict, Verdict::kViolated);
+  const Eigen::Vector3d w = flatnessMap(t.state(rate->time_s), kCf21).omega_B;
+  EXPECT_NEAR(std::hypot(w.x(), w.y()), rate->attained, 1e-9);
+}
+
+TEST(Feasibility, MotorLimitBelowHoverThrustIsViolated) {
+  Segment s;
+  s.duration_s = 1.0;
+  s[Axis::kZ] = Polynomial::constant(1.0);
+  Limits limits;
+  limits.motor_thrust_fraction = 0.5;  // 0.06 N per motor, hover needs 0.071 N
+  FeasibilityReport r = checkFeasibility(Trajectory({s}), kCf21, limits, std::nullopt);
+  EXPECT_EQ(r.find("motor_thrust_max")->verdict, Verdict::kViolated);
+}
+
+TEST(Feasibility, FreeFallIsAViolationNotADivisionByZero) {
+  Segment s;
+  s.duration_s = 0.5;
+  s[Axis::kZ] = Polynomial::fromCoefficients({2.0, 0.0, -kGravity_mps2 / 2});  // ballistic drop
+  FeasibilityReport r = checkFeasibility(Trajectory({s}), kCf21, Limits{}, std::nullopt);
+  EXPECT_EQ(r.find("thrust_min")->verdict, Verdict::kViolated);
+  EXPECT_FALSE(r.feasible());
+}
+
+TEST(Feasibility, WorkspaceExcursionIsFoundBetweenWaypoints) {
+  Trajectory t({restToRestLine(2.0, 3.0)});  // x from 0 to 2
+  FeasibilityReport r = checkFeasibility(t, kCf21, Limits{}, Workspace{{-1, -1, 0}, {1.5, 1, 2}});
+  const LimitCheck* w = r.find("workspace");
+  EXPECT_EQ(w->verdict, Verdict::kViolated);
+  EXPECT_NEAR(w->attained, 0.5, 1e-6);
+}
+
+TEST(Feasibility, JumpsAtJoinsAreContinuityViolations) {
+  Segment a = restToRestLine(1.0, 2.0), b = restToRestLine(1.0, 2.0);
+  b[Axis::kX].c[0] += 1.0;  // starts where a ends
+  b[Axis::kX].c[1] += 0.1;  // but with a velocity jump
+  FeasibilityReport r = checkFeasibility(Trajectory({a, b}), kCf21, Limits{}, std::nullopt);
+  const LimitCheck* c = r.find("continuity");
+  EXPECT_EQ(c->verdict, Verdict::kViolated);
+  EXPECT_NEAR(c->peak, 0.1, 1e-12);
+  EXPECT_DOUBLE_EQ(c->time_s, 2.0);
+}
+
+TEST(Feasibility, TimescaleStretchingTurnsAViolationIntoASatisfiedCheck) {
+  Trajectory t({restToRestLine(2.0, 1.0)});  // peak 4.375 m/s
+  Limits limits;
+  limits.velocity_mps = 2.5;
+  limits.acceleration_mps2 = 100;
+  EXPECT_EQ(checkFeasibility(t, kCf21, limits, std::nullopt).find("velocity")->verdict, Verdict::kViolated);
+  EXPECT_EQ(checkFeasibility(t.stretched(2.0), kCf21, limits, std::nullopt).find("velocity")->verdict, Verdict::kSatisfied);
+}
+
+// Random min-snap-like segments: the certified peak is never below a dense sample, every
+// witness really violates, and a satisfied verdict survives 1e5-point sampling.
+Segment randomSegment(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  Segment s;
+  s.duration_s = 0.5 + 2.0 * (u(rng) + 1);
+  for (int a = 0; a < 4; ++a) {
+    for (int k = 0; k < 8; ++k) {
+      s.axes[static_cast<std::size_t>(a)].c[static_cast<std::size_t>(k)] = u(rng) * std::pow(0.8 / s.duration_s, k) * (a == 3 ? 0.5 : 1.0);
+    }
+  }
+  s[Axis::kZ].c[0] += 1.0;
+  return s;
+}
+
+struct Quantity {
+  const char* name;
+  double (*value)(const FlatState&, const Vehicle&);
+};
+
+const Quantity kQuantities[] = {
+    {"velocity", [](const FlatState& s, const Vehicle&) { return s.velocity_W.norm(); }},
+    {"acceleration", [](const FlatState& s, const Vehicle&) { return s.acceleration_W.norm(); }},
+    {"tilt", [](const FlatState& s, const Vehicle& v) { return flatnessMap(s, v).tilt_rad; }},
+    {"roll_pitch_rate", [](const FlatState& s, const Vehicle& v) { auto w = flatnessMap(s, v).omega_B; return std::hypot(w.x(), w.y()); }},
+    {"yaw_rate", [](const FlatState& s, const Vehicle& v) { return std::abs(flatnessMap(s, v).omega_B.z()); }},
+    {"motor_thrust_max", [](const FlatState& s, const Vehicle& v) { return flatnessMap(s, v).motor_thrust_N.maxCoeff(); }},
+};
+
+TEST(FeasibilityProperty, CertifiedPeaksBoundDenseSamplesAndWitnessesAreReal) {
+  std::mt19937 rng(12345);
+  Limits limits;
+  limits.velocity_mps = 0.8;
+  limits.acceleration_mps2 = 1.5;
+  limits.tilt_rad = 0.15;
+  limits.roll_pitch_rate_radps = 0.8;
+  limits.yaw_rate_radps = 0.5;
+  int violated = 0, satisfied = 0, indeterminate = 0;
+  for (int trial = 0; trial < 25; ++trial) {
+    Trajectory t({randomSegment(rng)});
+    FeasibilityReport r = checkFeasibility(t, kCf21, limits, std::nullopt);
+    for (const Quantity& q : kQuantities) {
+      const LimitCheck* c = r.find(q.name);
+      ASSERT_NE(c, nullptr) << q.name;
+      const int n = (c->verdict == Verdict::kSatisfied) ? 100000 : 2000;
+      const double sampled = sampledMax(t, n, [&](const FlatState& s) { return q.value(s, kCf21); });
+      EXPECT_GE(c->peak, sampled - 1e-9 * (1 + sampled)) << q.name << " trial " << trial;
+      if (c->verdict == Verdict::kViolated) {
+        ++violated;
+        EXPECT_GT(q.value(t.state(c->time_s), kCf21), c->limit) << q.name << " trial " << trial;
+      } else if (c->verdict == Verdict::kSatisfied) {
+        ++satisfied;
+        EXPECT_LE(sampled, c->limit * (1 + 1e-9)) << q.name << " trial " << trial;
+      } else {
+        ++indeterminate;
+      }
+    }
+  }
+  // The limits were chosen so that both verdicts occur often.
+  EXPECT_GT(violated, 10);
+  EXPECT_GT(satisfied, 10);
+  EXPECT_LT(indeterminate, 5);
+}
+
+}  // namespace
+}  // namespace cfplan

@@ -1,0 +1,64 @@
+#include "core/power_polynomial.hpp"
+
+#include <random>
+
+#include <gtest/gtest.h>
+
+namespace cfplan {
+namespace {
+
+TEST(BernsteinRange, EnclosesDenseSamplesAndIsExactAtTheEnds) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-2, 2);
+  for (int trial = 0; trial < 50; ++trial) {
+    PowerPolynomial p;
+    const int degree = 1 + trial % 20;
+    for (int k = 0; k <= degree; ++k) p.c.push_back(u(rng));
+    const double t0 = u(rng), t1 = t0 + 0.1 + std::abs(u(rng));
+    Interval r = bernsteinRange(p, t0, t1);
+    for (int i = 0; i <= 1000; ++i) {
+      const double v = p.evaluate(t0 + (t1 - t0) * i / 1000.0);
+      EXPECT_LE(v, r.hi + 1e-9 * (1 + std::abs(v)));
+      EXPECT_GE(v, r.lo - 1e-9 * (1 + std::abs(v)));
+    }
+  }
+}
+
+TEST(BernsteinRange, IsTightForAMonotonePolynomial) {
+  PowerPolynomial p({0.0, 1.0, 0.0, 1.0});  // t + t^3, increasing
+  Interval r = bernsteinRange(p, 0.0, 1.0);
+  EXPECT_DOUBLE_EQ(r.lo, 0.0);
+  EXPECT_DOUBLE_EQ(r.hi, 2.0);
+}
+
+TEST(BernsteinRange, OverestimationShrinksQuadraticallyUnderSubdivision) {
+  PowerPolynomial p({0.0, 0.0, -1.0});  // -t^2, peak 0 at t = 0
+  const double e1 = bernsteinRange(p, -0.1, 0.1).hi;
+  const double e2 = bernsteinRange(p, -0.05, 0.05).hi;
+  EXPECT_GT(e1, 0.0);
+  EXPECT_NEAR(e1 / e2, 4.0, 1e-9);
+}
+
+TEST(PowerPolynomial, MultipliesAndAddsLikeFunctions) {
+  PowerPolynomial a({1, 2}), b({-1, 0, 3});
+  for (double t : {-1.0, 0.3, 2.0}) {
+    EXPECT_NEAR((a * b).evaluate(t), a.evaluate(t) * b.evaluate(t), 1e-12);
+    EXPECT_NEAR((a - b).evaluate(t), a.evaluate(t) - b.evaluate(t), 1e-12);
+  }
+}
+
+TEST(Interval, CosineEnclosesTheTrueRange) {
+  for (double lo = -7; lo < 7; lo += 0.37) {
+    for (double w : {0.1, 1.0, 3.0, 6.0}) {
+      Interval c = cos(Interval(lo, lo + w));
+      for (int i = 0; i <= 200; ++i) {
+        const double v = std::cos(lo + w * i / 200.0);
+        EXPECT_LE(v, c.hi + 1e-15);
+        EXPECT_GE(v, c.lo - 1e-15);
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace cfplan
