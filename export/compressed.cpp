@@ -70,6 +70,21 @@ std::int16_t quantise(double value, int axis, std::size_t piece, const std::stri
   return static_cast<std::int16_t>(units);
 }
 
+struct GridChoice {
+  std::int16_t value = 0;
+  bool on_target = false;  ///< the target's nearest grid value was inside the window
+};
+
+/// The grid value nearest to `target` among those within one unit of `exact`.
+GridChoice nearestWithinOneUnit(double target, double exact, int axis, std::size_t piece, const std::string& what) {
+  const double scale = unitsPerValue(axis);
+  const double lo = std::ceil(exact * scale - 1.0);
+  const double hi = std::floor(exact * scale + 1.0);
+  const double aim = std::round(target * scale);
+  const double chosen = std::clamp(aim, lo, hi);
+  return {quantise(chosen / scale, axis, piece, what), aim == chosen};
+}
+
 /// Bernstein control points of degree n (>= degree of a) of sum_k a[k] u^k on [0, 1].
 std::array<double, 8> bezierFromPower(const std::array<double, 8>& a, int n) {
   std::array<double, 8> e{};
@@ -235,27 +250,23 @@ CompressedEncoding planCompressed(const Trajectory& trajectory, std::size_t firs
         stored[uj] = quantise(exact[uj], a, i, "control point P" + std::to_string(j));
         decoded[uj] = decodeStored(stored[uj], a);
       }
-      // C1/C2 at the start join: solve for P1 (then P2) from the previous decoded piece's
-      // end derivatives, keep the result only if it stays within one grid unit of exact.
+      // C1/C2 at the start join: aim P1 (then P2) at the previous decoded piece's end
+      // velocity (acceleration), but stay within one grid unit of the exact control point,
+      // so the bound grows by at most half a unit; "matched" means the aim was reached.
       if (options.keep_join_continuity && has_previous && n >= 3 && smoothUpTo(trajectory, i, a, 1)) {
-        const double step = 1.0 / unitsPerValue(a);
         const double dn = n;
         const double velocity = derivativeAtEnd(previous.axes[ua], previous.duration_s, 1);
-        const std::int16_t p1 = quantise(decoded[0] + velocity * duration_f / dn, a, i, "control point P1");
-        if (std::abs(decodeStored(p1, a) - exact[1]) <= step) {
-          stored[1] = p1;
-          decoded[1] = decodeStored(p1, a);
-          report.velocity_matched[ua] = true;
-          if (smoothUpTo(trajectory, i, a, 2)) {
-            const double acceleration = derivativeAtEnd(previous.axes[ua], previous.duration_s, 2);
-            const double target = acceleration * duration_f * duration_f / (dn * (dn - 1.0)) + 2.0 * decoded[1] - decoded[0];
-            const std::int16_t p2 = quantise(target, a, i, "control point P2");
-            if (std::abs(decodeStored(p2, a) - exact[2]) <= step) {
-              stored[2] = p2;
-              decoded[2] = decodeStored(p2, a);
-              report.acceleration_matched[ua] = true;
-            }
-          }
+        const auto p1 = nearestWithinOneUnit(decoded[0] + velocity * duration_f / dn, exact[1], a, i, "control point P1");
+        stored[1] = p1.value;
+        decoded[1] = decodeStored(p1.value, a);
+        report.velocity_matched[ua] = p1.on_target;
+        if (smoothUpTo(trajectory, i, a, 2)) {
+          const double acceleration = derivativeAtEnd(previous.axes[ua], previous.duration_s, 2);
+          const double target = acceleration * duration_f * duration_f / (dn * (dn - 1.0)) + 2.0 * decoded[1] - decoded[0];
+          const auto p2 = nearestWithinOneUnit(target, exact[2], a, i, "control point P2");
+          stored[2] = p2.value;
+          decoded[2] = decodeStored(p2.value, a);
+          report.acceleration_matched[ua] = p2.on_target;
         }
       }
       for (int j = 1; j <= n; ++j) points.push_back(stored[static_cast<std::size_t>(j)]);

@@ -78,6 +78,8 @@ JsonTrajectory readJsonTrajectory(std::string_view text, const std::string& sour
     doc = ordered_json::parse(text);
   } catch (const ordered_json::parse_error& e) {
     throw InputError(source + ": byte offset " + std::to_string(e.byte) + ": not valid JSON: " + e.what());
+  } catch (const ordered_json::exception& e) {
+    throw InputError(source + ": not a usable JSON document: " + e.what());  // e.g. a number beyond double
   }
   if (!doc.is_object()) throw InputError(source + ": expected a JSON object with \"format\": \"cfplan-trajectory\"");
   if (!doc.contains("format") || doc["format"] != kFormatName) {

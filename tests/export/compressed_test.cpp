@@ -1,6 +1,7 @@
 #include "export/compressed.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <numbers>
 
@@ -209,6 +210,8 @@ TEST(Compressed, KeepsVelocityAndAccelerationAtSmoothJoinsBetterThanPlainRoundin
   const auto [v_rounded, a_rounded] = worstJumps(rounded);
   EXPECT_LT(v_kept, v_rounded);
   EXPECT_LT(a_kept, a_rounded);
+  std::printf("decoded join jumps, kept vs plain rounding: velocity %.3g vs %.3g m/s, acceleration %.3g vs %.3g m/s^2\n",
+              v_kept, v_rounded, a_kept, a_rounded);
   std::size_t matched = 0;
   for (const auto& p : kept.pieces) matched += static_cast<std::size_t>(p.velocity_matched[0] + p.velocity_matched[1] + p.velocity_matched[2]);
   EXPECT_GT(matched, 3u * 39u / 2u);  // most joins: the grid usually allows it

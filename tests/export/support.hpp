@@ -1,5 +1,6 @@
 #pragma once
 // Trajectories and helpers shared by the export tests.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -88,20 +89,16 @@ inline Polynomial hermite7(const std::array<double, 4>& start, const std::array<
   return p;
 }
 
-/// A random C3 trajectory of `pieces` degree-7 pieces within a few metres, durations
-/// 0.3..2.5 s. Yaw is C3 too, constant, or linear per trajectory, to exercise degree choice.
+/// A random C3 trajectory of `pieces` degree-7 pieces at Crazyflie-like speeds (knots a
+/// random walk of about 0.6 m/s within a few metres, durations 0.4..2.5 s). Yaw is C3 too,
+/// constant, or linear per trajectory, to exercise the compressed degree choice.
 inline Trajectory randomSmoothTrajectory(std::mt19937_64& rng, std::size_t pieces) {
-  std::uniform_real_distribution<double> pos(-2.0, 2.0), vel(-0.8, 0.8), acc(-1.5, 1.5), jerk(-3.0, 3.0),
-      duration(0.3, 2.5), yaw(-3.0, 3.0);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), duration(0.4, 2.5);
   const int yaw_kind = static_cast<int>(rng() % 3);  // 0 smooth, 1 constant, 2 linear
-  const double yaw0 = yaw(rng);
-  const double yaw_rate = vel(rng);
-  auto knot = [&](int axis) -> std::array<double, 4> {
-    if (axis == 2) return {1.0 + 0.5 * pos(rng), vel(rng), acc(rng), jerk(rng)};
-    return {pos(rng), vel(rng), acc(rng), jerk(rng)};
-  };
+  const double yaw0 = 3.0 * unit(rng);
+  const double yaw_rate = 0.04 * unit(rng);  // yaw is not wrapped: keep a long linear one in int16 range
   std::array<std::array<double, 4>, 4> left{};
-  for (int a = 0; a < 4; ++a) left[static_cast<std::size_t>(a)] = knot(a);
+  for (int a = 0; a < 4; ++a) left[static_cast<std::size_t>(a)] = {a == 2 ? 1.0 : 0.0, 0.0, 0.0, 0.0};
   std::vector<Segment> segments;
   double t = 0.0;
   for (std::size_t i = 0; i < pieces; ++i) {
@@ -109,7 +106,11 @@ inline Trajectory randomSmoothTrajectory(std::mt19937_64& rng, std::size_t piece
     s.duration_s = duration(rng);
     for (int a = 0; a < 4; ++a) {
       const auto ua = static_cast<std::size_t>(a);
-      const auto right = knot(a);
+      const double centre = a == 2 ? 1.2 : 0.0;
+      const double limit = a == 3 ? 3.0 : (a == 2 ? 0.8 : 2.0);
+      double next = left[ua][0] + 0.6 * s.duration_s * unit(rng);
+      next = std::clamp(next, centre - limit, centre + limit);
+      const std::array<double, 4> right = {next, 0.6 * unit(rng), 1.0 * unit(rng), 2.0 * unit(rng)};
       s.axes[ua] = hermite7(left[ua], right, s.duration_s);
       left[ua] = right;
     }

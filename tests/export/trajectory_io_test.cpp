@@ -1,0 +1,149 @@
+#include "export/trajectory_io.hpp"
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "export/info.hpp"
+#include "export/poly4d.hpp"
+#include "support.hpp"
+
+#include <unistd.h>
+
+namespace cfplan::firmware {
+namespace {
+
+namespace fs = std::filesystem;
+
+class TrajectoryFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("cfplan_io_test_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+
+TEST(TrajectoryIo, FormatComesFromTheExtension) {
+  EXPECT_EQ(formatFromExtension("a/b.CSV"), OutputFormat::kCsv);
+  EXPECT_EQ(formatFromExtension("a.bin"), OutputFormat::kPoly4d);
+  EXPECT_EQ(formatFromExtension("a.poly4d"), OutputFormat::kPoly4d);
+  EXPECT_EQ(formatFromExtension("a.cbin"), OutputFormat::kCompressed);
+  EXPECT_EQ(formatFromExtension("a.json"), OutputFormat::kJson);
+  EXPECT_EQ(formatFromExtension("a.h"), OutputFormat::kHeader);
+  EXPECT_FALSE(formatFromExtension("a.txt").has_value());
+}
+
+TEST_F(TrajectoryFiles, EveryReadableFormatRoundTripsThroughAFile) {
+  std::mt19937_64 rng(17);
+  const Trajectory t = test::randomSmoothTrajectory(rng, 12);
+  WriteOptions options;
+  options.metadata.mission_name = "m";
+  for (OutputFormat f : {OutputFormat::kCsv, OutputFormat::kJson, OutputFormat::kPoly4d, OutputFormat::kCompressed}) {
+    const std::string p = path(std::string("t.") + (f == OutputFormat::kCompressed ? "cbin" : f == OutputFormat::kPoly4d ? "bin" : formatName(f)));
+    const WriteResult w = writeTrajectoryFile(p, t, f, options);
+    ASSERT_EQ(w.files.size(), 1u);
+    EXPECT_EQ(w.files[0].bytes, fs::file_size(p));
+    const LoadedTrajectory back = readTrajectoryFile(p);
+    EXPECT_EQ(back.format, f);
+    ASSERT_EQ(back.trajectory.size(), t.size()) << formatName(f);
+    // Exact for text formats; float32 for poly4d; the certified bound for compressed.
+    const double tolerance = f == OutputFormat::kCompressed ? *w.position_deviation_bound_m + 1e-4
+                             : f == OutputFormat::kPoly4d   ? 1e-4
+                                                            : 0.0;
+    for (double time = 0.0; time < std::min(t.duration_s(), back.trajectory.duration_s()); time += 0.01) {
+      EXPECT_LE((back.trajectory.state(time).position_W - t.state(time).position_W).norm(), tolerance) << formatName(f) << " " << time;
+    }
+  }
+  EXPECT_EQ(readTrajectoryFile(path("t.json")).metadata.mission_name, "m");
+}
+
+TEST_F(TrajectoryFiles, ForcedFormatOverridesTheExtension) {
+  writeTrajectoryFile(path("t.dat"), test::poly4dExample(), OutputFormat::kCsv, {});
+  EXPECT_THROW(readTrajectoryFile(path("t.dat")), InputError);
+  EXPECT_EQ(readTrajectoryFile(path("t.dat"), OutputFormat::kCsv).trajectory.size(), 1u);
+}
+
+TEST_F(TrajectoryFiles, AHeaderCannotBeReadBack) {
+  writeTrajectoryFile(path("t.h"), test::poly4dExample(), OutputFormat::kHeader, {});
+  EXPECT_THROW(readTrajectoryFile(path("t.h")), InputError);
+}
+
+TEST_F(TrajectoryFiles, LongTrajectoriesAreWrittenAsBlobsWithAManifest) {
+  std::mt19937_64 rng(3);
+  const Trajectory t = test::randomSmoothTrajectory(rng, 45);
+  const WriteResult w = writeTrajectoryFile(path("long.bin"), t, OutputFormat::kPoly4d, {});
+  ASSERT_EQ(w.blobs, 2u);
+  ASSERT_TRUE(w.manifest_path.has_value());
+  EXPECT_TRUE(fs::exists(path("long-0.bin")));
+  EXPECT_TRUE(fs::exists(path("long-1.bin")));
+  EXPECT_FALSE(fs::exists(path("long.bin")));
+  const auto manifest = nlohmann::json::parse(readFile(*w.manifest_path));
+  EXPECT_EQ(manifest["blobs"][1]["file"], "long-1.bin");
+  EXPECT_EQ(readTrajectoryFile(path("long-1.bin")).trajectory.size(), 14u);
+  for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos);
+}
+
+TEST_F(TrajectoryFiles, CompressedRefusalWritesNothing) {
+  Segment a;
+  a.duration_s = 1.0;
+  Segment b = a;
+  b[Axis::kX] = Polynomial::constant(0.01);  // a 10 mm jump the format cannot follow
+  EXPECT_THROW(writeTrajectoryFile(path("t.cbin"), Trajectory({a, b}), OutputFormat::kCompressed, {}), InputError);
+  EXPECT_TRUE(fs::is_empty(dir_));
+}
+
+TEST_F(TrajectoryFiles, UnwritableOutputIsAnOutputError) {
+  std::ofstream(path("file")) << "x";
+  EXPECT_THROW(writeTrajectoryFile(path("file") + "/t.csv", test::poly4dExample(), OutputFormat::kCsv, {}), OutputError);
+}
+
+TEST(TrajectoryInfo, ReportsShapeContinuityAndFootprints) {
+  const Trajectory t = test::compressedExample();
+  const TrajectoryInfo info = computeInfo(t);
+  EXPECT_EQ(info.pieces, 2u);
+  EXPECT_DOUBLE_EQ(info.duration_s, 3.5);
+  EXPECT_EQ(info.max_degree, (std::array<int, 4>{7, 3, 7, 1}));
+  EXPECT_EQ(info.min_degree, (std::array<int, 4>{1, 0, 0, 0}));
+  ASSERT_EQ(info.joins.size(), 1u);
+  EXPECT_NEAR(info.jumps[0].max_jump, 0.0, 1e-12);
+  EXPECT_NEAR(info.jumps[1].max_jump, std::numbers::pi / 4.0, 1e-9);  // yaw rate pi/4 into a constant
+  ASSERT_EQ(info.formats.size(), 5u);
+  EXPECT_EQ(info.formats[0].bytes, 264u);
+  EXPECT_EQ(info.formats[1].bytes, 55u);
+  EXPECT_TRUE(info.formats[1].fits);
+  EXPECT_TRUE(info.compressed_within_tolerance);
+  const auto doc = nlohmann::json::parse(infoJson(info, "x.csv"));
+  EXPECT_EQ(doc["formats"][1]["format"], "compressed");
+  EXPECT_EQ(doc["formats"][1]["bytes"], 55);
+  EXPECT_EQ(doc["continuity"]["c1"]["join"], 0);
+  EXPECT_NE(infoText(info, "x.csv").find("compressed: 55 bytes, fits in one blob"), std::string::npos) << infoText(info, "x.csv");
+}
+
+TEST(TrajectoryInfo, CountsBlobsForATrajectoryTooLongForTheMemory) {
+  std::mt19937_64 rng(6);
+  const TrajectoryInfo info = computeInfo(test::randomSmoothTrajectory(rng, 100));
+  EXPECT_FALSE(info.formats[0].fits);
+  EXPECT_EQ(info.formats[0].blobs, 4u);  // 31 + 31 + 31 + 7
+  EXPECT_GE(info.formats[1].blobs, 2u) << info.formats[1].problem;
+}
+
+TEST(TrajectoryInfo, ExplainsWhyCompressedCannotHoldAPiece) {
+  Segment s;
+  s.duration_s = 100.0;
+  const TrajectoryInfo info = computeInfo(Trajectory({s}));
+  EXPECT_FALSE(info.formats[1].bytes.has_value());
+  EXPECT_NE(info.formats[1].problem.find("65535 ms"), std::string::npos);
+  EXPECT_TRUE(info.formats[0].fits);
+}
+
+}  // namespace
+}  // namespace cfplan::firmware
