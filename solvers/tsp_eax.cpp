@@ -7,25 +7,6 @@
 namespace cfplan::solvers::detail {
 namespace {
 
-bool sameEdge(const std::pair<int, int>& e, int a, int b) {
-  return (e.first == a && e.second == b) || (e.first == b && e.second == a);
-}
-
-void dropEdge(std::vector<std::pair<int, int>>& edges, int a, int b) {
-  for (std::size_t i = 0; i < edges.size(); ++i) {
-    if (sameEdge(edges[i], a, b)) {
-      edges[i] = edges.back();
-      edges.pop_back();
-      return;
-    }
-  }
-  throw LogicError("EAX: edge to drop is not in the list");
-}
-
-bool hasEdge(const std::vector<std::pair<int, int>>& edges, int a, int b) {
-  return std::any_of(edges.begin(), edges.end(), [&](const auto& e) { return sameEdge(e, a, b); });
-}
-
 }  // namespace
 
 Eax::Eax(const TspModel& model)
@@ -35,10 +16,11 @@ Eax::Eax(const TspModel& model)
       cnt_a_(static_cast<std::size_t>(model.n)),
       cnt_b_(static_cast<std::size_t>(model.n)),
       path_pos_(2 * static_cast<std::size_t>(model.n), -1),
-      mark_stamp_(static_cast<std::size_t>(model.n), 0),
-      added_stamp_(static_cast<std::size_t>(model.n), 0),
-      added_partner_(2 * static_cast<std::size_t>(model.n)),
-      added_count_(static_cast<std::size_t>(model.n)) {}
+      touch_stamp_(static_cast<std::size_t>(model.n), 0),
+      link_(2 * static_cast<std::size_t>(model.n)),
+      end_segment_(static_cast<std::size_t>(model.n)),
+      end_stamp_(static_cast<std::size_t>(model.n), 0),
+      in_u_stamp_(static_cast<std::size_t>(model.n), 0) {}
 
 int Eax::prepare(const Tour& a, const Tour& b, Rng& rng) {
   a_ = &a;
@@ -120,45 +102,48 @@ int Eax::prepare(const Tour& a, const Tour& b, Rng& rng) {
   return static_cast<int>(cycle_start_.size()) - 1;
 }
 
-void Eax::mark(int v) { mark_stamp_[static_cast<std::size_t>(v)] = stamp_; }
+void Eax::touch(int v) {
+  const std::size_t s = static_cast<std::size_t>(v);
+  if (touch_stamp_[s] == stamp_) return;
+  touch_stamp_[s] = stamp_;
+  touched_.push_back(v);
+  link_[2 * s] = a_->pred(v);
+  link_[2 * s + 1] = a_->succ(v);
+}
 
 void Eax::removeEdge(int a, int b) {
-  if (hasEdge(child_->added, a, b)) dropEdge(child_->added, a, b);
-  else child_->removed.emplace_back(a, b);
-  child_->delta -= m_.c(a, b);
-  mark(a);
-  mark(b);
+  touch(a);
+  touch(b);
+  for (auto [x, y] : {std::pair{a, b}, std::pair{b, a}}) {
+    int* l = &link_[2 * static_cast<std::size_t>(x)];
+    if (l[0] == y) l[0] = -1;
+    else if (l[1] == y) l[1] = -1;
+    else throw LogicError("EAX: edge to remove is not in the child");
+  }
+  delta_ -= m_.c(a, b);
 }
 
 void Eax::addEdge(int a, int b) {
-  if (hasEdge(child_->removed, a, b)) dropEdge(child_->removed, a, b);
-  else child_->added.emplace_back(a, b);
-  child_->delta += m_.c(a, b);
-  mark(a);
-  mark(b);
-}
-
-int Eax::segmentOf(int position) const {
-  const auto it = std::lower_bound(cuts_.begin(), cuts_.end(), position);
-  const int s = static_cast<int>(it - cuts_.begin()) - 1;
-  return s < 0 ? static_cast<int>(cuts_.size()) - 1 : s;
+  touch(a);
+  touch(b);
+  for (auto [x, y] : {std::pair{a, b}, std::pair{b, a}}) {
+    int* l = &link_[2 * static_cast<std::size_t>(x)];
+    if (l[0] == -1) l[0] = y;
+    else if (l[1] == -1) l[1] = y;
+    else throw LogicError("EAX: node already has two edges");
+  }
+  delta_ += m_.c(a, b);
 }
 
 void Eax::neighboursOf(int v, int out[2]) const {
-  const Tour& a = *a_;
-  if (mark_stamp_[static_cast<std::size_t>(v)] != stamp_) {
-    out[0] = a.pred(v);
-    out[1] = a.succ(v);
+  const std::size_t s = static_cast<std::size_t>(v);
+  if (touch_stamp_[s] != stamp_) {
+    out[0] = a_->pred(v);
+    out[1] = a_->succ(v);
     return;
   }
-  int k = 0;
-  for (int w : {a.pred(v), a.succ(v)})
-    if (!hasEdge(child_->removed, v, w)) out[k++] = w;
-  for (const auto& e : child_->added) {
-    if (e.first == v) out[k++] = e.second;
-    else if (e.second == v) out[k++] = e.first;
-  }
-  if (k != 2) throw LogicError("EAX: child is not 2-regular");
+  out[0] = link_[2 * s];
+  out[1] = link_[2 * s + 1];
 }
 
 // Splits A's array at the removed edges and walks the segments through the added edges to
@@ -167,31 +152,37 @@ void Eax::rebuild() {
   const Tour& a = *a_;
   const int n = a.n();
   cuts_.clear();
-  for (const auto& [u, w] : child_->removed) {
-    const int pu = a.pos[static_cast<std::size_t>(u)];
-    const int pw = a.pos[static_cast<std::size_t>(w)];
-    cuts_.push_back((pu + 1) % n == pw ? pu : pw);
+  for (int v : touched_) {
+    const int s = a.succ(v);
+    const int* l = &link_[2 * static_cast<std::size_t>(v)];
+    if (l[0] != s && l[1] != s) cuts_.push_back(a.pos[static_cast<std::size_t>(v)]);
   }
   std::sort(cuts_.begin(), cuts_.end());
-  ++added_gen_;
-  for (const auto& [u, w] : child_->added) {
-    for (int x : {u, w}) {
-      const std::size_t s = static_cast<std::size_t>(x);
-      if (added_stamp_[s] != added_gen_) {
-        added_stamp_[s] = added_gen_;
-        added_count_[s] = 0;
-      }
-    }
-    added_partner_[2 * static_cast<std::size_t>(u) + static_cast<std::size_t>(added_count_[static_cast<std::size_t>(u)]++)] = w;
-    added_partner_[2 * static_cast<std::size_t>(w) + static_cast<std::size_t>(added_count_[static_cast<std::size_t>(w)]++)] = u;
-  }
   const int r = static_cast<int>(cuts_.size());
   seg_subtour_.assign(static_cast<std::size_t>(r), -1);
   subtour_size_.clear();
+  if (r == 0) {
+    subtour_size_.push_back(n);
+    return;
+  }
   const auto seg_first = [&](int s) { return a.order[static_cast<std::size_t>((cuts_[static_cast<std::size_t>(s)] + 1) % n)]; };
   const auto seg_last = [&](int s) { return a.order[static_cast<std::size_t>(cuts_[static_cast<std::size_t>((s + 1) % r)])]; };
   const auto seg_len = [&](int s) {
     return (cuts_[static_cast<std::size_t>((s + 1) % r)] - cuts_[static_cast<std::size_t>(s)] + n - 1) % n + 1;
+  };
+  ++end_gen_;
+  for (int s = 0; s < r; ++s) {
+    for (int x : {seg_first(s), seg_last(s)}) {
+      end_stamp_[static_cast<std::size_t>(x)] = end_gen_;
+      end_segment_[static_cast<std::size_t>(x)] = s;
+    }
+  }
+  // The edge that leaves a segment at its end node `x`: the link that is not inside the segment.
+  const auto leave = [&](int s, int x, int came_from) {
+    const int* l = &link_[2 * static_cast<std::size_t>(x)];
+    int inner = came_from;  // a one-node segment: the other link than the one we came by
+    if (seg_first(s) != seg_last(s)) inner = x == seg_last(s) ? a.pred(x) : a.succ(x);
+    return l[0] == inner ? l[1] : l[0];
   };
   for (int s0 = 0; s0 < r; ++s0) {
     if (seg_subtour_[static_cast<std::size_t>(s0)] >= 0) continue;
@@ -199,16 +190,14 @@ void Eax::rebuild() {
     subtour_size_.push_back(0);
     int s = s0;
     int exit = seg_last(s0);
-    // For a one-node segment the walk leaves by its first added edge and returns by the second.
-    int came_from = added_partner_[2 * static_cast<std::size_t>(exit) + 1];
-    if (seg_first(s0) != exit) came_from = -1;
+    int came_from = link_[2 * static_cast<std::size_t>(exit) + 1];
     for (int guard = 0; guard <= r; ++guard) {
       seg_subtour_[static_cast<std::size_t>(s)] = id;
       subtour_size_.back() += seg_len(s);
-      const std::size_t se = static_cast<std::size_t>(exit);
-      int y = added_partner_[2 * se];
-      if (seg_first(s) == seg_last(s) && y == came_from) y = added_partner_[2 * se + 1];
-      const int t = segmentOf(a.pos[static_cast<std::size_t>(y)]);
+      const int y = leave(s, exit, came_from);
+      // Added edges join segment ends, so y ends a segment.
+      if (end_stamp_[static_cast<std::size_t>(y)] != end_gen_) throw LogicError("EAX: added edge misses a segment end");
+      const int t = end_segment_[static_cast<std::size_t>(y)];
       if (t == s0) break;
       if (seg_subtour_[static_cast<std::size_t>(t)] >= 0) throw LogicError("EAX: segment walk revisits a segment");
       came_from = exit;
@@ -219,19 +208,17 @@ void Eax::rebuild() {
 }
 
 void Eax::makeChild(int cycle, ChildEdges& child) {
-  child.removed.clear();
-  child.added.clear();
-  child.delta = 0.0;
-  child_ = &child;
   ++stamp_;
+  touched_.clear();
+  delta_ = 0.0;
   const int b = cycle_start_[static_cast<std::size_t>(cycle)];
   const int e = cycle_start_[static_cast<std::size_t>(cycle) + 1];
   const int len = e - b;
-  for (int i = 0; i < len; ++i) {
-    const int u = cycle_nodes_[static_cast<std::size_t>(b + i)];
-    const int w = cycle_nodes_[static_cast<std::size_t>(b + (i + 1) % len)];
-    if (i % 2 == 0) removeEdge(u, w);
-    else addEdge(u, w);
+  for (int i = 0; i < len; i += 2) {
+    removeEdge(cycle_nodes_[static_cast<std::size_t>(b + i)], cycle_nodes_[static_cast<std::size_t>(b + i + 1)]);
+  }
+  for (int i = 1; i < len; i += 2) {
+    addEdge(cycle_nodes_[static_cast<std::size_t>(b + i)], cycle_nodes_[static_cast<std::size_t>(b + (i + 1) % len)]);
   }
   const Tour& a = *a_;
   const int n = a.n();
@@ -240,9 +227,15 @@ void Eax::makeChild(int cycle, ChildEdges& child) {
     const int count = static_cast<int>(subtour_size_.size());
     if (count <= 1) break;
     const int u_id = static_cast<int>(std::min_element(subtour_size_.begin(), subtour_size_.end()) - subtour_size_.begin());
-    const auto subtourOf = [&](int v) {
-      return seg_subtour_[static_cast<std::size_t>(segmentOf(a.pos[static_cast<std::size_t>(v)]))];
-    };
+    const int r = static_cast<int>(cuts_.size());
+    ++in_u_gen_;
+    for (int s = 0; s < r; ++s) {
+      if (seg_subtour_[static_cast<std::size_t>(s)] != u_id) continue;
+      const int p0 = cuts_[static_cast<std::size_t>(s)] + 1;
+      const int slen = (cuts_[static_cast<std::size_t>((s + 1) % r)] - p0 + 2 * n) % n + 1;
+      for (int k = 0; k < slen; ++k) in_u_stamp_[static_cast<std::size_t>(a.order[static_cast<std::size_t>((p0 + k) % n)])] = in_u_gen_;
+    }
+    const auto outside = [&](int v) { return in_u_stamp_[static_cast<std::size_t>(v)] != in_u_gen_; };
     double best = std::numeric_limits<double>::infinity();
     int bu = -1, buu = -1, bv = -1, bvv = -1;
     const auto consider = [&](int u, const int nu[2], int v) {
@@ -262,7 +255,6 @@ void Eax::makeChild(int cycle, ChildEdges& child) {
       }
     };
     // Nodes of the smallest subtour: its segments, as runs of A's array.
-    const int r = static_cast<int>(cuts_.size());
     for (int pass = 0; pass < 2 && bu < 0; ++pass) {
       for (int s = 0; s < r; ++s) {
         if (seg_subtour_[static_cast<std::size_t>(s)] != u_id) continue;
@@ -275,11 +267,11 @@ void Eax::makeChild(int cycle, ChildEdges& child) {
           neighboursOf(u, nu);
           if (pass == 0) {
             for (int v : m_.neighbours[static_cast<std::size_t>(u)])
-              if (subtourOf(v) != u_id) consider(u, nu, v);
+              if (outside(v)) consider(u, nu, v);
           } else {
             // No candidate left the subtour: fall back to every node outside it.
             for (int v = 0; v < n; ++v)
-              if (subtourOf(v) != u_id) consider(u, nu, v);
+              if (outside(v)) consider(u, nu, v);
           }
         }
       }
@@ -290,7 +282,17 @@ void Eax::makeChild(int cycle, ChildEdges& child) {
     addEdge(bu, bv);
     addEdge(buu, bvv);
   }
-  child_ = nullptr;
+  // The child as a difference to A.
+  child.removed.clear();
+  child.added.clear();
+  child.delta = delta_;
+  for (int v : touched_) {
+    const int* l = &link_[2 * static_cast<std::size_t>(v)];
+    for (int w : {a.pred(v), a.succ(v)})
+      if (v < w && l[0] != w && l[1] != w) child.removed.emplace_back(v, w);
+    for (int k = 0; k < 2; ++k)
+      if (v < l[k] && !isAEdge(v, l[k])) child.added.emplace_back(v, l[k]);
+  }
 }
 
 void Eax::apply(Tour& a, const ChildEdges& child) const {

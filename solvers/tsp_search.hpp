@@ -73,11 +73,11 @@ class Eax {
  private:
   // The working child: A minus removed plus added, seen as segments of A's array.
   void rebuild();
-  int segmentOf(int position) const;
   void neighboursOf(int v, int out[2]) const;
   void removeEdge(int a, int b);
   void addEdge(int a, int b);
-  void mark(int v);
+  void touch(int v);
+  bool isAEdge(int a, int b) const { return a_->succ(a) == b || a_->pred(a) == b; }
 
   const TspModel& m_;
   const Tour* a_ = nullptr;
@@ -88,17 +88,20 @@ class Eax {
   std::vector<int> rem_a_, rem_b_;          // 2 per node
   std::vector<int> cnt_a_, cnt_b_;
   std::vector<int> path_pos_;               // 2 per node (parity), -1 = not on path
-  // Child state.
-  ChildEdges* child_ = nullptr;
-  std::vector<int> cuts_;
+  // Child state: adjacency of the nodes touched so far (the rest keep A's links).
+  double delta_ = 0.0;
+  std::vector<int> touched_;
+  std::vector<int> touch_stamp_;
+  int stamp_ = 0;
+  std::vector<int> link_;                   // 2 per node, valid when touched
+  std::vector<int> cuts_;                   // positions p of removed A edges (p, p + 1), sorted
   std::vector<int> seg_subtour_;
   std::vector<int> subtour_size_;
-  std::vector<int> mark_stamp_;
-  int stamp_ = 0;
-  std::vector<int> added_stamp_;
-  std::vector<int> added_partner_;          // 2 per node
-  std::vector<int> added_count_;
-  int added_gen_ = 0;
+  std::vector<int> end_segment_;            // per node: segment it ends, valid when end_stamp_ matches
+  std::vector<int> end_stamp_;
+  int end_gen_ = 0;
+  std::vector<int> in_u_stamp_;             // per node: in the subtour being merged
+  int in_u_gen_ = 0;
 };
 
 }  // namespace cfplan::solvers::detail
