@@ -1,0 +1,287 @@
+#include "solvers/minsnap.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "core/error.hpp"
+
+namespace cfplan::solvers {
+namespace {
+
+constexpr int kYaw = 3;
+
+std::string knotName(std::size_t k) { return "knot " + std::to_string(k); }
+
+hermite::EndStates endStates(const KnotState& start, const KnotState& end, int axis) {
+  hermite::EndStates x;
+  x.head<4>() = start.row(axis).transpose();
+  x.tail<4>() = end.row(axis).transpose();
+  return x;
+}
+
+}  // namespace
+
+std::vector<Knot> knotsThrough(const std::vector<Eigen::Vector3d>& positions_W) {
+  std::vector<Knot> knots(positions_W.size());
+  for (std::size_t k = 0; k < positions_W.size(); ++k) knots[k].position_W = positions_W[k];
+  if (!knots.empty()) {
+    knots.front().rest = true;
+    knots.back().rest = true;
+  }
+  return knots;
+}
+
+std::vector<std::optional<double>> unwrappedYaws(const std::vector<Knot>& knots) {
+  std::vector<std::optional<double>> out(knots.size());
+  double previous = 0.0;  // the first knot's yaw when it has none
+  for (std::size_t k = 0; k < knots.size(); ++k) {
+    if (!knots[k].yaw_rad) continue;
+    // remainder() maps the difference into [-pi, pi]: the shorter way round.
+    previous += std::remainder(*knots[k].yaw_rad - previous, 2.0 * std::numbers::pi);
+    out[k] = previous;
+  }
+  return out;
+}
+
+MinSnapProblem::MinSnapProblem(std::vector<Knot> knots, MinSnapOptions options)
+    : knots_(std::move(knots)), options_(options) {
+  if (knots_.size() < 2) {
+    throw InputError("min-snap needs at least 2 knots, got " + std::to_string(knots_.size()));
+  }
+  if (!std::isfinite(options_.yaw_weight) || options_.yaw_weight < 0.0) {
+    throw InputError("min-snap yaw_weight must be finite and >= 0, got " + std::to_string(options_.yaw_weight));
+  }
+  for (std::size_t k = 0; k < knots_.size(); ++k) {
+    const Knot& knot = knots_[k];
+    if (!knot.position_W.allFinite()) throw InputError(knotName(k) + ": position must be finite");
+    if (knot.yaw_rad && !std::isfinite(*knot.yaw_rad)) throw InputError(knotName(k) + ": yaw must be finite");
+    if (!std::isfinite(knot.hold_s) || knot.hold_s < 0.0) {
+      throw InputError(knotName(k) + ": hold must be finite and >= 0 s, got " + std::to_string(knot.hold_s));
+    }
+  }
+  const std::vector<std::optional<double>> yaws = unwrappedYaws(knots_);
+  const std::size_t last = knots_.size() - 1;
+  fixed_.assign(knots_.size(), KnotState::Zero());
+  free_.assign(knots_.size(), Eigen::Matrix4d::Zero());
+  for (std::size_t k = 0; k <= last; ++k) {
+    const bool at_rest = k == 0 || k == last || knots_[k].stops();
+    fixed_[k].block<3, 1>(0, 0) = knots_[k].position_W;
+    fixed_[k](kYaw, 0) = yaws[k].value_or(0.0);
+    const double derivatives_free = at_rest ? 0.0 : 1.0;
+    for (int a = 0; a < 4; ++a) free_[k].block<1, 3>(a, 1).setConstant(derivatives_free);
+    free_[k](kYaw, 0) = (yaws[k] || k == 0) ? 0.0 : 1.0;
+    if (free_[k].row(kYaw) != free_[k].row(0)) yaw_shares_pattern_ = false;
+    if (free_[k].row(kYaw).sum() < 4.0) yaw_nodes_.push_back(k);
+  }
+}
+
+double MinSnapProblem::holdDuration_s() const {
+  double total = 0.0;
+  for (const Knot& k : knots_) total += k.hold_s;
+  return total;
+}
+
+void MinSnapProblem::checkDurations(std::span<const double> durations_s) const {
+  if (durations_s.size() != pieceCount()) {
+    throw InputError("min-snap: " + std::to_string(durations_s.size()) + " durations given for " +
+                     std::to_string(pieceCount()) + " pieces");
+  }
+  for (std::size_t i = 0; i < durations_s.size(); ++i) {
+    if (!std::isfinite(durations_s[i]) || durations_s[i] <= 0.0) {
+      throw InputError("min-snap: piece " + std::to_string(i) + " duration must be finite and > 0 s, got " +
+                       std::to_string(durations_s[i]));
+    }
+  }
+}
+
+// Block Cholesky (block Thomas on an SPD matrix) of the stationarity conditions
+// Σ_i ∂/∂z (x_iᵀ Q_i x_i) = 0 in the free knot derivatives z of one chain of pieces.
+// Fixed entries keep a unit diagonal and no coupling, so every knot is a full 4x4 block
+// and every axis (a column of `fixed`) with the same free pattern shares one
+// factorisation; the fixed values move to the right-hand side. Columns of `fixed` that
+// are zero give zero. Writes fixed + z into `states` (row = order, column = axis).
+void MinSnapProblem::solveChain(const std::vector<hermite::Matrix8>& q, const std::vector<Eigen::Vector4d>& free,
+                                const std::vector<Eigen::Matrix4d>& fixed, std::vector<Eigen::Matrix4d>& states) const {
+  const std::size_t m = q.size();
+  pivots_.resize(m + 1);
+  couplings_.resize(m);
+  rhs_.resize(m + 1);
+  states.resize(m + 1);
+  for (std::size_t k = 0; k <= m; ++k) {
+    const Eigen::Vector4d& f = free[k];
+    Eigen::Matrix4d h = Eigen::Matrix4d::Zero();
+    if (k > 0) h += q[k - 1].bottomRightCorner<4, 4>();
+    if (k < m) h += q[k].topLeftCorner<4, 4>();
+    Eigen::Matrix4d r = -h * fixed[k];
+    if (k > 0) r.noalias() -= q[k - 1].bottomLeftCorner<4, 4>() * fixed[k - 1];
+    if (k < m) r.noalias() -= q[k].topRightCorner<4, 4>() * fixed[k + 1];
+    r = f.asDiagonal() * r;
+    Eigen::Matrix4d pivot = f.asDiagonal() * h * f.asDiagonal();
+    pivot.diagonal() += Eigen::Vector4d::Ones() - f;
+    if (k > 0) {
+      const Eigen::Matrix4d w = pivots_[k - 1].solve(couplings_[k - 1]);
+      pivot.noalias() -= couplings_[k - 1].transpose() * w;
+      r.noalias() -= w.transpose() * rhs_[k - 1];
+    }
+    pivots_[k].compute(pivot);
+    if (pivots_[k].info() != Eigen::Success) {
+      throw LogicError("min-snap: the pivot at chain knot " + std::to_string(k) + " is not positive definite");
+    }
+    rhs_[k] = r;
+    if (k < m) couplings_[k] = f.asDiagonal() * q[k].topRightCorner<4, 4>() * free[k + 1].asDiagonal();
+  }
+  Eigen::Matrix4d z = pivots_[m].solve(rhs_[m]);
+  for (std::size_t k = m + 1; k-- > 0;) {
+    if (k < m) z = pivots_[k].solve(rhs_[k] - couplings_[k] * z);
+    states[k] = fixed[k] + z;
+  }
+}
+
+void MinSnapProblem::solveStates(std::span<const double> durations_s) const {
+  const std::size_t m = pieceCount();
+  q_.resize(m);
+  for (std::size_t i = 0; i < m; ++i) q_[i] = hermite::costMatrix(durations_s[i]);
+  chain_free_.resize(m + 1);
+  chain_fixed_.resize(m + 1);
+  const Eigen::Vector4d xyz = yaw_shares_pattern_ ? Eigen::Vector4d::Ones() : Eigen::Vector4d(1, 1, 1, 0);
+  for (std::size_t k = 0; k <= m; ++k) {
+    chain_free_[k] = free_[k].row(0).transpose();
+    chain_fixed_[k] = fixed_[k].transpose() * xyz.asDiagonal();
+  }
+  solveChain(q_, chain_free_, chain_fixed_, chain_states_);
+  states_.resize(m + 1);
+  for (std::size_t k = 0; k <= m; ++k) states_[k] = chain_states_[k].transpose();
+  if (yaw_shares_pattern_) return;
+
+  // Yaw on the chain of its constrained knots: across a knot where yaw is entirely free
+  // the optimum is one polynomial (C7), so each run of such knots is one piece spanning
+  // the run. Eliminating them one by one instead would cancel catastrophically: the Schur
+  // complement of a free run decays like (run duration)^-7.
+  const std::size_t nodes = yaw_nodes_.size();
+  yaw_q_.resize(nodes - 1);
+  chain_free_.resize(nodes);
+  chain_fixed_.resize(nodes);
+  for (std::size_t j = 0; j < nodes; ++j) {
+    const std::size_t k = yaw_nodes_[j];
+    chain_free_[j] = free_[k].row(kYaw).transpose();
+    chain_fixed_[j] = Eigen::Matrix4d::Zero();
+    chain_fixed_[j].col(kYaw) = fixed_[k].row(kYaw).transpose();
+    if (j + 1 < nodes) {
+      double span = 0.0;
+      for (std::size_t i = k; i < yaw_nodes_[j + 1]; ++i) span += durations_s[i];
+      yaw_q_[j] = hermite::costMatrix(span);
+    }
+  }
+  solveChain(yaw_q_, chain_free_, chain_fixed_, chain_states_);
+  for (std::size_t j = 0; j + 1 < nodes; ++j) {
+    const std::size_t a = yaw_nodes_[j], b = yaw_nodes_[j + 1];
+    hermite::EndStates x;
+    x.head<4>() = chain_states_[j].col(kYaw);
+    x.tail<4>() = chain_states_[j + 1].col(kYaw);
+    double span = 0.0;
+    for (std::size_t i = a; i < b; ++i) span += durations_s[i];
+    Polynomial run;
+    run.c = hermite::coefficients(x, span);
+    states_[a].row(kYaw) = x.head<4>().transpose();
+    double t = 0.0;
+    for (std::size_t k = a + 1; k < b; ++k) {
+      t += durations_s[k - 1];
+      for (int d = 0; d < 4; ++d) states_[k](kYaw, d) = run.evaluate(t, d);
+    }
+    states_[b].row(kYaw) = x.tail<4>().transpose();
+  }
+}
+
+double MinSnapProblem::cost(std::span<const double> durations_s, std::span<double> gradient) const {
+  checkDurations(durations_s);
+  if (!gradient.empty() && gradient.size() != pieceCount()) {
+    throw LogicError("min-snap cost: gradient has the wrong size");
+  }
+  solveStates(durations_s);
+  const std::array<double, 4> weight{1.0, 1.0, 1.0, options_.yaw_weight};
+  double total = 0.0;
+  for (std::size_t i = 0; i < pieceCount(); ++i) {
+    hermite::Matrix8 dq;
+    if (!gradient.empty()) {
+      dq = hermite::costMatrixDerivative(durations_s[i]);
+      gradient[i] = 0.0;
+    }
+    for (int a = 0; a < 4; ++a) {
+      const hermite::EndStates x = endStates(states_[i], states_[i + 1], a);
+      total += weight[static_cast<std::size_t>(a)] * x.dot(q_[i] * x);
+      // Envelope theorem: the free derivatives are stationary, so dJ/dT_i = xᵀ Q'(T_i) x.
+      if (!gradient.empty()) gradient[i] += weight[static_cast<std::size_t>(a)] * x.dot(dq * x);
+    }
+  }
+  return total;
+}
+
+std::vector<KnotState> MinSnapProblem::knotStates(std::span<const double> durations_s) const {
+  checkDurations(durations_s);
+  solveStates(durations_s);
+  return states_;
+}
+
+MinSnapSolution MinSnapProblem::solve(std::span<const double> durations_s) const {
+  MinSnapSolution s;
+  s.cost_gradient_durations.assign(pieceCount(), 0.0);
+  s.cost = cost(durations_s, s.cost_gradient_durations);
+  s.knot_states = states_;
+  s.durations_s.assign(durations_s.begin(), durations_s.end());
+  const std::size_t m = pieceCount();
+  const std::array<double, 4> weight{1.0, 1.0, 1.0, options_.yaw_weight};
+  s.cost_gradient_positions.assign(m + 1, Eigen::Vector3d::Zero());
+  s.cost_gradient_yaws.assign(m + 1, 0.0);
+  for (std::size_t i = 0; i < m; ++i) {
+    for (int a = 0; a < 4; ++a) {
+      const hermite::EndStates x = endStates(states_[i], states_[i + 1], a);
+      const hermite::EndStates qx = q_[i] * x;
+      s.axis_cost[static_cast<std::size_t>(a)] += x.dot(qx);
+      // ∂(xᵀQx)/∂x = 2Qx; entries 0 and 4 are this piece's start and end values.
+      const double w = 2.0 * weight[static_cast<std::size_t>(a)];
+      if (a < 3) {
+        s.cost_gradient_positions[i](a) += w * qx(0);
+        s.cost_gradient_positions[i + 1](a) += w * qx(4);
+      } else {
+        if (free_[i](kYaw, 0) == 0.0) s.cost_gradient_yaws[i] += w * qx(0);
+        if (free_[i + 1](kYaw, 0) == 0.0) s.cost_gradient_yaws[i + 1] += w * qx(4);
+      }
+    }
+  }
+  s.trajectory = buildTrajectory(durations_s, s.knot_states, &s.segment_of_piece);
+  return s;
+}
+
+Trajectory MinSnapProblem::buildTrajectory(std::span<const double> durations_s, const std::vector<KnotState>& states,
+                                           std::vector<std::size_t>* segment_of_piece) const {
+  checkDurations(durations_s);
+  if (states.size() != knots_.size()) throw LogicError("buildTrajectory: one knot state per knot is needed");
+  std::vector<Segment> segments;
+  segments.reserve(2 * knots_.size());
+  if (segment_of_piece) segment_of_piece->clear();
+  for (std::size_t k = 0; k < knots_.size(); ++k) {
+    if (knots_[k].hold_s > 0.0) {
+      Segment hover;
+      hover.duration_s = knots_[k].hold_s;
+      for (int a = 0; a < 4; ++a) hover.axes[static_cast<std::size_t>(a)] = Polynomial::constant(states[k](a, 0));
+      segments.push_back(hover);
+    }
+    if (k + 1 == knots_.size()) break;
+    Segment piece;
+    piece.duration_s = durations_s[k];
+    for (int a = 0; a < 4; ++a) {
+      piece.axes[static_cast<std::size_t>(a)].c = hermite::coefficients(endStates(states[k], states[k + 1], a), durations_s[k]);
+    }
+    if (segment_of_piece) segment_of_piece->push_back(segments.size());
+    segments.push_back(piece);
+  }
+  return Trajectory(std::move(segments));
+}
+
+MinSnapSolution solveMinSnap(const std::vector<Knot>& knots, const std::vector<double>& durations_s,
+                             const MinSnapOptions& options) {
+  return MinSnapProblem(knots, options).solve(durations_s);
+}
+
+}  // namespace cfplan::solvers
