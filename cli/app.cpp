@@ -26,6 +26,8 @@ int runMain(int argc, char** argv, std::ostream& out, std::ostream& err) {
 
   setupValidate(app, state, out, err);
   setupOrder(app, state, out, err);
+  setupExport(app, state, out, err);
+  setupInfo(app, state, out, err);
 
   try {
     app.parse(argc, argv);

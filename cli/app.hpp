@@ -31,5 +31,7 @@ int runMain(int argc, char** argv, std::ostream& out, std::ostream& err);
 // subcommand, binds its options and registers a callback that sets state.exit_code.
 void setupValidate(CLI::App& app, RunState& state, std::ostream& out, std::ostream& err);
 void setupOrder(CLI::App& app, RunState& state, std::ostream& out, std::ostream& err);
+void setupExport(CLI::App& app, RunState& state, std::ostream& out, std::ostream& err);
+void setupInfo(CLI::App& app, RunState& state, std::ostream& out, std::ostream& err);
 
 }  // namespace cfplan::cli

@@ -1,0 +1,115 @@
+// `cfplan export TRAJ --to FORMAT -o OUT`: convert any readable trajectory file into any
+// writable format; firmware formats are split into blobs (with a manifest) when they do
+// not fit the trajectory memory, and compressed output is refused beyond its tolerance.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <numbers>
+#include <optional>
+#include <ostream>
+
+#include "cli/app.hpp"
+#include "cli/json_util.hpp"
+#include "core/error.hpp"
+#include "export/c_header.hpp"
+#include "export/trajectory_io.hpp"
+
+namespace cfplan::cli {
+namespace {
+
+struct ExportOptions {
+  std::string input;
+  std::string to;
+  std::string from;
+  std::string output;
+  std::size_t memory_bytes = firmware::kTrajectoryMemoryBytes;
+  double tolerance_mm = 2.0;
+  double yaw_tolerance_deg = 0.5;
+  std::string symbol;
+  bool manifest = false;
+};
+
+OutputFormat parseFormatFlag(const std::string& name, const char* flag) {
+  const auto f = parseOutputFormat(name);
+  if (!f) throw InputError(std::string(flag) + " " + name + ": expected poly4d, compressed, csv, json or header");
+  return *f;
+}
+
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+int runExport(const ExportOptions& o, const GlobalOptions& g, std::ostream& out) {
+  const OutputFormat to = parseFormatFlag(o.to, "--to");
+  std::optional<OutputFormat> from;
+  if (!o.from.empty()) from = parseFormatFlag(o.from, "--from");
+  const firmware::LoadedTrajectory in = firmware::readTrajectoryFile(o.input, from);
+
+  firmware::WriteOptions w;
+  w.metadata = in.metadata;
+  w.memory.memory_bytes = o.memory_bytes;
+  w.compressed.position_tolerance_m = o.tolerance_mm / 1000.0;
+  w.compressed.yaw_tolerance_rad = o.yaw_tolerance_deg * std::numbers::pi / 180.0;
+  w.header_symbol = o.symbol.empty() ? std::filesystem::path(o.output).stem().string() : o.symbol;
+  w.always_write_manifest = o.manifest;
+  const firmware::WriteResult r = firmware::writeTrajectoryFile(o.output, in.trajectory, to, w);
+
+  if (g.json) {
+    Json outputs = Json::array();
+    for (const auto& f : r.files) outputs.push_back({{"format", formatName(f.format)}, {"path", f.path}, {"bytes", f.bytes}});
+    Json doc = {{"input", o.input},
+                {"input_format", formatName(in.format)},
+                {"format", formatName(to)},
+                {"pieces", in.trajectory.size()},
+                {"duration_s", in.trajectory.duration_s()},
+                {"blobs", r.blobs},
+                {"outputs", outputs},
+                {"manifest", r.manifest_path ? Json(*r.manifest_path) : Json(nullptr)}};
+    if (r.position_deviation_bound_m) {
+      doc["compressed"] = {{"position_deviation_bound_m", *r.position_deviation_bound_m},
+                           {"yaw_deviation_bound_rad", *r.yaw_deviation_bound_rad},
+                           {"position_tolerance_m", w.compressed.position_tolerance_m},
+                           {"yaw_tolerance_rad", w.compressed.yaw_tolerance_rad}};
+    }
+    out << doc.dump(2) << "\n";
+  } else if (!g.quiet) {
+    out << o.input << " (" << formatName(in.format) << ", " << in.trajectory.size() << " pieces, "
+        << number(in.trajectory.duration_s()) << " s) -> " << formatName(to) << "\n";
+    for (const auto& f : r.files) out << "  wrote " << f.path << " (" << f.bytes << " bytes)\n";
+    if (r.manifest_path) out << "  wrote " << *r.manifest_path << " (manifest of " << r.blobs << " blobs)\n";
+    if (r.position_deviation_bound_m) {
+      out << "  certified quantisation deviation: " << number(*r.position_deviation_bound_m * 1000.0) << " mm, yaw "
+          << number(*r.yaw_deviation_bound_rad * 180.0 / std::numbers::pi) << " deg (tolerance " << number(o.tolerance_mm)
+          << " mm, " << number(o.yaw_tolerance_deg) << " deg)\n";
+    }
+  }
+  return static_cast<int>(ExitCode::kSuccess);
+}
+
+}  // namespace
+
+void setupExport(CLI::App& app, RunState& state, std::ostream& out, std::ostream& err) {
+  (void)err;  // errors travel as exceptions to runMain, which prints them
+  auto o = std::make_shared<ExportOptions>();
+  CLI::App* cmd = app.add_subcommand("export", "convert a trajectory file (csv, poly4d, compressed, json) to another format");
+  cmd->add_option("TRAJ", o->input, "trajectory file: .csv, .bin/.poly4d, .cbin (compressed), .json")->required();
+  cmd->add_option("--to", o->to, "output format: poly4d, compressed, csv, json, header")->required();
+  cmd->add_option("-o,--output", o->output, "output file; blobs beyond the memory become OUT-<k>.ext plus OUT.manifest.json")
+      ->required();
+  cmd->add_option("--from", o->from, "input format when the extension does not tell");
+  cmd->add_option("--memory-bytes", o->memory_bytes, "trajectory memory per blob, bytes (default 4096)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--tolerance-mm", o->tolerance_mm, "compressed: refuse when the certified position deviation exceeds this (default 2)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--yaw-tolerance-deg", o->yaw_tolerance_deg, "compressed: the same for yaw, degrees (default 0.5)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--symbol", o->symbol, "header: C identifier prefix (default: the output file's stem)");
+  cmd->add_flag("--manifest", o->manifest, "poly4d/compressed: write the manifest even when one blob suffices");
+  cmd->callback([o, &state, &out] { state.exit_code = runExport(*o, state.global, out); });
+}
+
+}  // namespace cfplan::cli
