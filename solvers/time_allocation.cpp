@@ -1,0 +1,212 @@
+#include "solvers/time_allocation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "core/error.hpp"
+
+namespace cfplan::solvers {
+
+std::vector<double> heuristicDurations(const std::vector<Knot>& knots, double speed_mps, double acceleration_mps2,
+                                       double min_duration_s, double yaw_rate_radps) {
+  if (!(speed_mps > 0.0) || !(acceleration_mps2 > 0.0) || !(yaw_rate_radps > 0.0) || !(min_duration_s > 0.0)) {
+    throw InputError("heuristicDurations: speed, acceleration, yaw rate and minimum duration must be > 0");
+  }
+  const std::vector<std::optional<double>> yaws = unwrappedYaws(knots);
+  std::vector<double> out;
+  for (std::size_t i = 0; i + 1 < knots.size(); ++i) {
+    const double d = (knots[i + 1].position_W - knots[i].position_W).norm();
+    // Accelerate at a to v, cruise, brake; a triangle when v is never reached.
+    const double ramp_m = speed_mps * speed_mps / acceleration_mps2;
+    double t = d >= ramp_m ? d / speed_mps + speed_mps / acceleration_mps2 : 2.0 * std::sqrt(d / acceleration_mps2);
+    if (yaws[i] && yaws[i + 1]) t = std::max(t, std::abs(*yaws[i + 1] - *yaws[i]) / yaw_rate_radps);
+    out.push_back(std::max(t, min_duration_s));
+  }
+  return out;
+}
+
+std::string TimeAllocationSummary::brief() const {
+  char buffer[256];
+  std::snprintf(buffer, sizeof buffer, "%s (%s): objective %.6g -> %.6g, duration %.4g s, snap %.6g, %d evaluations",
+                terminationName(termination), backend == NlpBackend::kIpopt ? "Ipopt" : "NLopt", initial_objective,
+                final_objective, total_duration_s, snap_cost, evaluations);
+  return buffer;
+}
+
+TimeAllocationResult allocateTimeWeighted(const MinSnapProblem& problem, std::span<const double> initial_durations_s,
+                                          const WeightedTimeOptions& options) {
+  if (!(options.time_weight > 0.0) || !std::isfinite(options.time_weight)) {
+    throw InputError("weighted time allocation: time_weight must be finite and > 0");
+  }
+  const std::size_t m = problem.pieceCount();
+  if (initial_durations_s.size() != m) throw InputError("weighted time allocation: one initial duration per piece");
+  const double w = options.time_weight;
+  const double holds = problem.holdDuration_s();
+  std::vector<double> durations(m), gradient(m);
+  auto objective = [&](const double* tau, double* grad) {
+    for (std::size_t i = 0; i < m; ++i) durations[i] = std::exp(tau[i]);
+    const double snap = problem.cost(durations, grad ? std::span<double>(gradient) : std::span<double>());
+    double total = holds;
+    for (double t : durations) total += t;
+    if (grad) {
+      for (std::size_t i = 0; i < m; ++i) grad[i] = durations[i] * (gradient[i] + w);
+    }
+    return snap + w * total;
+  };
+
+  NlpProblem nlp;
+  nlp.variables = static_cast<int>(m);
+  for (double t : initial_durations_s) {
+    if (!(t > 0.0) || !std::isfinite(t)) throw InputError("weighted time allocation: initial durations must be > 0");
+    nlp.x_initial.push_back(std::log(t));
+  }
+  // Loose bounds in ln T (1e-4 s .. 1e6 s) only keep a wild line-search step finite.
+  nlp.x_lower.assign(m, std::log(1e-4));
+  nlp.x_upper.assign(m, std::log(1e6));
+  nlp.objective = objective;
+  NlpOptions nlp_options;
+  nlp_options.max_iterations = options.max_evaluations;
+  nlp_options.tolerance = options.relative_tolerance;
+  nlp_options.time_limit_s = options.time_limit_s;
+
+  TimeAllocationResult result;
+  result.summary.initial_objective = objective(nlp.x_initial.data(), nullptr);
+  const NlpResult r = solveWithNlopt(nlp, nlp_options);
+  std::vector<double> best = r.x.size() == m ? r.x : nlp.x_initial;
+  result.durations_s.resize(m);
+  for (std::size_t i = 0; i < m; ++i) result.durations_s[i] = std::exp(best[i]);
+  MinSnapSolution s = problem.solve(result.durations_s);
+  result.knot_states = std::move(s.knot_states);
+  result.trajectory = std::move(s.trajectory);
+  result.summary.termination = r.termination;
+  result.summary.message = r.message;
+  result.summary.backend = NlpBackend::kNlopt;
+  result.summary.evaluations = r.iterations;
+  result.summary.snap_cost = s.cost;
+  result.summary.total_duration_s = result.trajectory.duration_s();
+  result.summary.final_objective = s.cost + w * result.summary.total_duration_s;
+  return result;
+}
+
+DynamicLimits DynamicLimits::from(const Limits& limits, const Vehicle& vehicle) {
+  DynamicLimits d;
+  d.speed_mps = limits.velocity_mps;
+  d.acceleration_mps2 = limits.acceleration_mps2;
+  d.tilt_rad = limits.tilt_rad;
+  d.roll_pitch_rate_radps = limits.roll_pitch_rate_radps;
+  if (vehicle.mass_kg > 0.0) {
+    d.thrust_min_mps2 = 4.0 * vehicle.motor_thrust_min_N / vehicle.mass_kg;
+    d.thrust_max_mps2 = 4.0 * limits.motor_thrust_fraction * vehicle.motor_thrust_max_N / vehicle.mass_kg;
+  }
+  return d;
+}
+
+FeasibilityOracle oracleFromPredicate(std::function<bool(const Trajectory&)> feasible) {
+  return [feasible = std::move(feasible)](const Trajectory& t) { return feasible(t) ? 1.0 : 2.0; };
+}
+
+FeasibilityOracle sampledOracle(const DynamicLimits& limits, int samples_per_piece) {
+  if (samples_per_piece < 1) throw InputError("sampledOracle: at least one sample per piece");
+  return [limits, samples_per_piece](const Trajectory& trajectory) {
+    double worst = 0.0;
+    for (const Segment& seg : trajectory.segments()) {
+      for (int j = 0; j <= samples_per_piece; ++j) {
+        const FlatState s = seg.state(seg.duration_s * j / samples_per_piece);
+        const Eigen::Vector3d f = s.acceleration_W + Eigen::Vector3d(0, 0, kGravity_mps2);
+        const double fn = f.norm();
+        worst = std::max(worst, s.velocity_W.norm() / limits.speed_mps);
+        worst = std::max(worst, s.acceleration_W.norm() / limits.acceleration_mps2);
+        worst = std::max(worst, fn / limits.thrust_max_mps2);
+        if (limits.thrust_min_mps2 > 0.0) worst = std::max(worst, fn > 0.0 ? limits.thrust_min_mps2 / fn : 1e9);
+        worst = std::max(worst, std::atan2(f.head<2>().norm(), f.z()) / limits.tilt_rad);
+        if (fn > 0.0) {
+          const Eigen::Vector3d z = f / fn;
+          const double rate = (s.jerk_W - s.jerk_W.dot(z) * z).norm() / fn;
+          worst = std::max(worst, rate / limits.roll_pitch_rate_radps);
+        }
+      }
+    }
+    return worst;
+  };
+}
+
+StretchResult stretchUntilFeasible(const MinSnapProblem& problem, std::span<const double> durations_s,
+                                   const std::vector<KnotState>& knot_states, const FeasibilityOracle& oracle,
+                                   const StretchOptions& options) {
+  if (!oracle) throw LogicError("stretchUntilFeasible: no oracle");
+  StretchResult best;
+  std::vector<double> durations(durations_s.size());
+  std::vector<KnotState> states(knot_states.size());
+  auto evaluate = [&](double scale) {
+    for (std::size_t i = 0; i < durations.size(); ++i) durations[i] = scale * durations_s[i];
+    for (std::size_t k = 0; k < states.size(); ++k) {
+      for (int d = 0; d < 4; ++d) states[k].col(d) = knot_states[k].col(d) / std::pow(scale, d);
+    }
+    Trajectory t = problem.buildTrajectory(durations, states);
+    const double ratio = oracle(t);
+    ++best.evaluations;
+    if (ratio <= 1.0 && (!best.feasible || scale < best.scale)) {
+      best.feasible = true;
+      best.scale = scale;
+      best.worst_ratio = ratio;
+      best.durations_s = durations;
+      best.knot_states = states;
+      best.trajectory = std::move(t);
+    }
+    return ratio;
+  };
+
+  double lo = 0.0, hi = 0.0;  // largest infeasible and smallest feasible scale seen
+  const double r1 = evaluate(1.0);
+  if (r1 <= 1.0) {
+    hi = 1.0;
+    lo = hi;
+    if (options.allow_shrink) {
+      double s = 1.0, r = r1;
+      while (best.evaluations < options.max_evaluations && s > 1.0 / options.max_scale) {
+        s *= std::clamp(r, 0.25, 0.9);
+        r = evaluate(s);
+        if (r > 1.0) {
+          lo = s;
+          break;
+        }
+        hi = s;
+        lo = s;
+      }
+    }
+  } else {
+    lo = 1.0;
+    double s = 1.0, r = r1;
+    while (best.evaluations < options.max_evaluations && s < options.max_scale) {
+      s *= std::clamp(r, 1.1, 4.0);
+      r = evaluate(s);
+      if (r <= 1.0) {
+        hi = s;
+        break;
+      }
+      lo = s;
+    }
+  }
+  if (hi > 0.0 && lo < hi) {
+    while (best.evaluations < options.max_evaluations && hi / lo - 1.0 > options.scale_tolerance) {
+      const double mid = std::sqrt(lo * hi);
+      if (evaluate(mid) <= 1.0) {
+        hi = mid;
+      } else {
+        lo = mid;
+      }
+    }
+  }
+  if (!best.feasible) {
+    // Report the last scale tried so that the caller can say how far it got.
+    best.scale = lo;
+    best.worst_ratio = evaluate(lo);
+    best.durations_s = durations;
+    best.knot_states = states;
+    best.trajectory = problem.buildTrajectory(durations, states);
+  }
+  return best;
+}
+
+}  // namespace cfplan::solvers

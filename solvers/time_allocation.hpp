@@ -1,0 +1,149 @@
+#pragma once
+// Segment durations for min-snap trajectories: a heuristic start, a weighted snap + time
+// optimum (L-BFGS), the fastest trajectory within dynamic limits (Ipopt), and uniform
+// stretching until a feasibility oracle (the certified checker) accepts the result.
+#include <functional>
+#include <limits>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/limits.hpp"
+#include "core/trajectory.hpp"
+#include "core/vehicle.hpp"
+#include "solvers/minsnap.hpp"
+#include "solvers/nlp.hpp"
+
+namespace cfplan::solvers {
+
+/// Per-piece durations from a rest-to-rest trapezoidal velocity profile over the straight
+/// distance (triangular when the piece is too short to reach `speed_mps`), at least
+/// `min_duration_s`. Yaw-only pieces get the time to turn at `yaw_rate_radps`.
+std::vector<double> heuristicDurations(const std::vector<Knot>& knots, double speed_mps, double acceleration_mps2,
+                                       double min_duration_s = 0.1, double yaw_rate_radps = 1.0);
+
+/// What every time allocation returns: the trajectory and the data that defines it.
+struct TimeAllocationSummary {
+  NlpTermination termination = NlpTermination::kFailed;
+  std::string message;
+  NlpBackend backend = NlpBackend::kNlopt;
+  int evaluations = 0;               ///< objective evaluations (NLopt) or iterations (Ipopt)
+  double initial_objective = 0.0;
+  double final_objective = 0.0;
+  double snap_cost = 0.0;            ///< J_snap of the result (MinSnapOptions weights)
+  double total_duration_s = 0.0;     ///< holds included
+  double max_sampled_violation = 0.0;  ///< fastest mode: worst constraint excess at the samples
+
+  /// One line: termination, objective change, duration.
+  std::string brief() const;
+};
+
+struct TimeAllocationResult {
+  std::vector<double> durations_s;   ///< moving pieces
+  std::vector<KnotState> knot_states;
+  Trajectory trajectory;             ///< hover pieces included
+  TimeAllocationSummary summary;
+};
+
+struct WeightedTimeOptions {
+  /// J = J_snap + time_weight * T_total, in J_snap's units per second (500 as in
+  /// mav_trajectory_generation and GCOPTER's benchmarks).
+  double time_weight = 500.0;
+  int max_evaluations = 1000;
+  /// Relative change of J (and of log-durations) at which L-BFGS stops.
+  double relative_tolerance = 1e-7;
+  double time_limit_s = 10.0;
+};
+
+/// Minimises J_snap(T) + time_weight * ΣT over the durations with NLopt's L-BFGS, in the
+/// variables τ = ln T so that durations stay positive without bounds; the gradient is
+/// dJ/dτ_i = T_i (dJ_snap/dT_i + time_weight), O(M) per evaluation (envelope theorem).
+TimeAllocationResult allocateTimeWeighted(const MinSnapProblem& problem, std::span<const double> initial_durations_s,
+                                          const WeightedTimeOptions& options = {});
+
+/// Limits as the fastest mode enforces them on samples. Infinite = not enforced.
+struct DynamicLimits {
+  double speed_mps = std::numeric_limits<double>::infinity();
+  double acceleration_mps2 = std::numeric_limits<double>::infinity();
+  /// Collective thrust per mass, |a + g e3|, m/s^2.
+  double thrust_min_mps2 = 0.0;
+  double thrust_max_mps2 = std::numeric_limits<double>::infinity();
+  double tilt_rad = std::numeric_limits<double>::infinity();  ///< angle of a + g e3 from e3
+  /// Roll/pitch rate through the bound ω_xy <= |j| / |a + g e3| (conservative: the exact
+  /// rate uses only the part of j normal to the thrust axis).
+  double roll_pitch_rate_radps = std::numeric_limits<double>::infinity();
+
+  /// Speed, acceleration, tilt and roll/pitch rate from the mission's limits; thrust from
+  /// the vehicle's per-motor range (4 motors, the fraction of the maximum allowed).
+  static DynamicLimits from(const Limits& limits, const Vehicle& vehicle);
+};
+
+struct FastestOptions {
+  DynamicLimits limits;
+  /// Each limit is enforced at this fraction of its value on the samples, leaving room for
+  /// peaks between samples before the certified check.
+  double limit_margin = 0.97;
+  int samples_per_piece = 10;
+  /// The snap term's share of the objective at the start point: small, for smoothness.
+  double snap_share = 1e-3;
+  double min_duration_s = 0.02;
+  NlpBackend backend = NlpBackend::kIpopt;
+  int max_iterations = 300;         ///< Ipopt iterations, or NLopt (SLSQP) evaluations
+  double tolerance = 1e-6;          ///< Ipopt's tol; NLopt uses min(tolerance, 1e-12)
+  double time_limit_s = 10.0;
+};
+
+/// The fastest trajectory through the knots within `limits`, plus a small snap term:
+///   minimise ΣT + w J_snap(T, z)  over durations T and the free knot derivatives z of
+///   x, y, z, subject to the limits at samples θ = j / K of every piece.
+/// Choice (documented for the issue): the knot derivatives are variables instead of being
+/// tied to the min-snap optimum. Every sampled constraint then depends only on its own
+/// piece (T_i and the 2 x 12 end derivatives), so the Jacobian is exact, sparse and
+/// O(M K) to evaluate, where differentiating through the banded solve would make it dense
+/// (every sample depends on every duration); it also gives the optimiser more freedom than
+/// the min-snap time split, which is poor for minimum time. Yaw is not a variable: it is
+/// the min-snap yaw for the final durations (yaw rate is left to the certified check).
+/// Starts from the initial durations stretched until the samples are feasible.
+TimeAllocationResult allocateTimeFastest(const MinSnapProblem& problem, std::span<const double> initial_durations_s,
+                                         const FastestOptions& options = {});
+
+/// The NLP allocateTimeFastest solves, from the given start, with the given snap weight
+/// (for gradient checks and experiments). x = [durations, then the free x/y/z knot
+/// derivatives ordered by knot, axis, order]; constraints are grouped by piece, then sample.
+NlpProblem fastestTimeNlp(const MinSnapProblem& problem, std::span<const double> durations_s,
+                          const std::vector<KnotState>& knot_states, const FastestOptions& options, double snap_weight);
+
+/// Worst ratio of a peak to its limit over a trajectory (<= 1 is feasible, an
+/// undecided verdict should count as > 1). The lead's certified checker plugs in here.
+using FeasibilityOracle = std::function<double(const Trajectory&)>;
+/// A yes/no checker as an oracle (1 when feasible, 2 otherwise).
+FeasibilityOracle oracleFromPredicate(std::function<bool(const Trajectory&)> feasible);
+/// The limits of `limits` checked at `samples_per_piece` samples of every piece.
+FeasibilityOracle sampledOracle(const DynamicLimits& limits, int samples_per_piece = 50);
+
+struct StretchOptions {
+  bool allow_shrink = true;          ///< also search below 1 when the start is feasible
+  double scale_tolerance = 1e-3;     ///< the bracket's relative width when the search stops
+  double max_scale = 1e3;
+  int max_evaluations = 60;          ///< oracle calls
+};
+
+struct StretchResult {
+  bool feasible = false;
+  double scale = 1.0;                ///< every moving piece's duration is multiplied by this
+  double worst_ratio = 0.0;          ///< the oracle's value at `scale`
+  int evaluations = 0;
+  std::vector<double> durations_s;
+  std::vector<KnotState> knot_states;
+  Trajectory trajectory;
+};
+
+/// Plays the moving pieces `scale` times slower (T -> sT, derivative d -> /s^d: the same
+/// path, hover pieces unchanged) for the smallest scale the oracle accepts, by geometric
+/// growth (or shrinking) to a bracket and bisection. For a min-snap trajectory this is the
+/// min-snap trajectory of the stretched durations.
+StretchResult stretchUntilFeasible(const MinSnapProblem& problem, std::span<const double> durations_s,
+                                   const std::vector<KnotState>& knot_states, const FeasibilityOracle& oracle,
+                                   const StretchOptions& options = {});
+
+}  // namespace cfplan::solvers

@@ -1,0 +1,349 @@
+// The fastest mode of time allocation (declared in time_allocation.hpp).
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <numbers>
+
+#include "core/error.hpp"
+#include "solvers/minsnap_hermite.hpp"
+#include "solvers/time_allocation.hpp"
+
+namespace cfplan::solvers {
+namespace {
+
+enum class Kind { kSpeed, kAcceleration, kThrustMax, kThrustMin, kTilt, kRollPitchRate };
+
+struct Row {
+  Kind kind;
+  std::size_t piece;
+  int sample;
+};
+
+// x = [T_0 .. T_{M-1}, free x/y/z knot derivatives]; see allocateTimeFastest.
+class FastestNlp {
+ public:
+  FastestNlp(const MinSnapProblem& problem, const FastestOptions& options, const DynamicLimits& enforced)
+      : problem_(problem), options_(options), limits_(enforced), m_(problem.pieceCount()) {
+    variables_ = static_cast<int>(m_);
+    var_of_.assign(problem.knotCount(), Eigen::Matrix<int, 3, 4>::Constant(-1));
+    for (std::size_t k = 0; k < problem.knotCount(); ++k) {
+      for (int a = 0; a < 3; ++a) {
+        for (int d = 0; d < 4; ++d) {
+          if (problem.freeMasks()[k](a, d) != 0.0) var_of_[k](a, d) = variables_++;
+        }
+      }
+    }
+    const int samples = options.samples_per_piece;
+    for (int j = 1; j <= samples; ++j) {
+      const double theta = static_cast<double>(j) / samples;
+      std::array<hermite::Row8, 4> w;
+      for (int d = 0; d < 4; ++d) w[static_cast<std::size_t>(d)] = hermite::sampleWeights(theta, d);
+      weights_.push_back(w);
+    }
+    std::vector<Kind> kinds;
+    if (std::isfinite(limits_.speed_mps)) kinds.push_back(Kind::kSpeed);
+    if (std::isfinite(limits_.acceleration_mps2)) kinds.push_back(Kind::kAcceleration);
+    if (std::isfinite(limits_.thrust_max_mps2)) kinds.push_back(Kind::kThrustMax);
+    if (limits_.thrust_min_mps2 > 0.0) kinds.push_back(Kind::kThrustMin);
+    if (limits_.tilt_rad < 0.5 * std::numbers::pi) kinds.push_back(Kind::kTilt);
+    if (std::isfinite(limits_.roll_pitch_rate_radps)) kinds.push_back(Kind::kRollPitchRate);
+    for (std::size_t i = 0; i < m_; ++i) {
+      for (int j = 0; j < samples; ++j) {
+        for (Kind kind : kinds) rows_.push_back({kind, i, j});
+      }
+    }
+  }
+
+  int variables() const { return variables_; }
+
+  std::vector<double> pack(std::span<const double> durations, const std::vector<KnotState>& states) const {
+    std::vector<double> x(static_cast<std::size_t>(variables_));
+    for (std::size_t i = 0; i < m_; ++i) x[i] = durations[i];
+    for (std::size_t k = 0; k < var_of_.size(); ++k) {
+      for (int a = 0; a < 3; ++a) {
+        for (int d = 0; d < 4; ++d) {
+          if (var_of_[k](a, d) >= 0) x[static_cast<std::size_t>(var_of_[k](a, d))] = states[k](a, d);
+        }
+      }
+    }
+    return x;
+  }
+
+  void unpack(const double* x, std::vector<double>& durations, std::vector<KnotState>& states) const {
+    durations.assign(x, x + m_);
+    states = problem_.fixedStates();
+    for (std::size_t k = 0; k < var_of_.size(); ++k) {
+      for (int a = 0; a < 3; ++a) {
+        for (int d = 0; d < 4; ++d) {
+          if (var_of_[k](a, d) >= 0) states[k](a, d) = x[var_of_[k](a, d)];
+        }
+      }
+    }
+  }
+
+  // Objective ΣT + w Σ_i Σ_xyz x_iᵀ Q(T_i) x_i with its gradient.
+  double objective(const double* x, double* gradient, double snap_weight) const {
+    std::vector<double> durations;
+    std::vector<KnotState> states;
+    unpack(x, durations, states);
+    if (gradient) std::fill(gradient, gradient + variables_, 0.0);
+    double value = 0.0;
+    for (std::size_t i = 0; i < m_; ++i) {
+      const double t = durations[i];
+      const hermite::Matrix8 q = hermite::costMatrix(t);
+      const hermite::Matrix8 dq = hermite::costMatrixDerivative(t);
+      value += t;
+      if (gradient) gradient[i] += 1.0;
+      for (int a = 0; a < 3; ++a) {
+        const hermite::EndStates e = endStates(states, i, a);
+        const hermite::EndStates qe = q * e;
+        value += snap_weight * e.dot(qe);
+        if (!gradient) continue;
+        gradient[i] += snap_weight * e.dot(dq * e);
+        for (int mi = 0; mi < 8; ++mi) {
+          const int v = varOf(i, a, mi);
+          if (v >= 0) gradient[v] += 2.0 * snap_weight * qe(mi);
+        }
+      }
+    }
+    return value;
+  }
+
+  static NlpProblem build(const std::shared_ptr<const FastestNlp>& self, const std::vector<double>& x0,
+                          double snap_weight) {
+    return self->buildProblem(self, x0, snap_weight);
+  }
+
+  NlpProblem buildProblem(const std::shared_ptr<const FastestNlp>& self, const std::vector<double>& x0,
+                          double snap_weight) const {
+    NlpProblem nlp;
+    nlp.variables = variables_;
+    nlp.constraints = static_cast<int>(rows_.size());
+    nlp.x_initial = x0;
+    nlp.x_lower.assign(static_cast<std::size_t>(variables_), -kNlpInfinity);
+    nlp.x_upper.assign(static_cast<std::size_t>(variables_), kNlpInfinity);
+    for (std::size_t i = 0; i < m_; ++i) nlp.x_lower[i] = options_.min_duration_s;
+    for (const Row& row : rows_) {
+      double lower = -kNlpInfinity, upper = kNlpInfinity;
+      switch (row.kind) {
+        case Kind::kSpeed: upper = limits_.speed_mps * limits_.speed_mps; break;
+        case Kind::kAcceleration: upper = limits_.acceleration_mps2 * limits_.acceleration_mps2; break;
+        case Kind::kThrustMax: upper = limits_.thrust_max_mps2 * limits_.thrust_max_mps2; break;
+        case Kind::kThrustMin: lower = limits_.thrust_min_mps2 * limits_.thrust_min_mps2; break;
+        case Kind::kTilt: upper = 0.0; break;
+        case Kind::kRollPitchRate: upper = 0.0; break;
+      }
+      nlp.g_lower.push_back(lower);
+      nlp.g_upper.push_back(upper);
+    }
+    for (std::size_t r = 0; r < rows_.size(); ++r) {
+      const std::size_t i = rows_[r].piece;
+      nlp.jacobian_structure.emplace_back(static_cast<int>(r), static_cast<int>(i));
+      for (int a = 0; a < 3; ++a) {
+        for (int mi = 0; mi < 8; ++mi) {
+          const int v = varOf(i, a, mi);
+          if (v >= 0) nlp.jacobian_structure.emplace_back(static_cast<int>(r), v);
+        }
+      }
+    }
+    // The callbacks own the formulation, so the problem outlives this call.
+    nlp.objective = [self, snap_weight](const double* x, double* g) { return self->objective(x, g, snap_weight); };
+    nlp.constraint_values = [self](const double* x, double* g) { self->evaluate(x, g, nullptr); };
+    nlp.jacobian_values = [self](const double* x, double* values) { self->evaluate(x, nullptr, values); };
+    return nlp;
+  }
+
+ private:
+  static hermite::EndStates endStates(const std::vector<KnotState>& states, std::size_t piece, int axis) {
+    hermite::EndStates e;
+    e.head<4>() = states[piece].row(axis).transpose();
+    e.tail<4>() = states[piece + 1].row(axis).transpose();
+    return e;
+  }
+
+  int varOf(std::size_t piece, int axis, int entry) const {
+    return var_of_[piece + (entry >= 4 ? 1 : 0)](axis, hermite::orderOf(entry));
+  }
+
+  // Constraint values into g and/or Jacobian values (in jacobian_structure's order).
+  void evaluate(const double* x, double* g, double* jac) const {
+    std::vector<double> durations;
+    std::vector<KnotState> states;
+    unpack(x, durations, states);
+    const Eigen::Vector3d e3(0, 0, 1);
+    std::size_t next = 0;
+    for (std::size_t r = 0; r < rows_.size(); ++r) {
+      const Row& row = rows_[r];
+      const double t = durations[row.piece];
+      const auto& w = weights_[static_cast<std::size_t>(row.sample)];
+      // p^(d) = Σ_m w_d,m T^(d_m - d) x_m: value rows P[d] and their T derivatives.
+      std::array<hermite::Row8, 4> p, dp;
+      for (int d = 1; d < 4; ++d) {
+        for (int mi = 0; mi < 8; ++mi) {
+          const int e = hermite::orderOf(mi) - d;
+          p[static_cast<std::size_t>(d)](mi) = w[static_cast<std::size_t>(d)](mi) * std::pow(t, e);
+          dp[static_cast<std::size_t>(d)](mi) = w[static_cast<std::size_t>(d)](mi) * e * std::pow(t, e - 1);
+        }
+      }
+      std::array<Eigen::Vector3d, 4> value, d_dt;  // index 1 = v, 2 = a, 3 = j
+      std::array<hermite::EndStates, 3> ends;
+      for (int a = 0; a < 3; ++a) {
+        ends[static_cast<std::size_t>(a)] = endStates(states, row.piece, a);
+        for (int d = 1; d < 4; ++d) {
+          value[static_cast<std::size_t>(d)](a) = p[static_cast<std::size_t>(d)].dot(ends[static_cast<std::size_t>(a)]);
+          d_dt[static_cast<std::size_t>(d)](a) = dp[static_cast<std::size_t>(d)].dot(ends[static_cast<std::size_t>(a)]);
+        }
+      }
+      const Eigen::Vector3d& v = value[1];
+      const Eigen::Vector3d& acc = value[2];
+      const Eigen::Vector3d& jerk = value[3];
+      const Eigen::Vector3d f = acc + kGravity_mps2 * e3;
+      double c = 0.0;
+      std::array<Eigen::Vector3d, 4> grad{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                          Eigen::Vector3d::Zero()};  // ∂c/∂v, ∂c/∂a, ∂c/∂j
+      switch (row.kind) {
+        case Kind::kSpeed:
+          c = v.squaredNorm();
+          grad[1] = 2.0 * v;
+          break;
+        case Kind::kAcceleration:
+          c = acc.squaredNorm();
+          grad[2] = 2.0 * acc;
+          break;
+        case Kind::kThrustMax:
+        case Kind::kThrustMin:
+          c = f.squaredNorm();
+          grad[2] = 2.0 * f;
+          break;
+        case Kind::kTilt: {
+          // cos²(tilt)|f|² - f_z² <= 0 is "angle of f from e3 <= tilt" for f_z > 0.
+          const double c2 = std::pow(std::cos(limits_.tilt_rad), 2);
+          c = c2 * f.squaredNorm() - f.z() * f.z();
+          grad[2] = 2.0 * c2 * f - 2.0 * f.z() * e3;
+          break;
+        }
+        case Kind::kRollPitchRate: {
+          const double w2 = limits_.roll_pitch_rate_radps * limits_.roll_pitch_rate_radps;
+          c = jerk.squaredNorm() - w2 * f.squaredNorm();
+          grad[3] = 2.0 * jerk;
+          grad[2] = -2.0 * w2 * f;
+          break;
+        }
+      }
+      if (g) g[r] = c;
+      if (!jac) continue;
+      double dt = 0.0;
+      for (int d = 1; d < 4; ++d) dt += grad[static_cast<std::size_t>(d)].dot(d_dt[static_cast<std::size_t>(d)]);
+      jac[next++] = dt;
+      for (int a = 0; a < 3; ++a) {
+        for (int mi = 0; mi < 8; ++mi) {
+          if (varOf(row.piece, a, mi) < 0) continue;
+          double s = 0.0;
+          for (int d = 1; d < 4; ++d) s += grad[static_cast<std::size_t>(d)](a) * p[static_cast<std::size_t>(d)](mi);
+          jac[next++] = s;
+        }
+      }
+    }
+  }
+
+  const MinSnapProblem& problem_;
+  FastestOptions options_;
+  DynamicLimits limits_;
+  std::size_t m_;
+  int variables_ = 0;
+  std::vector<Eigen::Matrix<int, 3, 4>> var_of_;  // per knot: variable of (axis, order), -1 when fixed
+  std::vector<std::array<hermite::Row8, 4>> weights_;  // per sample θ = j / K, derivative 0..3
+  std::vector<Row> rows_;
+};
+
+DynamicLimits tightened(const DynamicLimits& l, double margin) {
+  DynamicLimits t = l;
+  t.speed_mps *= margin;
+  t.acceleration_mps2 *= margin;
+  t.thrust_max_mps2 *= margin;
+  t.thrust_min_mps2 /= margin;
+  t.tilt_rad *= margin;
+  t.roll_pitch_rate_radps *= margin;
+  return t;
+}
+
+}  // namespace
+
+NlpProblem fastestTimeNlp(const MinSnapProblem& problem, std::span<const double> durations_s,
+                          const std::vector<KnotState>& knot_states, const FastestOptions& options, double snap_weight) {
+  const auto formulation = std::make_shared<const FastestNlp>(problem, options, tightened(options.limits, options.limit_margin));
+  return FastestNlp::build(formulation, formulation->pack(durations_s, knot_states), snap_weight);
+}
+
+TimeAllocationResult allocateTimeFastest(const MinSnapProblem& problem, std::span<const double> initial_durations_s,
+                                         const FastestOptions& options) {
+  if (options.samples_per_piece < 1) throw InputError("fastest time allocation: samples_per_piece must be >= 1");
+  if (!(options.limit_margin > 0.0 && options.limit_margin <= 1.0)) {
+    throw InputError("fastest time allocation: limit_margin must be in (0, 1]");
+  }
+  if (options.limits.thrust_min_mps2 >= kGravity_mps2 || options.limits.thrust_max_mps2 <= kGravity_mps2) {
+    throw InputError("fastest time allocation: hover (g = 9.81 m/s^2 of thrust per mass) is outside the thrust range [" +
+                     std::to_string(options.limits.thrust_min_mps2) + ", " + std::to_string(options.limits.thrust_max_mps2) +
+                     "] m/s^2");
+  }
+  const DynamicLimits enforced = tightened(options.limits, options.limit_margin);
+
+  // Start: min-snap for the initial durations, stretched until the samples are feasible.
+  std::vector<double> start(initial_durations_s.begin(), initial_durations_s.end());
+  for (double& t : start) t = std::max(t, options.min_duration_s);
+  StretchOptions stretch;
+  stretch.allow_shrink = false;
+  stretch.scale_tolerance = 1e-2;
+  const StretchResult s0 = stretchUntilFeasible(problem, start, problem.knotStates(start),
+                                                sampledOracle(enforced, options.samples_per_piece), stretch);
+
+  const auto formulation = std::make_shared<const FastestNlp>(problem, options, enforced);
+  const FastestNlp& fastest = *formulation;
+  const std::vector<double> x0 = fastest.pack(s0.durations_s, s0.knot_states);
+  const double time0 = fastest.objective(x0.data(), nullptr, 0.0);
+  const double snap0 = fastest.objective(x0.data(), nullptr, 1.0) - time0;
+  const double snap_weight = snap0 > 0.0 ? options.snap_share * time0 / snap0 : 0.0;
+  const NlpProblem nlp = FastestNlp::build(formulation, x0, snap_weight);
+
+  NlpOptions nlp_options;
+  nlp_options.max_iterations = options.max_iterations;
+  // SLSQP stops on its first non-improving step at ftol_rel 1e-6 (measured on the tests'
+  // square: no progress at 1e-6, Ipopt's optimum at 1e-12), so NLopt gets a tight one.
+  nlp_options.tolerance = options.backend == NlpBackend::kNlopt ? std::min(options.tolerance, 1e-12) : options.tolerance;
+  nlp_options.time_limit_s = options.time_limit_s;
+  const NlpResult r = solve(nlp, options.backend, nlp_options);
+
+  TimeAllocationResult result;
+  result.summary.backend = options.backend;
+  result.summary.termination = r.termination;
+  result.summary.message = r.message;
+  result.summary.evaluations = r.iterations;
+  result.summary.initial_objective = fastest.objective(x0.data(), nullptr, snap_weight);
+  const bool usable = r.x.size() == x0.size() && r.termination != NlpTermination::kFailed &&
+                      std::all_of(r.x.begin(), r.x.end(), [](double v) { return std::isfinite(v); });
+  const std::vector<double>& x = usable ? r.x : x0;
+  if (!usable) result.summary.message += "; kept the stretched min-snap start";
+  fastest.unpack(x.data(), result.durations_s, result.knot_states);
+  // Yaw is not a variable: min-snap yaw for the final durations.
+  const std::vector<KnotState> yaw = problem.knotStates(result.durations_s);
+  for (std::size_t k = 0; k < yaw.size(); ++k) result.knot_states[k].row(3) = yaw[k].row(3);
+  result.trajectory = problem.buildTrajectory(result.durations_s, result.knot_states);
+  result.summary.final_objective = fastest.objective(x.data(), nullptr, snap_weight);
+  result.summary.total_duration_s = result.trajectory.duration_s();
+  double snap = 0.0;
+  for (std::size_t i = 0; i < result.durations_s.size(); ++i) {
+    const hermite::Matrix8 q = hermite::costMatrix(result.durations_s[i]);
+    for (int a = 0; a < 4; ++a) {
+      hermite::EndStates e;
+      e.head<4>() = result.knot_states[i].row(a).transpose();
+      e.tail<4>() = result.knot_states[i + 1].row(a).transpose();
+      snap += (a == 3 ? problem.options().yaw_weight : 1.0) * e.dot(q * e);
+    }
+  }
+  result.summary.snap_cost = snap;
+  const double ratio = sampledOracle(options.limits, options.samples_per_piece)(result.trajectory);
+  result.summary.max_sampled_violation = std::max(0.0, ratio - 1.0);
+  return result;
+}
+
+}  // namespace cfplan::solvers
