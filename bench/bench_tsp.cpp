@@ -4,7 +4,10 @@
 // Then the priority variant: the same instances with start = node 1 and the other nodes split
 // into 3 classes by index blocks, against the best tour any of the runs found (plus one long run).
 //
-// Usage: bench_tsp [--seeds N] [--priority-only | --plain-only] [instance ...]
+// Last, the ordered clustered TSP of Ahmed (2014) with its proven optima (shared/notes/tsp.md,
+// table 2.3): depot = node 1, clusters by consecutive labels, closed tour.
+//
+// Usage: bench_tsp [--seeds N] [--plain | --priority | --octsp] [instance ...]
 // Targets (issue 6): median gap <= 0.05 % within 0.5 s up to 200 nodes, <= 0.5 % within 10 s
 // for rat783 and pr1002.
 #include <algorithm>
@@ -64,15 +67,17 @@ Run solveOnce(const TspProblem& p, std::uint64_t seed, double budget_s, int popu
 
 int main(int argc, char** argv) {
   int seeds = 5;
-  bool plain = true, priority = true;
+  bool plain = false, priority = false, octsp = false;
   std::vector<std::string> only;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--seeds" && i + 1 < argc) seeds = std::atoi(argv[++i]);
-    else if (a == "--priority-only") plain = false;
-    else if (a == "--plain-only") priority = false;
+    else if (a == "--plain") plain = true;
+    else if (a == "--priority") priority = true;
+    else if (a == "--octsp") octsp = true;
     else only.push_back(a);
   }
+  if (!plain && !priority && !octsp) plain = priority = octsp = true;
   const std::string dir = std::string(CFPLAN_SHARED_DIR) + "/data/tsplib/";
   const auto wanted = [&](const char* name) {
     return only.empty() || std::find(only.begin(), only.end(), name) != only.end();
@@ -132,6 +137,45 @@ int main(int argc, char** argv) {
       }
       std::printf("%-9s %5zu %12.1f %10.1f %9.3f %9.3f %3d/%-2d %8.3f\n", inst.name, n, ref, median(lens),
                   median(gaps), *std::max_element(gaps.begin(), gaps.end()), hits, seeds, median(times));
+      std::fflush(stdout);
+    }
+  }
+  if (octsp) {
+    struct Clustered {
+      const char* name;
+      std::vector<int> sizes;
+      double optimum;
+    };
+    const Clustered cases[] = {{"berlin52", {25, 26}, 10422},
+                               {"st70", {34, 35}, 916},
+                               {"kroA100", {24, 25, 25, 25}, 45543},
+                               {"eil101", {25, 25, 25, 25}, 1080}};
+    std::printf("\nOrdered clustered TSP (Ahmed 2014 clusters, proven optima), %d seeds\n", seeds);
+    std::printf("%-9s %12s %8s %10s %9s %9s %6s %8s\n", "instance", "clusters", "opt", "median", "gap_med%",
+                "gap_max%", "hits", "med_s");
+    for (const auto& c : cases) {
+      if (!wanted(c.name)) continue;
+      const auto tsp = cfplan::solvers::readTsplib(dir + c.name + ".tsp");
+      std::vector<int> pr;
+      std::string label;
+      for (std::size_t k = 0; k < c.sizes.size(); ++k) {
+        pr.insert(pr.end(), static_cast<std::size_t>(c.sizes[k]), static_cast<int>(k) + 1);
+        if (k > 0) label += ',';
+        label += std::to_string(c.sizes[k]);
+      }
+      const auto p = TspProblem::fromMatrix(tsp.roundedDistances(), RouteEnd::kReturnToStart, pr);
+      std::vector<double> gaps, lens, times;
+      int hits = 0;
+      for (int s = 1; s <= seeds; ++s) {
+        const Run r = solveOnce(p, static_cast<std::uint64_t>(s), budgetFor(tsp.points.size()));
+        lens.push_back(r.length);
+        times.push_back(r.seconds);
+        gaps.push_back(100.0 * (r.length - c.optimum) / c.optimum);
+        hits += r.length <= c.optimum + 0.5;
+      }
+      std::printf("%-9s %12s %8.0f %10.1f %9.3f %9.3f %3d/%-2d %8.3f\n", c.name, label.c_str(), c.optimum,
+                  median(lens), median(gaps), *std::max_element(gaps.begin(), gaps.end()), hits, seeds,
+                  median(times));
       std::fflush(stdout);
     }
   }

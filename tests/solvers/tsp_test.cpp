@@ -302,5 +302,50 @@ TEST(Tsp, Eil51IsWithinOnePercentOfItsOptimum) {
   EXPECT_GE(s.length_m, 426.0);
 }
 
+TEST(Tsp, ReachesTheProvenOptimaOfOrderedClusteredTsplibInstances) {
+  // Ahmed (2014): depot = node 1, clusters by consecutive labels; optima proven by an exact
+  // solver (shared/notes/tsp.md, table 2.3). His GA's best was 10422 and 916 here too, but it
+  // averaged worse; ours must hit the optimum for every seed tried.
+  struct Case {
+    const char* name;
+    std::vector<int> sizes;
+    double optimum;
+  };
+  for (const Case& c : {Case{"berlin52", {25, 26}, 10422}, Case{"st70", {34, 35}, 916}}) {
+    const auto inst = readTsplib(std::string(CFPLAN_SHARED_DIR) + "/data/tsplib/" + c.name + ".tsp");
+    std::vector<int> pr;
+    for (std::size_t k = 0; k < c.sizes.size(); ++k) pr.insert(pr.end(), static_cast<std::size_t>(c.sizes[k]), static_cast<int>(k) + 1);
+    const auto p = TspProblem::fromMatrix(inst.roundedDistances(), RouteEnd::kReturnToStart, pr);
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      const auto s = solveTsp(p, quickOptions(seed));
+      EXPECT_TRUE(isFeasibleOrder(p, s.order));
+      EXPECT_DOUBLE_EQ(s.length_m, c.optimum) << c.name << " seed " << seed;
+    }
+  }
+}
+
+TEST(Tsp, DifferentSeedsExploreDifferentlyButAllStayFeasible) {
+  const auto p = randomProblem(90, RouteEnd::kFixedFinish, 3, 8);
+  std::vector<std::vector<std::size_t>> orders;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    auto o = quickOptions(seed);
+    o.max_generations = 2;  // stop early so that the runs have not all met at the optimum
+    const auto s = solveTsp(p, o);
+    EXPECT_TRUE(isFeasibleOrder(p, s.order));
+    orders.push_back(s.order);
+  }
+  std::sort(orders.begin(), orders.end());
+  EXPECT_GT(std::unique(orders.begin(), orders.end()) - orders.begin(), 1);
+}
+
+TEST(Tsp, GreedySelectionAlsoSolvesSmallInstancesToOptimality) {
+  TspOptions o = quickOptions(2);
+  o.entropy_selection = false;
+  for (RouteEnd end : {RouteEnd::kReturnToStart, RouteEnd::kOpen}) {
+    const auto p = randomProblem(9, end, 2, 99);
+    EXPECT_NEAR(solveTsp(p, o).length_m, bruteForceLength(p), kLengthTolerance) << routeEndName(end);
+  }
+}
+
 }  // namespace
 }  // namespace cfplan::solvers
