@@ -46,6 +46,9 @@ int runOrder(const OrderOptions& o, const GlobalOptions& g, std::ostream& out, s
   solvers::TspOptions options = solvers::missionOptions(mission);
   if (o.seed) options.seed = *o.seed;
   if (o.time_limit_s) options.time_limit_s = *o.time_limit_s;
+  // A Held-Karp bound tells the user how far from optimal the order can be; it costs
+  // O(N^2) per iteration, negligible next to the GA for mission sizes.
+  options.lower_bound_iterations = mission.waypoints.size() <= 3000 ? 100 : 0;
   const bool as_given = mission.solver.order == OrderMode::kAsGiven;
 
   solvers::TspSummary s;
@@ -55,7 +58,13 @@ int runOrder(const OrderOptions& o, const GlobalOptions& g, std::ostream& out, s
     const bool progress = progressAllowed(g);
     if (progress) {
       options.progress = [&err](const solvers::TspProgress& p) {
-        err << "\rordering: generation " << p.generation << ", best " << metres(p.best_length_m) << " m" << std::flush;
+        err << "\rordering: generation " << p.generation << ", best " << metres(p.best_length_m) << " m";
+        if (p.lower_bound_m && *p.lower_bound_m > 0.0) {
+          std::ostringstream gap;
+          gap << std::fixed << std::setprecision(2) << 100.0 * (p.best_length_m - *p.lower_bound_m) / *p.lower_bound_m;
+          err << ", gap to bound <= " << gap.str() << " %";
+        }
+        err << std::flush;
       };
     }
     s = solvers::solveTsp(problem, options);
@@ -74,6 +83,7 @@ int runOrder(const OrderOptions& o, const GlobalOptions& g, std::ostream& out, s
     }
     Json doc = {{"order", order}, {"length_m", s.length_m}, {"classes", classes}};
     doc["final_leg_m"] = s.final_leg_m;
+    doc["lower_bound_m"] = s.lower_bound_m ? Json(*s.lower_bound_m) : Json(nullptr);
     doc["finish"] = finishName(mission.finish.mode);
     doc["mode"] = as_given ? "as_given" : "optimize";
     if (!as_given) {
@@ -85,7 +95,7 @@ int runOrder(const OrderOptions& o, const GlobalOptions& g, std::ostream& out, s
     return 0;
   }
   if (g.quiet) return 0;
-  out << o.mission << ": " << s.order.size() << " waypoints, finish " << finishName(mission.finish.mode)
+  out << o.mission << ": " << s.order.size() << (s.order.size() == 1 ? " waypoint" : " waypoints") << ", finish " << finishName(mission.finish.mode)
       << (as_given ? ", order as given" : "") << "\n";
   out << "  order     ";
   for (std::size_t i = 0; i < s.order.size(); ++i) out << (i ? " " : "") << id(s.order[i]);
@@ -95,6 +105,7 @@ int runOrder(const OrderOptions& o, const GlobalOptions& g, std::ostream& out, s
         << (c.order.size() == 1 ? " waypoint" : " waypoints") << ")\n";
   }
   if (mission.finish.mode != FinishMode::kLast) out << "  final leg " << metres(s.final_leg_m) << " m\n";
+  if (s.lower_bound_m) out << "  bound     " << metres(*s.lower_bound_m) << " m (no order is shorter)\n";
   if (!as_given && s.termination == solvers::TspTermination::kTrivial) {
     out << "  solver    at most two waypoints: solved exactly\n";
   } else if (!as_given) {

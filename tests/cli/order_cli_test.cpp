@@ -56,6 +56,8 @@ TEST(CfplanOrder, JsonListsEveryWaypointOnceWithClassesInPriorityOrder) {
   EXPECT_EQ(order, from_classes);
   EXPECT_EQ(std::set<std::string>(order.begin(), order.end()).size(), order.size());
   EXPECT_EQ(order.size(), 63u);
+  ASSERT_TRUE(j.at("lower_bound_m").is_number());
+  EXPECT_LE(j.at("lower_bound_m").get<double>(), j.at("length_m").get<double>());
   EXPECT_NEAR(sum, j.at("length_m").get<double>(), 1e-9);
 }
 
