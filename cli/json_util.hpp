@@ -2,9 +2,12 @@
 // Small helpers shared by the subcommands that print JSON (Json, cli/ only).
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+
 #include <Eigen/Core>
 
 #include "core/diagnostics.hpp"
+#include "core/feasibility.hpp"
 #include "core/limits.hpp"
 #include "core/vehicle.hpp"
 
@@ -42,6 +45,20 @@ inline Json toJson(const Limits& l) {
           {"yaw_rate", l.yaw_rate_radps},
           {"tilt", l.tilt_rad},
           {"motor_thrust_fraction", l.motor_thrust_fraction}};
+}
+
+/// One certified check as interface.md section 3 lists it, plus the verdict and location.
+inline Json toJson(const LimitCheck& c) {
+  auto finite = [](double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); };
+  return {{"name", c.name},
+          {"peak", finite(c.peak)},
+          {"limit", finite(c.limit)},
+          {"time_s", c.time_s},
+          {"ok", c.ok()},
+          {"verdict", verdictName(c.verdict)},
+          {"attained", finite(c.attained)},
+          {"segment", c.segment},
+          {"unit", c.unit}};
 }
 
 }  // namespace cfplan::cli

@@ -19,6 +19,7 @@
 #include <cmath>
 #include <numbers>
 #include <queue>
+#include <string_view>
 
 #include "core/detail/flatness_impl.hpp"
 #include "core/flatness.hpp"
@@ -43,7 +44,7 @@ struct PeakResult {
 // Maximises q over [0, T]: enclose(t0, t1) -> Interval, value(t) -> double.
 template <class Enclose, class Value>
 PeakResult certifyMaximum(Enclose&& enclose, Value&& value, double T, double limit, double abs_floor,
-                          const FeasibilityOptions& o) {
+                          const FeasibilityOptions& o, bool refine) {
   PeakResult r;
   const double scale = std::max(std::abs(limit), abs_floor);
   const double accept = limit + o.relative_tolerance * scale;
@@ -69,6 +70,7 @@ PeakResult certifyMaximum(Enclose&& enclose, Value&& value, double T, double lim
   while (!heap.empty()) {
     const Box top = heap.top();
     if (bound() - r.attained <= o.peak_tolerance * scale) break;  // peak pinned down
+    if (!refine && (bound() <= accept || r.attained > accept)) break;  // verdict decided
     if (examined >= o.max_subintervals) break;
     heap.pop();
     const double mid = 0.5 * (top.t0 + top.t1);
@@ -165,6 +167,130 @@ double severity(const LimitCheck& c) {
   return isLowerCheck(c.name) ? (c.limit - c.peak) / scale : (c.peak - c.limit) / scale;
 }
 
+// Checks one segment (starting at absolute time t_start) against every limit, or only
+// against `only`. Without `refine` each limit stops as soon as its verdict is decided, so
+// its peak is a looser upper bound; the report refines the worst segments afterwards.
+void checkSegment(std::vector<LimitCheck>& out, const Segment& seg, double t_start, std::size_t i, const Vehicle& vehicle,
+                  const Limits& limits, const std::optional<Workspace>& workspace, const FeasibilityOptions& o, bool refine,
+                  const char* only) {
+  const double T = seg.duration_s;
+  const SegmentPolys P(seg);
+  const double c_min = o.min_thrust_fraction_of_g * kGravity_mps2;
+  const double f_max = limits.motor_thrust_fraction * vehicle.motor_thrust_max_N;
+  const double f_min = vehicle.motor_thrust_min_N;
+  auto add = [&](const Spec& spec, const PeakResult& r) { out.push_back(toCheck(spec, r, t_start, i)); };
+  auto wanted = [&](const char* name) { return only == nullptr || std::string_view(only) == name; };
+
+  // velocity: sqrt of the Bernstein range of |v|^2
+  if (wanted("velocity")) {
+    Spec spec{"velocity", "m/s", limits.velocity_mps, false};
+    add(spec, certifyMaximum([&](double a, double b) { return sqrt(bernsteinRange(P.speed2, a, b)); },
+                             [&](double t) { return std::sqrt(std::max(0.0, P.speed2.evaluate(t))); }, T,
+                             spec.limit, 1e-9, o, refine));
+  }
+  if (wanted("acceleration")) {
+    Spec spec{"acceleration", "m/s^2", limits.acceleration_mps2, false};
+    add(spec, certifyMaximum([&](double a, double b) { return sqrt(bernsteinRange(P.accel2, a, b)); },
+                             [&](double t) { return std::sqrt(std::max(0.0, P.accel2.evaluate(t))); }, T,
+                             spec.limit, 1e-9, o, refine));
+  }
+  // free fall: the mass-normalised thrust |a + g e3| must stay above c_min
+  if (wanted("thrust_min")) {
+    Spec spec{"thrust_min", "m/s^2", -c_min, true};
+    add(spec, certifyMaximum([&](double a, double b) { return -sqrt(bernsteinRange(P.thrust2, a, b)); },
+                             [&](double t) { return -std::sqrt(std::max(0.0, P.thrust2.evaluate(t))); }, T,
+                             spec.limit, 1e-9, o, refine));
+  }
+  // tilt = acos(t_z / |t|); acos is decreasing, so the upper bound comes from the lowest cosine
+  if (wanted("tilt")) {
+    Spec spec{"tilt", "rad", limits.tilt_rad, false};
+    auto enclose = [&](double a, double b) {
+      const Interval cosine = bernsteinRange(P.tz, a, b) / sqrt(bernsteinRange(P.thrust2, a, b));
+      return Interval(std::acos(std::clamp(cosine.hi, -1.0, 1.0)), std::acos(std::clamp(cosine.lo, -1.0, 1.0)));
+    };
+    auto value = [&](double t) {
+      const double c = std::sqrt(P.thrust2.evaluate(t));
+      return c > 0 ? std::acos(std::clamp(P.tz.evaluate(t) / c, -1.0, 1.0)) : std::numbers::pi;
+    };
+    add(spec, certifyMaximum(enclose, value, T, spec.limit, 1e-9, o, refine));
+  }
+  // roll/pitch rate: |omega_xy| = |j x t| / |t|^2 (independent of yaw)
+  if (wanted("roll_pitch_rate")) {
+    Spec spec{"roll_pitch_rate", "rad/s", limits.roll_pitch_rate_radps, false};
+    auto enclose = [&](double a, double b) {
+      return sqrt(bernsteinRange(P.rate_num, a, b)) / bernsteinRange(P.thrust2, a, b);
+    };
+    auto value = [&](double t) {
+      const double d = P.thrust2.evaluate(t);
+      return d > 0 ? std::sqrt(std::max(0.0, P.rate_num.evaluate(t))) / d : std::numeric_limits<double>::infinity();
+    };
+    add(spec, certifyMaximum(enclose, value, T, spec.limit, 1e-9, o, refine));
+  }
+  // yaw rate and motor thrusts: interval flatness map
+  if (wanted("yaw_rate")) {
+    Spec spec{"yaw_rate", "rad/s", limits.yaw_rate_radps, false};
+    auto enclose = [&](double a, double b) { return abs(detail::flatness(P.enclose(a, b), vehicle).omega_z); };
+    auto value = [&](double t) {
+      FlatnessOutputs f = flatnessMap(seg.state(t), vehicle);
+      return f.defined ? std::abs(f.omega_B.z()) : std::numeric_limits<double>::infinity();
+    };
+    add(spec, certifyMaximum(enclose, value, T, spec.limit, 1e-9, o, refine));
+  }
+  if (wanted("motor_thrust_max")) {
+    Spec spec{"motor_thrust_max", "N", f_max, false};
+    auto enclose = [&](double a, double b) {
+      const auto m = detail::flatness(P.enclose(a, b), vehicle).motor;
+      Interval r = m[0];
+      for (int k = 1; k < 4; ++k) r = Interval(std::max(r.lo, m[static_cast<std::size_t>(k)].lo), std::max(r.hi, m[static_cast<std::size_t>(k)].hi));
+      return r;
+    };
+    auto value = [&](double t) {
+      FlatnessOutputs f = flatnessMap(seg.state(t), vehicle);
+      return f.defined ? f.motor_thrust_N.maxCoeff() : std::numeric_limits<double>::infinity();
+    };
+    add(spec, certifyMaximum(enclose, value, T, spec.limit, 1e-9, o, refine));
+  }
+  if (wanted("motor_thrust_min")) {
+    Spec spec{"motor_thrust_min", "N", -f_min, true};
+    auto enclose = [&](double a, double b) {
+      const auto m = detail::flatness(P.enclose(a, b), vehicle).motor;
+      Interval r = -m[0];
+      for (int k = 1; k < 4; ++k) {
+        const Interval n = -m[static_cast<std::size_t>(k)];
+        r = Interval(std::max(r.lo, n.lo), std::max(r.hi, n.hi));
+      }
+      return r;
+    };
+    auto value = [&](double t) {
+      FlatnessOutputs f = flatnessMap(seg.state(t), vehicle);
+      return f.defined ? -f.motor_thrust_N.minCoeff() : std::numeric_limits<double>::infinity();
+    };
+    add(spec, certifyMaximum(enclose, value, T, spec.limit, 1e-6, o, refine));
+  }
+  // workspace: the largest excursion outside the box (negative = inside with margin)
+  if (workspace && wanted("workspace")) {
+    Spec spec{"workspace", "m", 0.0, false};
+    auto enclose = [&](double a, double b) {
+      Interval r(-std::numeric_limits<double>::infinity());
+      for (int k = 0; k < 3; ++k) {
+        const Interval p = bernsteinRange(P.p[static_cast<std::size_t>(k)], a, b);
+        r = Interval(std::max({r.lo, p.lo - workspace->max_W[k], workspace->min_W[k] - p.hi}),
+                     std::max({r.hi, p.hi - workspace->max_W[k], workspace->min_W[k] - p.lo}));
+      }
+      return r;
+    };
+    auto value = [&](double t) {
+      double worst = -std::numeric_limits<double>::infinity();
+      for (int k = 0; k < 3; ++k) {
+        const double p = P.p[static_cast<std::size_t>(k)].evaluate(t);
+        worst = std::max({worst, p - workspace->max_W[k], workspace->min_W[k] - p});
+      }
+      return worst;
+    };
+    add(spec, certifyMaximum(enclose, value, T, spec.limit, 1e-3, o, refine));
+  }
+}
+
 }  // namespace
 
 const char* verdictName(Verdict v) {
@@ -202,125 +328,9 @@ const LimitCheck* FeasibilityReport::find(const std::string& name) const {
 FeasibilityReport checkFeasibility(const Trajectory& trajectory, const Vehicle& vehicle, const Limits& limits,
                                    const std::optional<Workspace>& workspace, const FeasibilityOptions& o) {
   FeasibilityReport report;
-  const double c_min = o.min_thrust_fraction_of_g * kGravity_mps2;
-  const double f_max = limits.motor_thrust_fraction * vehicle.motor_thrust_max_N;
-  const double f_min = vehicle.motor_thrust_min_N;
-
   for (std::size_t i = 0; i < trajectory.size(); ++i) {
-    const Segment& seg = trajectory.segment(i);
-    const double T = seg.duration_s;
-    const double t_start = trajectory.startTime(i);
-    const SegmentPolys P(seg);
-    auto add = [&](const Spec& spec, const PeakResult& r) { report.per_segment.push_back(toCheck(spec, r, t_start, i)); };
-
-    // velocity: sqrt of the Bernstein range of |v|^2
-    {
-      Spec spec{"velocity", "m/s", limits.velocity_mps, false};
-      add(spec, certifyMaximum([&](double a, double b) { return sqrt(bernsteinRange(P.speed2, a, b)); },
-                               [&](double t) { return std::sqrt(std::max(0.0, P.speed2.evaluate(t))); }, T,
-                               spec.limit, 1e-9, o));
-    }
-    {
-      Spec spec{"acceleration", "m/s^2", limits.acceleration_mps2, false};
-      add(spec, certifyMaximum([&](double a, double b) { return sqrt(bernsteinRange(P.accel2, a, b)); },
-                               [&](double t) { return std::sqrt(std::max(0.0, P.accel2.evaluate(t))); }, T,
-                               spec.limit, 1e-9, o));
-    }
-    // free fall: the mass-normalised thrust |a + g e3| must stay above c_min
-    {
-      Spec spec{"thrust_min", "m/s^2", -c_min, true};
-      add(spec, certifyMaximum([&](double a, double b) { return -sqrt(bernsteinRange(P.thrust2, a, b)); },
-                               [&](double t) { return -std::sqrt(std::max(0.0, P.thrust2.evaluate(t))); }, T,
-                               spec.limit, 1e-9, o));
-    }
-    // tilt = acos(t_z / |t|); acos is decreasing, so the upper bound comes from the lowest cosine
-    {
-      Spec spec{"tilt", "rad", limits.tilt_rad, false};
-      auto enclose = [&](double a, double b) {
-        const Interval cosine = bernsteinRange(P.tz, a, b) / sqrt(bernsteinRange(P.thrust2, a, b));
-        return Interval(std::acos(std::clamp(cosine.hi, -1.0, 1.0)), std::acos(std::clamp(cosine.lo, -1.0, 1.0)));
-      };
-      auto value = [&](double t) {
-        const double c = std::sqrt(P.thrust2.evaluate(t));
-        return c > 0 ? std::acos(std::clamp(P.tz.evaluate(t) / c, -1.0, 1.0)) : std::numbers::pi;
-      };
-      add(spec, certifyMaximum(enclose, value, T, spec.limit, 1e-9, o));
-    }
-    // roll/pitch rate: |omega_xy| = |j x t| / |t|^2 (independent of yaw)
-    {
-      Spec spec{"roll_pitch_rate", "rad/s", limits.roll_pitch_rate_radps, false};
-      auto enclose = [&](double a, double b) {
-        return sqrt(bernsteinRange(P.rate_num, a, b)) / bernsteinRange(P.thrust2, a, b);
-      };
-      auto value = [&](double t) {
-        const double d = P.thrust2.evaluate(t);
-        return d > 0 ? std::sqrt(std::max(0.0, P.rate_num.evaluate(t))) / d : std::numeric_limits<double>::infinity();
-      };
-      add(spec, certifyMaximum(enclose, value, T, spec.limit, 1e-9, o));
-    }
-    // yaw rate and motor thrusts: interval flatness map
-    {
-      Spec spec{"yaw_rate", "rad/s", limits.yaw_rate_radps, false};
-      auto enclose = [&](double a, double b) { return abs(detail::flatness(P.enclose(a, b), vehicle).omega_z); };
-      auto value = [&](double t) {
-        FlatnessOutputs f = flatnessMap(seg.state(t), vehicle);
-        return f.defined ? std::abs(f.omega_B.z()) : std::numeric_limits<double>::infinity();
-      };
-      add(spec, certifyMaximum(enclose, value, T, spec.limit, 1e-9, o));
-    }
-    {
-      Spec spec{"motor_thrust_max", "N", f_max, false};
-      auto enclose = [&](double a, double b) {
-        const auto m = detail::flatness(P.enclose(a, b), vehicle).motor;
-        Interval r = m[0];
-        for (int k = 1; k < 4; ++k) r = Interval(std::max(r.lo, m[static_cast<std::size_t>(k)].lo), std::max(r.hi, m[static_cast<std::size_t>(k)].hi));
-        return r;
-      };
-      auto value = [&](double t) {
-        FlatnessOutputs f = flatnessMap(seg.state(t), vehicle);
-        return f.defined ? f.motor_thrust_N.maxCoeff() : std::numeric_limits<double>::infinity();
-      };
-      add(spec, certifyMaximum(enclose, value, T, spec.limit, 1e-9, o));
-    }
-    {
-      Spec spec{"motor_thrust_min", "N", -f_min, true};
-      auto enclose = [&](double a, double b) {
-        const auto m = detail::flatness(P.enclose(a, b), vehicle).motor;
-        Interval r = -m[0];
-        for (int k = 1; k < 4; ++k) {
-          const Interval n = -m[static_cast<std::size_t>(k)];
-          r = Interval(std::max(r.lo, n.lo), std::max(r.hi, n.hi));
-        }
-        return r;
-      };
-      auto value = [&](double t) {
-        FlatnessOutputs f = flatnessMap(seg.state(t), vehicle);
-        return f.defined ? -f.motor_thrust_N.minCoeff() : std::numeric_limits<double>::infinity();
-      };
-      add(spec, certifyMaximum(enclose, value, T, spec.limit, 1e-6, o));
-    }
-    // workspace: the largest excursion outside the box (negative = inside with margin)
-    if (workspace) {
-      Spec spec{"workspace", "m", 0.0, false};
-      auto enclose = [&](double a, double b) {
-        Interval r(-std::numeric_limits<double>::infinity());
-        for (int k = 0; k < 3; ++k) {
-          const Interval p = bernsteinRange(P.p[static_cast<std::size_t>(k)], a, b);
-          r = Interval(std::max({r.lo, p.lo - workspace->max_W[k], workspace->min_W[k] - p.hi}),
-                       std::max({r.hi, p.hi - workspace->max_W[k], workspace->min_W[k] - p.lo}));
-        }
-        return r;
-      };
-      auto value = [&](double t) {
-        double worst = -std::numeric_limits<double>::infinity();
-        for (int k = 0; k < 3; ++k) {
-          const double p = P.p[static_cast<std::size_t>(k)].evaluate(t);
-          worst = std::max({worst, p - workspace->max_W[k], workspace->min_W[k] - p});
-        }
-        return worst;
-      };
-      add(spec, certifyMaximum(enclose, value, T, spec.limit, 1e-3, o));
-    }
+    checkSegment(report.per_segment, trajectory.segment(i), trajectory.startTime(i), i, vehicle, limits, workspace, o, false,
+                 nullptr);
   }
 
   // continuity of position .. jerk (all four axes) at the joins
@@ -334,6 +344,27 @@ FeasibilityReport checkFeasibility(const Trajectory& trajectory, const Vehicle& 
     c.peak = c.attained = *std::max_element(j.jump.begin(), j.jump.begin() + 4);
     c.verdict = c.peak > c.limit ? Verdict::kViolated : Verdict::kSatisfied;
     report.per_segment.push_back(c);
+  }
+
+  // Refine the peak where it matters: for each limit, the segment whose bound is worst,
+  // until the worst bound belongs to a refined segment (so the reported peak is tight).
+  std::vector<bool> refined(report.per_segment.size(), false);
+  for (const std::string& name : checkNames()) {
+    if (name == "continuity" || !o.refine_peaks) continue;
+    for (std::size_t round = 0; round < trajectory.size(); ++round) {
+      std::size_t worst = report.per_segment.size();
+      for (std::size_t k = 0; k < report.per_segment.size(); ++k) {
+        if (report.per_segment[k].name != name) continue;
+        if (worst == report.per_segment.size() || severity(report.per_segment[k]) > severity(report.per_segment[worst])) worst = k;
+      }
+      if (worst == report.per_segment.size() || refined[worst]) break;
+      const std::size_t seg = report.per_segment[worst].segment;
+      std::vector<LimitCheck> again;
+      checkSegment(again, trajectory.segment(seg), trajectory.startTime(seg), seg, vehicle, limits, workspace, o, true,
+                   name.c_str());
+      if (again.size() == 1) report.per_segment[worst] = again[0];
+      refined[worst] = true;
+    }
   }
 
   // Aggregate: per limit the worst segment; a violation beats indeterminate beats satisfied.

@@ -37,8 +37,11 @@ struct LimitCheck {
 struct FeasibilityOptions {
   /// Enclosures within this fraction of the limit count as meeting it (absorbs rounding).
   double relative_tolerance = 1e-9;
-  /// Refine each peak until its bounds agree to this fraction of the limit.
+  /// Refine each reported peak until its bounds agree to this fraction of the limit.
   double peak_tolerance = 1e-4;
+  /// Off: each limit stops as soon as its verdict is decided (fastest; peaks are then
+  /// looser upper bounds). On: the worst segment of each limit is refined to peak_tolerance.
+  bool refine_peaks = true;
   /// Subintervals examined per segment and limit before the verdict is indeterminate.
   int max_subintervals = 4096;
   /// Jumps of position .. jerk at the joins above this (m, m/s, ...) are violations.

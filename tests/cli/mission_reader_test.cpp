@@ -2,7 +2,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <regex>
 
 #include <gtest/gtest.h>
 
@@ -48,15 +47,15 @@ TEST(MissionReader, ReadsTheDemoAsTheBriefDescribesIt) {
 TEST(MissionReader, RejectsEveryBrokenMissionAtTheRightKeyAndLine) {
   auto files = filesIn(fs::path(CFPLAN_TESTS_DIR) / "missions" / "broken");
   ASSERT_GE(files.size(), 25u);
-  const std::regex expect(R"(# expect: key=(\S*) line=(\d+))");
   for (const auto& f : files) {
     std::ifstream in(f);
     std::string first;
     std::getline(in, first);
-    std::smatch m;
-    ASSERT_TRUE(std::regex_search(first, m, expect)) << f << " has no expectation line";
-    const std::string key = m[1];
-    const int line = std::stoi(m[2]);
+    const auto key_at = first.find("key="), line_at = first.find(" line=");
+    ASSERT_TRUE(first.rfind("# expect: ", 0) == 0 && key_at != std::string::npos && line_at != std::string::npos)
+        << f << " has no expectation line";
+    const std::string key = first.substr(key_at + 4, line_at - key_at - 4);
+    const int line = std::stoi(first.substr(line_at + 6));
     MissionReadResult r = readMission(f.string());
     EXPECT_FALSE(r.mission.has_value()) << f;
     bool found = false;

@@ -1,0 +1,151 @@
+// Certified feasibility check: time per segment and agreement with 0.1 ms dense sampling,
+// on 1000 random min-snap-like segments (degree-7 Hermite pieces between random points in
+// a 10 m cube, random boundary derivatives, durations from a speed heuristic).
+//   build/bench/bench_feasibility            (Google Benchmark timing + agreement table)
+#include <benchmark/benchmark.h>
+
+#include <Eigen/Dense>
+#include <chrono>
+#include <cstdio>
+#include <random>
+
+#include "core/feasibility.hpp"
+#include "core/flatness.hpp"
+
+namespace {
+
+using namespace cfplan;
+
+// Degree-7 polynomial on [0, T] with value and derivatives 1..3 given at both ends.
+Polynomial hermite7(const std::array<double, 4>& start, const std::array<double, 4>& end, double T) {
+  Eigen::Matrix<double, 8, 8> A = Eigen::Matrix<double, 8, 8>::Zero();
+  Eigen::Matrix<double, 8, 1> b;
+  for (int d = 0; d < 4; ++d) {
+    for (int k = d; k < 8; ++k) {
+      double f = 1;
+      for (int m = 0; m < d; ++m) f *= k - m;
+      A(d, k) = (k == d) ? f : 0.0;
+      A(4 + d, k) = f * std::pow(T, k - d);
+    }
+    b(d) = start[static_cast<std::size_t>(d)];
+    b(4 + d) = end[static_cast<std::size_t>(d)];
+  }
+  Eigen::Matrix<double, 8, 1> c = A.fullPivLu().solve(b);
+  Polynomial p;
+  for (int k = 0; k < 8; ++k) p.c[static_cast<std::size_t>(k)] = c(k);
+  return p;
+}
+
+std::vector<Trajectory> randomSegments(int count, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> pos(0.0, 10.0), unit(-1.0, 1.0);
+  std::vector<Trajectory> out;
+  while (static_cast<int>(out.size()) < count) {
+    Eigen::Vector3d p0(pos(rng), pos(rng), pos(rng)), p1(pos(rng), pos(rng), pos(rng));
+    const double d = (p1 - p0).norm();
+    if (d < 0.5) continue;
+    const double T = 2.0 * d / 2.0 * (1.0 + 6.5 * std::exp(-2.0 * d / 2.0));  // Nfabian-like with v = a = 2
+    Segment s;
+    s.duration_s = T;
+    for (int a = 0; a < 3; ++a) {
+      const double dir = (p1 - p0)[a] / d;
+      std::array<double, 4> st{p0[a], 1.2 * dir + 0.3 * unit(rng), 0.5 * unit(rng), 0.5 * unit(rng)};
+      std::array<double, 4> en{p1[a], 1.2 * dir + 0.3 * unit(rng), 0.5 * unit(rng), 0.5 * unit(rng)};
+      s.axes[static_cast<std::size_t>(a)] = hermite7(st, en, T);
+    }
+    s.axes[3] = hermite7({unit(rng), 0.3 * unit(rng), 0, 0}, {unit(rng), 0.3 * unit(rng), 0, 0}, T);
+    out.push_back(Trajectory({s}));
+  }
+  return out;
+}
+
+Limits benchLimits() {
+  Limits l;
+  l.velocity_mps = 2.0;
+  l.acceleration_mps2 = 2.0;
+  l.roll_pitch_rate_radps = 1.0;
+  l.yaw_rate_radps = 0.5;
+  l.tilt_rad = 0.2;
+  l.motor_thrust_fraction = 0.8;
+  return l;
+}
+
+const Vehicle kVehicle = *Vehicle::fromPreset("cf21");
+
+// range(0) = 0: verdicts only (what mav_trajectory_generation's checks deliver);
+// 1: verdicts plus every peak refined to 1e-4 of its limit (what `cfplan check` reports).
+void BM_CertifiedCheckPerSegment(benchmark::State& state) {
+  static const std::vector<Trajectory> segments = randomSegments(1000, 42);
+  const Limits limits = benchLimits();
+  FeasibilityOptions options;
+  options.refine_peaks = state.range(0) != 0;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(checkFeasibility(segments[i % segments.size()], kVehicle, limits, std::nullopt, options));
+    ++i;
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()));
+}
+BENCHMARK(BM_CertifiedCheckPerSegment)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+double sampled(const FlatState& s, const std::string& name) {
+  const FlatnessOutputs f = flatnessMap(s, kVehicle);
+  if (name == "velocity") return s.velocity_W.norm();
+  if (name == "acceleration") return s.acceleration_W.norm();
+  if (name == "tilt") return f.tilt_rad;
+  if (name == "roll_pitch_rate") return std::hypot(f.omega_B.x(), f.omega_B.y());
+  if (name == "yaw_rate") return std::abs(f.omega_B.z());
+  if (name == "motor_thrust_max") return f.motor_thrust_N.maxCoeff();
+  if (name == "motor_thrust_min") return -f.motor_thrust_N.minCoeff();
+  return 0;
+}
+
+void agreementTable() {
+  const std::vector<Trajectory> segments = randomSegments(1000, 42);
+  const Limits limits = benchLimits();
+  const std::vector<std::string> names = {"velocity", "acceleration", "tilt", "roll_pitch_rate", "yaw_rate", "motor_thrust_max",
+                                          "motor_thrust_min"};
+  std::printf("\nAgreement with 0.1 ms dense sampling, 1000 segments (v 2 m/s, a 2 m/s^2, rp 1 rad/s, yaw 0.5 rad/s,\n"
+              "tilt 0.2 rad, motors <= 0.8 x 0.12 N, cf21):\n");
+  std::printf("%-18s %9s %9s %9s %14s %14s\n", "limit", "violated", "satisfied", "indeterm.", "missed by us", "false witness");
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<FeasibilityReport> reports;
+  FeasibilityOptions verdicts_only;
+  verdicts_only.refine_peaks = false;
+  for (const auto& t : segments) reports.push_back(checkFeasibility(t, kVehicle, limits, std::nullopt, verdicts_only));
+  const double per_segment_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / 1000.0;
+  int total_missed = 0, total_false = 0;
+  for (const auto& name : names) {
+    int violated = 0, satisfied = 0, indeterminate = 0, missed = 0, false_witness = 0;
+    for (std::size_t i = 0; i < segments.size(); ++i) {
+      const LimitCheck* c = reports[i].find(name);
+      const double lim = (name == "motor_thrust_min") ? -c->limit : c->limit;
+      const Trajectory& t = segments[i];
+      double worst = -1e300;
+      for (double ts = 0; ts <= t.duration_s(); ts += 1e-4) worst = std::max(worst, sampled(t.state(ts), name));
+      if (c->verdict == Verdict::kViolated) {
+        ++violated;
+        if (!(sampled(t.state(c->time_s), name) > lim)) ++false_witness;
+      } else if (c->verdict == Verdict::kSatisfied) {
+        ++satisfied;
+        if (worst > lim) ++missed;
+      } else {
+        ++indeterminate;
+      }
+    }
+    total_missed += missed;
+    total_false += false_witness;
+    std::printf("%-18s %9d %9d %9d %14d %14d\n", name.c_str(), violated, satisfied, indeterminate, missed, false_witness);
+  }
+  std::printf("total disagreements: %d missed violations, %d false witnesses; %.2f us per segment (all limits, verdicts only)\n", total_missed,
+              total_false, per_segment_us);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  agreementTable();
+  return 0;
+}

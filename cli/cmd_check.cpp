@@ -1,0 +1,345 @@
+// `cfplan check TRAJ...`: certified feasibility of trajectory files, for people and for CI.
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <memory>
+#include <mutex>
+#include <ostream>
+#include <sstream>
+#include <thread>
+
+#include "cli/app.hpp"
+#include "cli/json_util.hpp"
+#include "cli/mission_reader.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/feasibility.hpp"
+#include "export/trajectory_io.hpp"
+
+namespace cfplan::cli {
+namespace {
+
+struct CheckOptions {
+  std::vector<std::string> files;
+  std::string mission;
+  std::string vehicle;
+  std::vector<std::string> limits;  // KEY=VALUE
+  std::string junit;
+  std::string from;
+  int jobs = 0;
+  double timescale = 1.0;
+};
+
+enum class FileStatus { kFeasible, kInfeasible, kIndeterminate, kError };
+
+const char* statusName(FileStatus s) {
+  switch (s) {
+    case FileStatus::kFeasible: return "feasible";
+    case FileStatus::kInfeasible: return "infeasible";
+    case FileStatus::kIndeterminate: return "indeterminate";
+    case FileStatus::kError: return "error";
+  }
+  return "?";
+}
+
+struct FileResult {
+  std::string file;
+  FileStatus status = FileStatus::kError;
+  std::string message;
+  FeasibilityReport report;
+  std::size_t pieces = 0;
+  double duration_s = 0.0;
+  double seconds = 0.0;  // wall time of the check, for JUnit
+  std::string vehicle;
+};
+
+// What every file is checked against; fixed before any file is read, except that a cfplan
+// JSON trajectory's own vehicle and limits apply when the command line names neither.
+struct Setting {
+  std::optional<Vehicle> vehicle;
+  std::optional<Limits> limits;
+  std::optional<Workspace> workspace;
+  std::vector<std::pair<std::string, double>> limit_overrides;
+};
+
+void applyLimit(Limits& l, const std::string& key, double value) {
+  if (key == "velocity") l.velocity_mps = value;
+  else if (key == "acceleration") l.acceleration_mps2 = value;
+  else if (key == "roll_pitch_rate") l.roll_pitch_rate_radps = value;
+  else if (key == "yaw_rate") l.yaw_rate_radps = value;
+  else if (key == "tilt") l.tilt_rad = value;
+  else if (key == "motor_thrust_fraction") l.motor_thrust_fraction = value;
+}
+
+std::pair<std::string, double> parseLimit(const std::string& text) {
+  const auto eq = text.find('=');
+  const std::vector<std::string> keys = {"velocity", "acceleration", "roll_pitch_rate", "yaw_rate", "tilt", "motor_thrust_fraction"};
+  if (eq == std::string::npos) throw InputError("--limit " + text + ": expected KEY=VALUE, e.g. --limit velocity=1.5");
+  const std::string key = text.substr(0, eq), value = text.substr(eq + 1);
+  if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
+    throw InputError("--limit " + text + ": unknown limit '" + key +
+                     "', expected velocity, acceleration, roll_pitch_rate, yaw_rate, tilt or motor_thrust_fraction");
+  }
+  double v = 0;
+  std::size_t used = 0;
+  try {
+    v = std::stod(value, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != value.size() || value.empty() || !std::isfinite(v) || v <= 0) {
+    throw InputError("--limit " + text + ": expected a positive number after '='");
+  }
+  if (key == "motor_thrust_fraction" && v > 1) throw InputError("--limit " + text + ": expected a fraction in (0, 1]");
+  if (key == "tilt" && v >= 1.5707963267948966) throw InputError("--limit " + text + ": expected a tilt below pi/2 rad");
+  return {key, v};
+}
+
+FileResult checkOne(const std::string& path, const Setting& setting, const CheckOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  FileResult r;
+  r.file = path;
+  try {
+    std::optional<OutputFormat> forced;
+    if (!o.from.empty()) forced = parseOutputFormat(o.from);
+    firmware::LoadedTrajectory loaded = firmware::readTrajectoryFile(path, forced);
+    if (loaded.trajectory.empty()) throw InputError(path + ": the trajectory has no pieces");
+    Vehicle vehicle = setting.vehicle ? *setting.vehicle : *Vehicle::fromPreset("cf21");
+    if (!setting.vehicle && loaded.metadata.vehicle_preset) {
+      if (auto v = Vehicle::fromPreset(*loaded.metadata.vehicle_preset)) vehicle = *v;
+    }
+    Limits limits = setting.limits ? *setting.limits : loaded.metadata.limits.value_or(Limits{});
+    for (const auto& [k, v] : setting.limit_overrides) applyLimit(limits, k, v);
+    const Trajectory flown = o.timescale == 1.0 ? loaded.trajectory : loaded.trajectory.stretched(o.timescale);
+    r.pieces = flown.size();
+    r.duration_s = flown.duration_s();
+    r.vehicle = vehicle.preset;
+    r.report = checkFeasibility(flown, vehicle, limits, setting.workspace);
+    switch (r.report.overall()) {
+      case Verdict::kSatisfied: r.status = FileStatus::kFeasible; break;
+      case Verdict::kViolated: r.status = FileStatus::kInfeasible; break;
+      case Verdict::kIndeterminate: r.status = FileStatus::kIndeterminate; break;
+    }
+    std::string failed;
+    for (const auto& c : r.report.checks) {
+      if (!c.ok()) failed += (failed.empty() ? "" : ", ") + c.name;
+    }
+    r.message = failed.empty() ? "every limit certified over the whole trajectory"
+                               : std::string(r.status == FileStatus::kInfeasible ? "violated: " : "not certified: ") + failed;
+  } catch (const Error& e) {
+    r.status = FileStatus::kError;
+    r.message = e.what();
+  } catch (const std::exception& e) {
+    r.status = FileStatus::kError;
+    r.message = std::string("cannot check: ") + e.what();
+  }
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+std::string fmt(double v, int precision = 4) {
+  if (!std::isfinite(v)) return v > 0 ? "inf" : "-inf";
+  std::ostringstream s;
+  s << std::setprecision(precision) << v;
+  return s.str();
+}
+
+std::string describeFailure(const LimitCheck& c) {
+  std::ostringstream s;
+  const bool lower = c.name == "thrust_min" || c.name == "motor_thrust_min";
+  s << c.name << " " << verdictName(c.verdict) << ": ";
+  if (c.verdict == Verdict::kViolated) {
+    s << fmt(c.attained) << " " << c.unit << (lower ? " below the bound " : " above the limit ") << fmt(c.limit) << " " << c.unit
+      << " at t = " << fmt(c.time_s) << " s (segment " << c.segment << ")";
+  } else {
+    s << "bounds reach " << fmt(c.peak) << " " << c.unit << " against the limit " << fmt(c.limit) << " " << c.unit
+      << " near t = " << fmt(c.time_s) << " s (segment " << c.segment << "); the proof budget ran out";
+  }
+  return s.str();
+}
+
+void printTable(std::ostream& out, const FileResult& r) {
+  out << r.file << ": " << statusName(r.status);
+  if (r.status == FileStatus::kError) {
+    out << "\n  " << r.message << "\n";
+    return;
+  }
+  out << " (" << r.pieces << " pieces, " << fmt(r.duration_s) << " s, vehicle " << r.vehicle << ")\n";
+  out << "  " << std::left << std::setw(18) << "check" << std::setw(15) << "verdict" << std::right << std::setw(11) << "peak"
+      << std::setw(11) << "limit" << std::setw(7) << " " << std::setw(10) << "at t (s)" << "\n";
+  for (const auto& c : r.report.checks) {
+    out << "  " << std::left << std::setw(18) << c.name << std::setw(15) << verdictName(c.verdict) << std::right << std::setw(11)
+        << fmt(c.verdict == Verdict::kViolated ? c.attained : c.peak) << std::setw(11) << fmt(c.limit) << " " << std::left
+        << std::setw(6) << c.unit << std::right << std::setw(10) << fmt(c.time_s) << "\n";
+  }
+}
+
+std::string xmlEscape(const std::string& s) {
+  std::string o;
+  for (char ch : s) {
+    switch (ch) {
+      case '&': o += "&amp;"; break;
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '"': o += "&quot;"; break;
+      case '\'': o += "&apos;"; break;
+      default:
+        if (static_cast<unsigned char>(ch) < 0x20 && ch != '\n' && ch != '\t') o += ' ';
+        else o += ch;
+    }
+  }
+  return o;
+}
+
+std::string junitXml(const std::vector<FileResult>& results) {
+  int failures = 0, errors = 0;
+  double total = 0;
+  for (const auto& r : results) {
+    failures += (r.status == FileStatus::kInfeasible || r.status == FileStatus::kIndeterminate) ? 1 : 0;
+    errors += r.status == FileStatus::kError ? 1 : 0;
+    total += r.seconds;
+  }
+  std::ostringstream x;
+  x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  x << "<testsuites name=\"cfplan check\" tests=\"" << results.size() << "\" failures=\"" << failures << "\" errors=\"" << errors
+    << "\" time=\"" << fmt(total, 6) << "\">\n";
+  x << "  <testsuite name=\"cfplan.check\" tests=\"" << results.size() << "\" failures=\"" << failures << "\" errors=\""
+    << errors << "\" skipped=\"0\" time=\"" << fmt(total, 6) << "\">\n";
+  for (const auto& r : results) {
+    x << "    <testcase classname=\"cfplan.check\" name=\"" << xmlEscape(r.file) << "\" time=\"" << fmt(r.seconds, 6) << "\"";
+    if (r.status == FileStatus::kFeasible) {
+      x << "/>\n";
+      continue;
+    }
+    x << ">\n";
+    if (r.status == FileStatus::kError) {
+      x << "      <error message=\"" << xmlEscape(r.message) << "\" type=\"error\"/>\n";
+    } else {
+      std::string body;
+      std::string first;
+      for (const auto& c : r.report.checks) {
+        if (c.ok()) continue;
+        const std::string line = describeFailure(c);
+        if (first.empty()) first = line;
+        body += line + "\n";
+      }
+      x << "      <failure message=\"" << xmlEscape(first) << "\" type=\"" << statusName(r.status) << "\">" << xmlEscape(body)
+        << "</failure>\n";
+    }
+    x << "    </testcase>\n";
+  }
+  x << "  </testsuite>\n</testsuites>\n";
+  return x.str();
+}
+
+int runCheck(const CheckOptions& o, const GlobalOptions& g, std::ostream& out, std::ostream& err) {
+  Setting setting;
+  if (!o.mission.empty()) {
+    Mission m = loadMissionOrThrow(o.mission);
+    setting.vehicle = m.vehicle;
+    setting.limits = m.limits;
+    setting.workspace = m.workspace;
+  }
+  if (!o.vehicle.empty()) {
+    auto v = Vehicle::fromPreset(o.vehicle);
+    if (!v) throw InputError("--vehicle " + o.vehicle + ": unknown preset, expected cf20, cf21 or cf21bl");
+    setting.vehicle = *v;
+  }
+  for (const auto& l : o.limits) setting.limit_overrides.push_back(parseLimit(l));
+  if (!std::isfinite(o.timescale) || o.timescale <= 0) throw InputError("--timescale must be a positive number");
+  if (!o.from.empty() && !parseOutputFormat(o.from)) {
+    throw InputError("--from " + o.from + ": unknown format, expected poly4d, compressed, csv or json");
+  }
+
+  std::vector<FileResult> results(o.files.size());
+  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+  const unsigned jobs = std::min<unsigned>(o.jobs > 0 ? static_cast<unsigned>(o.jobs) : hw, static_cast<unsigned>(o.files.size()));
+  std::atomic<std::size_t> next{0}, done{0};
+  std::mutex progress_mutex;
+  const bool progress = progressAllowed(g) && o.files.size() > 1;
+  auto worker = [&] {
+    for (std::size_t i = next++; i < o.files.size(); i = next++) {
+      results[i] = checkOne(o.files[i], setting, o);
+      const std::size_t d = ++done;
+      if (progress) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        err << "\rchecked " << d << "/" << o.files.size() << " files" << std::flush;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned k = 1; k < jobs; ++k) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (progress) err << "\r\033[K" << std::flush;
+
+  int feasible = 0, infeasible = 0, indeterminate = 0, errors = 0;
+  for (const auto& r : results) {
+    switch (r.status) {
+      case FileStatus::kFeasible: ++feasible; break;
+      case FileStatus::kInfeasible: ++infeasible; break;
+      case FileStatus::kIndeterminate: ++indeterminate; break;
+      case FileStatus::kError: ++errors; break;
+    }
+  }
+  if (!o.junit.empty()) writeFileAtomically(o.junit, junitXml(results));
+
+  if (g.json) {
+    Json files = Json::array();
+    for (const auto& r : results) {
+      Json checks = Json::array();
+      for (const auto& c : r.report.checks) checks.push_back(toJson(c));
+      Json f = {{"file", r.file}, {"status", statusName(r.status)}, {"checks", checks}, {"message", r.message}};
+      if (r.status != FileStatus::kError) {
+        f["pieces"] = r.pieces;
+        f["duration_s"] = r.duration_s;
+        f["vehicle"] = r.vehicle;
+      }
+      files.push_back(f);
+    }
+    Json doc = {{"files", files},
+                {"summary",
+                 {{"files", results.size()},
+                  {"feasible", feasible},
+                  {"infeasible", infeasible},
+                  {"indeterminate", indeterminate},
+                  {"error", errors},
+                  {"timescale", o.timescale}}}};
+    out << doc.dump(2) << "\n";
+  } else {
+    for (const auto& r : results) {
+      if (r.status == FileStatus::kError) {
+        err << "cfplan check: error: " << r.message << "\n";
+      }
+      if (!g.quiet) printTable(out, r);
+    }
+    if (!g.quiet && results.size() > 1) {
+      out << results.size() << " files: " << feasible << " feasible, " << infeasible << " infeasible, " << indeterminate
+          << " indeterminate, " << errors << " error" << (errors == 1 ? "" : "s") << "\n";
+    }
+  }
+  if (errors > 0) return static_cast<int>(ExitCode::kInvalidInput);
+  if (infeasible + indeterminate > 0) return static_cast<int>(ExitCode::kInfeasible);
+  return 0;
+}
+
+}  // namespace
+
+void setupCheck(CLI::App& app, RunState& state, std::ostream& out, std::ostream& err) {
+  auto o = std::make_shared<CheckOptions>();
+  CLI::App* cmd = app.add_subcommand("check", "certified feasibility check of trajectory files (CSV, poly4d, compressed, JSON)");
+  cmd->add_option("TRAJ", o->files, "trajectory files: .csv (Crazyswarm), .bin/.poly4d, .cbin/.compressed, .json")->required();
+  cmd->add_option("--mission", o->mission, "take vehicle, limits and workspace from this mission file");
+  cmd->add_option("--vehicle", o->vehicle, "vehicle preset: cf20, cf21 (default) or cf21bl");
+  cmd->add_option("--limit", o->limits, "override a limit, KEY=VALUE with keys as in the mission's limits: (repeatable)");
+  cmd->add_option("--junit", o->junit, "also write a JUnit XML report (one testcase per file) to this file");
+  cmd->add_option("--from", o->from, "read every file in this format: poly4d, compressed, csv or json");
+  cmd->add_option("-j,--jobs", o->jobs, "files checked in parallel (default: all cores)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--timescale", o->timescale, "check as flown with the firmware's timescale (> 1 slower, < 1 faster)");
+  cmd->callback([o, &state, &out, &err] { state.exit_code = runCheck(*o, state.global, out, err); });
+}
+
+}  // namespace cfplan::cli
