@@ -7,6 +7,7 @@
 #include "core/error.hpp"
 
 namespace cfplan::solvers {
+
 namespace {
 
 constexpr int kYaw = 3;
@@ -18,6 +19,112 @@ hermite::EndStates endStates(const KnotState& start, const KnotState& end, int a
   x.head<4>() = start.row(axis).transpose();
   x.tail<4>() = end.row(axis).transpose();
   return x;
+}
+
+// Derivatives 0..3 of p at t in one Horner pass.
+Eigen::Vector4d derivatives0to3(const Polynomial& p, double t) {
+  Eigen::Vector4d d = Eigen::Vector4d::Zero();
+  for (int k = kPolynomialDegree; k >= 0; --k) {
+    d(3) = d(3) * t + d(2);
+    d(2) = d(2) * t + d(1);
+    d(1) = d(1) * t + d(0);
+    d(0) = d(0) * t + p.c[static_cast<std::size_t>(k)];
+  }
+  // Horner's derivative recurrence yields p^(d) / d!.
+  d(2) *= 2.0;
+  d(3) *= 6.0;
+  return d;
+}
+
+// Cholesky of a B x B SPD block, written out: Eigen's LLT solve takes its generic
+// dynamic-size path for such small blocks and was a third of the solve time. L is stored
+// with the reciprocal of its diagonal. False when the block is not positive definite.
+template <int B>
+bool choleskySmall(const Eigen::Matrix<double, B, B>& a, Eigen::Matrix<double, B, B>& l) {
+  for (int j = 0; j < B; ++j) {
+    double d = a(j, j);
+    for (int k = 0; k < j; ++k) d -= l(j, k) * l(j, k);
+    if (!(d > 0.0)) return false;
+    const double inv = 1.0 / std::sqrt(d);
+    l(j, j) = inv;
+    for (int i = j + 1; i < B; ++i) {
+      double v = a(i, j);
+      for (int k = 0; k < j; ++k) v -= l(i, k) * l(j, k);
+      l(i, j) = v * inv;
+    }
+  }
+  return true;
+}
+
+// Solves (L Lᵀ) X = B for every column of B.
+template <int B, int C>
+Eigen::Matrix<double, B, C> choleskySolveSmall(const Eigen::Matrix<double, B, B>& l, Eigen::Matrix<double, B, C> b) {
+  for (int i = 0; i < B; ++i) {
+    for (int k = 0; k < i; ++k) b.row(i) -= l(i, k) * b.row(k);
+    b.row(i) *= l(i, i);
+  }
+  for (int i = B - 1; i >= 0; --i) {
+    for (int k = i + 1; k < B; ++k) b.row(i) -= l(k, i) * b.row(k);
+    b.row(i) *= l(i, i);
+  }
+  return b;
+}
+
+// Block Cholesky (block Thomas on an SPD matrix) of the stationarity conditions
+// Σ_i ∂/∂z (x_iᵀ Q_i x_i) = 0 in the free knot derivatives z of one chain of pieces.
+// Fixed entries keep a unit diagonal and no coupling, so every knot is a full block and
+// every axis (a column of `fixed`) with the same free pattern shares one factorisation;
+// the fixed values move to the right-hand side. B = 3 when every knot fixes the value
+// (x, y, z always do), so the blocks hold orders 1..3 only; B = 4 otherwise.
+template <int B>
+void solveChainBlocks(const std::vector<hermite::Matrix8>& q, const std::vector<Eigen::Vector4d>& free,
+                      const std::vector<Eigen::Matrix4d>& fixed, std::vector<Eigen::Matrix4d>& states,
+                      ChainWorkspace<B>& ws) {
+  using Block = Eigen::Matrix<double, B, B>;
+  using Rhs = Eigen::Matrix<double, B, 4>;
+  using Mask = Eigen::Matrix<double, B, 1>;
+  constexpr int o = 4 - B;  // first order in the block
+  const std::size_t m = q.size();
+  ws.pivots.resize(m + 1);
+  ws.couplings.resize(m);
+  ws.rhs.resize(m + 1);
+  states.resize(m + 1);
+  for (std::size_t k = 0; k <= m; ++k) {
+    const Mask f = free[k].template tail<B>();
+    Block h = Block::Zero();
+    Rhs r = Rhs::Zero();
+    if (k > 0) {
+      h += q[k - 1].template block<B, B>(4 + o, 4 + o);
+      r.noalias() -= q[k - 1].template block<B, 4>(4 + o, 4) * fixed[k];
+      r.noalias() -= q[k - 1].template block<B, 4>(4 + o, 0) * fixed[k - 1];
+    }
+    if (k < m) {
+      h += q[k].template block<B, B>(o, o);
+      r.noalias() -= q[k].template block<B, 4>(o, 0) * fixed[k];
+      r.noalias() -= q[k].template block<B, 4>(o, 4) * fixed[k + 1];
+    }
+    r = f.asDiagonal() * r;
+    Block pivot = f.asDiagonal() * h * f.asDiagonal();
+    pivot.diagonal() += Mask::Ones() - f;
+    if (k > 0) {
+      const Block w = choleskySolveSmall<B, B>(ws.pivots[k - 1], ws.couplings[k - 1]);
+      pivot.noalias() -= ws.couplings[k - 1].transpose() * w;
+      r.noalias() -= w.transpose() * ws.rhs[k - 1];
+    }
+    if (!choleskySmall<B>(pivot, ws.pivots[k])) {
+      throw LogicError("min-snap: the pivot at chain knot " + std::to_string(k) + " is not positive definite");
+    }
+    ws.rhs[k] = r;
+    if (k < m) {
+      ws.couplings[k] = f.asDiagonal() * q[k].template block<B, B>(o, 4 + o) * free[k + 1].template tail<B>().asDiagonal();
+    }
+  }
+  Rhs z = choleskySolveSmall<B, 4>(ws.pivots[m], ws.rhs[m]);
+  for (std::size_t k = m + 1; k-- > 0;) {
+    if (k < m) z = choleskySolveSmall<B, 4>(ws.pivots[k], ws.rhs[k] - ws.couplings[k] * z);
+    states[k] = fixed[k];
+    states[k].template bottomRows<B>() += z;
+  }
 }
 
 }  // namespace
@@ -45,7 +152,10 @@ std::vector<std::optional<double>> unwrappedYaws(const std::vector<Knot>& knots)
 }
 
 MinSnapProblem::MinSnapProblem(std::vector<Knot> knots, MinSnapOptions options)
-    : knots_(std::move(knots)), options_(options) {
+    : knots_(std::move(knots)),
+      options_(options),
+      workspace3_(),
+      workspace4_() {
   if (knots_.size() < 2) {
     throw InputError("min-snap needs at least 2 knots, got " + std::to_string(knots_.size()));
   }
@@ -95,46 +205,14 @@ void MinSnapProblem::checkDurations(std::span<const double> durations_s) const {
   }
 }
 
-// Block Cholesky (block Thomas on an SPD matrix) of the stationarity conditions
-// Σ_i ∂/∂z (x_iᵀ Q_i x_i) = 0 in the free knot derivatives z of one chain of pieces.
-// Fixed entries keep a unit diagonal and no coupling, so every knot is a full 4x4 block
-// and every axis (a column of `fixed`) with the same free pattern shares one
-// factorisation; the fixed values move to the right-hand side. Columns of `fixed` that
-// are zero give zero. Writes fixed + z into `states` (row = order, column = axis).
 void MinSnapProblem::solveChain(const std::vector<hermite::Matrix8>& q, const std::vector<Eigen::Vector4d>& free,
                                 const std::vector<Eigen::Matrix4d>& fixed, std::vector<Eigen::Matrix4d>& states) const {
-  const std::size_t m = q.size();
-  pivots_.resize(m + 1);
-  couplings_.resize(m);
-  rhs_.resize(m + 1);
-  states.resize(m + 1);
-  for (std::size_t k = 0; k <= m; ++k) {
-    const Eigen::Vector4d& f = free[k];
-    Eigen::Matrix4d h = Eigen::Matrix4d::Zero();
-    if (k > 0) h += q[k - 1].bottomRightCorner<4, 4>();
-    if (k < m) h += q[k].topLeftCorner<4, 4>();
-    Eigen::Matrix4d r = -h * fixed[k];
-    if (k > 0) r.noalias() -= q[k - 1].bottomLeftCorner<4, 4>() * fixed[k - 1];
-    if (k < m) r.noalias() -= q[k].topRightCorner<4, 4>() * fixed[k + 1];
-    r = f.asDiagonal() * r;
-    Eigen::Matrix4d pivot = f.asDiagonal() * h * f.asDiagonal();
-    pivot.diagonal() += Eigen::Vector4d::Ones() - f;
-    if (k > 0) {
-      const Eigen::Matrix4d w = pivots_[k - 1].solve(couplings_[k - 1]);
-      pivot.noalias() -= couplings_[k - 1].transpose() * w;
-      r.noalias() -= w.transpose() * rhs_[k - 1];
-    }
-    pivots_[k].compute(pivot);
-    if (pivots_[k].info() != Eigen::Success) {
-      throw LogicError("min-snap: the pivot at chain knot " + std::to_string(k) + " is not positive definite");
-    }
-    rhs_[k] = r;
-    if (k < m) couplings_[k] = f.asDiagonal() * q[k].topRightCorner<4, 4>() * free[k + 1].asDiagonal();
-  }
-  Eigen::Matrix4d z = pivots_[m].solve(rhs_[m]);
-  for (std::size_t k = m + 1; k-- > 0;) {
-    if (k < m) z = pivots_[k].solve(rhs_[k] - couplings_[k] * z);
-    states[k] = fixed[k] + z;
+  bool values_fixed = true;
+  for (const Eigen::Vector4d& f : free) values_fixed = values_fixed && f(0) == 0.0;
+  if (values_fixed) {
+    solveChainBlocks<3>(q, free, fixed, states, workspace3_);
+  } else {
+    solveChainBlocks<4>(q, free, fixed, states, workspace4_);
   }
 }
 
@@ -187,7 +265,7 @@ void MinSnapProblem::solveStates(std::span<const double> durations_s) const {
     double t = 0.0;
     for (std::size_t k = a + 1; k < b; ++k) {
       t += durations_s[k - 1];
-      for (int d = 0; d < 4; ++d) states_[k](kYaw, d) = run.evaluate(t, d);
+      states_[k].row(kYaw) = derivatives0to3(run, t).transpose();
     }
     states_[b].row(kYaw) = x.tail<4>().transpose();
   }
@@ -207,11 +285,15 @@ double MinSnapProblem::cost(std::span<const double> durations_s, std::span<doubl
       dq = hermite::costMatrixDerivative(durations_s[i]);
       gradient[i] = 0.0;
     }
-    for (int a = 0; a < 4; ++a) {
-      const hermite::EndStates x = endStates(states_[i], states_[i + 1], a);
-      total += weight[static_cast<std::size_t>(a)] * x.dot(q_[i] * x);
+    Eigen::Matrix<double, 8, 4> x;  // column = axis
+    x.topRows<4>() = states_[i].transpose();
+    x.bottomRows<4>() = states_[i + 1].transpose();
+    const Eigen::Matrix<double, 8, 4> qx = q_[i].lazyProduct(x);
+    for (int a = 0; a < 4; ++a) total += weight[static_cast<std::size_t>(a)] * x.col(a).dot(qx.col(a));
+    if (!gradient.empty()) {
       // Envelope theorem: the free derivatives are stationary, so dJ/dT_i = xᵀ Q'(T_i) x.
-      if (!gradient.empty()) gradient[i] += weight[static_cast<std::size_t>(a)] * x.dot(dq * x);
+      const Eigen::Matrix<double, 8, 4> dqx = dq.lazyProduct(x);
+      for (int a = 0; a < 4; ++a) gradient[i] += weight[static_cast<std::size_t>(a)] * x.col(a).dot(dqx.col(a));
     }
   }
   return total;

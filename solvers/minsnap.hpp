@@ -17,13 +17,20 @@
 #include <span>
 #include <vector>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include "core/trajectory.hpp"
 #include "solvers/minsnap_hermite.hpp"
 
 namespace cfplan::solvers {
+
+/// Block-tridiagonal factors of one chain of knots, B x B blocks (a solver workspace).
+template <int B>
+struct ChainWorkspace {
+  std::vector<Eigen::Matrix<double, B, B>> pivots;     ///< Cholesky factors L, reciprocal diagonal
+  std::vector<Eigen::Matrix<double, B, B>> couplings;  ///< masked off-diagonal blocks
+  std::vector<Eigen::Matrix<double, B, 4>> rhs;        ///< eliminated right-hand sides, column = axis
+};
 
 /// One point the trajectory passes through.
 struct Knot {
@@ -116,11 +123,10 @@ class MinSnapProblem {
   bool yaw_shares_pattern_ = true;  // yaw's free pattern equals x/y/z's at every knot
   std::vector<std::size_t> yaw_nodes_;  // knots where yaw is not entirely free
 
-  // Workspace of the block-tridiagonal solve.
+  // Workspace of the block-tridiagonal solves.
+  mutable ChainWorkspace<3> workspace3_;
+  mutable ChainWorkspace<4> workspace4_;
   mutable std::vector<hermite::Matrix8> q_;
-  mutable std::vector<Eigen::LLT<Eigen::Matrix4d>> pivots_;
-  mutable std::vector<Eigen::Matrix4d> couplings_;
-  mutable std::vector<Eigen::Matrix4d> rhs_;  // column = axis
   mutable std::vector<KnotState> states_;
   mutable std::vector<hermite::Matrix8> yaw_q_;
   mutable std::vector<Eigen::Vector4d> chain_free_;

@@ -43,34 +43,26 @@ const Basis& basis() {
 
 }  // namespace
 
+// Q(T) = T^-7 S Q̂ S with S = diag(T^d_m), written as an outer product so that it vectorises.
 Matrix8 costMatrix(double duration_s) {
-  // powers[e] = T^(e - 7) for e = 0..6.
-  std::array<double, 7> powers{};
-  const double inv = 1.0 / duration_s;
-  powers[6] = inv;
-  for (int e = 5; e >= 0; --e) powers[static_cast<std::size_t>(e)] = powers[static_cast<std::size_t>(e + 1)] * inv;
-  const Matrix8& g = basis().gram;
-  Matrix8 q;
-  for (int n = 0; n < 8; ++n) {
-    for (int m = 0; m < 8; ++m) q(m, n) = g(m, n) * powers[static_cast<std::size_t>(orderOf(m) + orderOf(n))];
-  }
-  return q;
+  const double t = duration_s;
+  const double inv = 1.0 / t;
+  const double inv7 = inv * inv * inv * inv * inv * inv * inv;
+  Eigen::Matrix<double, 8, 1> s;
+  s << 1.0, t, t * t, t * t * t, 1.0, t, t * t, t * t * t;
+  return basis().gram.cwiseProduct(s * s.transpose()) * inv7;
 }
 
+// dQ/dT: entry (m, n) times (d_m + d_n - 7) / T.
 Matrix8 costMatrixDerivative(double duration_s) {
-  std::array<double, 7> powers{};  // T^(e - 8)
-  const double inv = 1.0 / duration_s;
-  powers[6] = inv * inv;
-  for (int e = 5; e >= 0; --e) powers[static_cast<std::size_t>(e)] = powers[static_cast<std::size_t>(e + 1)] * inv;
-  const Matrix8& g = basis().gram;
-  Matrix8 q;
-  for (int n = 0; n < 8; ++n) {
-    for (int m = 0; m < 8; ++m) {
-      const int e = orderOf(m) + orderOf(n);
-      q(m, n) = static_cast<double>(e - 7) * g(m, n) * powers[static_cast<std::size_t>(e)];
+  static const Matrix8 exponents = [] {
+    Matrix8 e;
+    for (int n = 0; n < 8; ++n) {
+      for (int m = 0; m < 8; ++m) e(m, n) = static_cast<double>(orderOf(m) + orderOf(n) - 7);
     }
-  }
-  return q;
+    return e;
+  }();
+  return costMatrix(duration_s).cwiseProduct(exponents) / duration_s;
 }
 
 std::array<double, 8> coefficients(const EndStates& x, double duration_s) {
