@@ -54,6 +54,10 @@ int runOrder(const OrderOptions& o, const GlobalOptions& g, std::ostream& out, s
   solvers::TspSummary s;
   if (as_given) {
     s = solvers::summarizeOrder(problem, problem.waypoints);
+    if (!solvers::isFeasibleOrder(problem, s.order) && !g.quiet) {
+      err << "cfplan: warning: " << o.mission << ": solver.order is as_given and the list does not visit the "
+          << "priorities in ascending order; flying it as written\n";
+    }
   } else {
     const bool progress = progressAllowed(g);
     if (progress) {

@@ -366,7 +366,7 @@ TspSummary solveTsp(const TspProblem& problem, const TspOptions& options) {
   TspTermination why = TspTermination::kConverged;
   Eax eax(m);
   ChildEdges child, best_child;
-  std::vector<int> perm(static_cast<std::size_t>(np)), picks;
+  std::vector<int> perm(static_cast<std::size_t>(np)), picks, touched;
 
   std::optional<double> lower_bound;
   if (options.lower_bound_iterations > 0) {
@@ -429,6 +429,14 @@ TspSummary solveTsp(const TspProblem& problem, const TspOptions& options) {
         count_edges(a, -1);
         eax.apply(a, best_child);
         a.refresh(m);
+        if (options.local_search_offspring) {
+          // Memetic step: 2-opt / Or-opt around the edges the crossover changed.
+          touched.clear();
+          for (const auto& [u, w] : best_child.removed) touched.insert(touched.end(), {u, w});
+          for (const auto& [u, w] : best_child.added) touched.insert(touched.end(), {u, w});
+          ls.run(a, touched, rng);
+          a.refresh(m);
+        }
         count_edges(a, +1);
         ++hash_count[a.hash];
       }

@@ -9,6 +9,10 @@
 // Priority classes are kept by construction: costs are Chisman's transformation restricted to
 // the class order (see tsp_model.hpp), under which every improving step keeps classes contiguous
 // and in order.
+//
+// Single-threaded and deterministic for a seed. Memory and set-up time grow as N^2 (the matrix,
+// the penalised costs and the population's edge counts), which is fine up to a few thousand
+// points. Measured quality: bench/bench_tsp.cpp.
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -63,7 +67,9 @@ struct TspOptions {
   /// decision: a run cut by the clock may differ from run to run. The generation and
   /// stagnation budgets are deterministic.
   double time_limit_s = 2.0;
-  int population = 0;                    ///< 0 = 100 (Nagata's default for small instances)
+  /// Tours in the population; 0 = 100 (GA-EAX's default). Fewer are used when the instance has
+  /// fewer distinct 2-opt/Or-opt local optima than that.
+  int population = 0;
   int children = 30;                     ///< offspring tried per crossover (Nch)
   int max_generations = 0;               ///< 0 = no limit
   /// Stop when the best length has not improved for this many generations; 0 = 1500 / children
@@ -73,6 +79,10 @@ struct TspOptions {
   int cross_class_neighbours = 5;        ///< candidates in each adjacent class (the open ends)
   /// Entropy-preserving selection (Nagata & Kobayashi 2013); false = greedy replacement.
   bool entropy_selection = true;
+  /// Run 2-opt / Or-opt on every accepted child, starting from the nodes the crossover touched.
+  /// Off by default: on TSPLIB it converges sooner but no closer (bench_tsp), as EAX children
+  /// are already near 2-opt optimal.
+  bool local_search_offspring = false;
   /// Subgradient iterations of the Held-Karp 1-tree lower bound; 0 = no bound.
   int lower_bound_iterations = 0;
   std::function<void(const TspProgress&)> progress;  ///< called once per generation if set

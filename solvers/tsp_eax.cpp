@@ -207,18 +207,24 @@ void Eax::rebuild() {
   }
 }
 
-void Eax::makeChild(int cycle, ChildEdges& child) {
+void Eax::makeChild(int cycle, ChildEdges& child) { makeChild(std::vector<int>{cycle}, child); }
+
+void Eax::makeChild(const std::vector<int>& cycles, ChildEdges& child) {
   ++stamp_;
   touched_.clear();
   delta_ = 0.0;
-  const int b = cycle_start_[static_cast<std::size_t>(cycle)];
-  const int e = cycle_start_[static_cast<std::size_t>(cycle) + 1];
-  const int len = e - b;
-  for (int i = 0; i < len; i += 2) {
-    removeEdge(cycle_nodes_[static_cast<std::size_t>(b + i)], cycle_nodes_[static_cast<std::size_t>(b + i + 1)]);
-  }
-  for (int i = 1; i < len; i += 2) {
-    addEdge(cycle_nodes_[static_cast<std::size_t>(b + i)], cycle_nodes_[static_cast<std::size_t>(b + (i + 1) % len)]);
+  // AB-cycles are edge-disjoint, so all A edges can go before any B edge comes in.
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int cycle : cycles) {
+      const int b = cycle_start_[static_cast<std::size_t>(cycle)];
+      const int len = cycle_start_[static_cast<std::size_t>(cycle) + 1] - b;
+      for (int i = pass; i < len; i += 2) {
+        const int u = cycle_nodes_[static_cast<std::size_t>(b + i)];
+        const int w = cycle_nodes_[static_cast<std::size_t>(b + (i + 1) % len)];
+        if (pass == 0) removeEdge(u, w);
+        else addEdge(u, w);
+      }
+    }
   }
   const Tour& a = *a_;
   const int n = a.n();

@@ -1,6 +1,7 @@
 #include "solvers/tsp_model.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 #include "core/error.hpp"
@@ -68,6 +69,7 @@ TspModel buildModel(const TspProblem& problem, const TspOptions& options) {
   // plain TSP keeps exact integer costs.
   m.penalty = mc > 2 ? static_cast<double>(n) * max_d + std::max(1.0, max_d) : 0.0;
   const double big = (mc + 1) * m.penalty;
+  if (!std::isfinite(big)) throw InputError("TSP: distances too large to order (the class penalty overflows)");
   m.eps = 1e-9 * std::max(1.0, max_d);
 
   m.cost.assign(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), 0.0);

@@ -67,6 +67,8 @@ class Eax {
   int prepare(const Tour& a, const Tour& b, Rng& rng);
   /// The child of A that takes AB-cycle `cycle` and merges its subtours.
   void makeChild(int cycle, ChildEdges& child);
+  /// The child of A that takes several AB-cycles at once (an E-set of more than one).
+  void makeChild(const std::vector<int>& cycles, ChildEdges& child);
   /// Turns A into the child.
   void apply(Tour& a, const ChildEdges& child) const;
 

@@ -338,6 +338,19 @@ TEST(Tsp, DifferentSeedsExploreDifferentlyButAllStayFeasible) {
   EXPECT_GT(std::unique(orders.begin(), orders.end()) - orders.begin(), 1);
 }
 
+TEST(Tsp, LocalSearchOnOffspringKeepsToursFeasibleAndOptimalOnSmallInstances) {
+  TspOptions o = quickOptions(4);
+  o.local_search_offspring = true;
+  for (RouteEnd end : {RouteEnd::kReturnToStart, RouteEnd::kOpen, RouteEnd::kFixedFinish}) {
+    const auto p = randomProblem(9, end, 3, 123);
+    const auto s = solveTsp(p, o);
+    EXPECT_TRUE(isFeasibleOrder(p, s.order));
+    EXPECT_NEAR(s.length_m, bruteForceLength(p), kLengthTolerance) << routeEndName(end);
+  }
+  const auto big = randomProblem(150, RouteEnd::kOpen, 3, 124);
+  EXPECT_TRUE(isFeasibleOrder(big, solveTsp(big, o).order));
+}
+
 TEST(Tsp, GreedySelectionAlsoSolvesSmallInstancesToOptimality) {
   TspOptions o = quickOptions(2);
   o.entropy_selection = false;
