@@ -59,8 +59,19 @@ std::vector<Trajectory> randomSegments(int count, unsigned seed) {
   return out;
 }
 
-Limits benchLimits() {
+// Tight limits (many segments violate something, peaks close to the bounds: the hard case)
+// and loose ones like the mav_trajectory_generation comparison (v 3.5, rates pi/2).
+Limits benchLimits(bool tight = true) {
   Limits l;
+  if (!tight) {
+    l.velocity_mps = 3.5;
+    l.acceleration_mps2 = 5.0;
+    l.roll_pitch_rate_radps = 1.5708;
+    l.yaw_rate_radps = 3.0;
+    l.tilt_rad = 0.7;
+    l.motor_thrust_fraction = 1.0;
+    return l;
+  }
   l.velocity_mps = 2.0;
   l.acceleration_mps2 = 2.0;
   l.roll_pitch_rate_radps = 1.0;
@@ -76,7 +87,7 @@ const Vehicle kVehicle = *Vehicle::fromPreset("cf21");
 // 1: verdicts plus every peak refined to 1e-4 of its limit (what `cfplan check` reports).
 void BM_CertifiedCheckPerSegment(benchmark::State& state) {
   static const std::vector<Trajectory> segments = randomSegments(1000, 42);
-  const Limits limits = benchLimits();
+  const Limits limits = benchLimits(state.range(1) != 0);
   FeasibilityOptions options;
   options.refine_peaks = state.range(0) != 0;
   std::size_t i = 0;
@@ -86,7 +97,8 @@ void BM_CertifiedCheckPerSegment(benchmark::State& state) {
   }
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations()));
 }
-BENCHMARK(BM_CertifiedCheckPerSegment)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+// Args: {refine peaks, tight limits}
+BENCHMARK(BM_CertifiedCheckPerSegment)->Args({0, 1})->Args({1, 1})->Args({0, 0})->Args({1, 0})->Unit(benchmark::kMicrosecond);
 
 double sampled(const FlatState& s, const std::string& name) {
   const FlatnessOutputs f = flatnessMap(s, kVehicle);
@@ -144,8 +156,13 @@ void agreementTable() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // --no-agreement skips the (slow) dense-sampling comparison, e.g. for profiling.
+  bool agreement = true;
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--no-agreement") agreement = false;
+  }
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
-  agreementTable();
+  if (agreement) agreementTable();
   return 0;
 }

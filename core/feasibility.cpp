@@ -58,7 +58,6 @@ PeakResult certifyMaximum(Enclose&& enclose, Value&& value, double T, double lim
   };
   consider(0.0);
   consider(T);
-  consider(0.5 * T);
   std::priority_queue<Box> heap;
   Interval whole = enclose(0.0, T);
   heap.push({std::isnan(whole.hi) ? std::numeric_limits<double>::infinity() : whole.hi, 0.0, T});
@@ -103,17 +102,23 @@ struct SegmentPolys {
   PowerPolynomial rate_num;                // |j x (a + g e3)|^2
 
   explicit SegmentPolys(const Segment& seg) {
+    // Derivative k of a degree-7 piece has degree 7 - k: drop its zero tail, which keeps
+    // the products (speed^2 has degree 12, not 14) and every Bernstein range small.
+    auto d = [](const Polynomial& q, int order) {
+      const Polynomial dq = q.derivative(order);
+      return PowerPolynomial(std::vector<double>(dq.c.begin(), dq.c.begin() + (kPolynomialCoefficients - order)));
+    };
     for (int k = 0; k < 3; ++k) {
       const Polynomial& q = seg.axes[static_cast<std::size_t>(k)];
-      p[k] = PowerPolynomial(q);
-      v[k] = PowerPolynomial(q.derivative(1));
-      a[k] = PowerPolynomial(q.derivative(2));
-      j[k] = PowerPolynomial(q.derivative(3));
-      s[k] = PowerPolynomial(q.derivative(4));
+      p[k] = d(q, 0);
+      v[k] = d(q, 1);
+      a[k] = d(q, 2);
+      j[k] = d(q, 3);
+      s[k] = d(q, 4);
     }
-    yaw = PowerPolynomial(seg.axes[3]);
-    yaw_rate = PowerPolynomial(seg.axes[3].derivative(1));
-    yaw_acc = PowerPolynomial(seg.axes[3].derivative(2));
+    yaw = d(seg.axes[3], 0);
+    yaw_rate = d(seg.axes[3], 1);
+    yaw_acc = d(seg.axes[3], 2);
     speed2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
     accel2 = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
     tz = a[2] + PowerPolynomial(std::vector<double>{kGravity_mps2});
@@ -130,6 +135,27 @@ struct SegmentPolys {
     return {{r(a[0]), r(a[1]), r(a[2])}, {r(j[0]), r(j[1]), r(j[2])}, {r(s[0]), r(s[1]), r(s[2])},
             r(yaw), r(yaw_rate), r(yaw_acc)};
   }
+
+  /// The interval flatness map over [t0, t1]. Yaw rate and both motor checks split the
+  /// segment at the same points, so the last few enclosures are kept and reused.
+  const detail::FlatResult<Interval>& flatness(double t0, double t1, const Vehicle& v) const {
+    for (const auto& e : cache_) {
+      if (e.t0 == t0 && e.t1 == t1) return e.result;
+    }
+    CacheEntry& slot = cache_[next_++ % cache_.size()];
+    slot.t0 = t0;
+    slot.t1 = t1;
+    slot.result = detail::flatness(enclose(t0, t1), v);
+    return slot.result;
+  }
+
+ private:
+  struct CacheEntry {
+    double t0 = -1.0, t1 = -1.0;
+    detail::FlatResult<Interval> result{};
+  };
+  mutable std::array<CacheEntry, 64> cache_{};
+  mutable std::size_t next_ = 0;
 };
 
 struct Spec {
@@ -229,7 +255,7 @@ void checkSegment(std::vector<LimitCheck>& out, const Segment& seg, double t_sta
   // yaw rate and motor thrusts: interval flatness map
   if (wanted("yaw_rate")) {
     Spec spec{"yaw_rate", "rad/s", limits.yaw_rate_radps, false};
-    auto enclose = [&](double a, double b) { return abs(detail::flatness(P.enclose(a, b), vehicle).omega_z); };
+    auto enclose = [&](double a, double b) { return abs(P.flatness(a, b, vehicle).omega_z); };
     auto value = [&](double t) {
       FlatnessOutputs f = flatnessMap(seg.state(t), vehicle);
       return f.defined ? std::abs(f.omega_B.z()) : std::numeric_limits<double>::infinity();
@@ -239,7 +265,7 @@ void checkSegment(std::vector<LimitCheck>& out, const Segment& seg, double t_sta
   if (wanted("motor_thrust_max")) {
     Spec spec{"motor_thrust_max", "N", f_max, false};
     auto enclose = [&](double a, double b) {
-      const auto m = detail::flatness(P.enclose(a, b), vehicle).motor;
+      const auto& m = P.flatness(a, b, vehicle).motor;
       Interval r = m[0];
       for (int k = 1; k < 4; ++k) r = Interval(std::max(r.lo, m[static_cast<std::size_t>(k)].lo), std::max(r.hi, m[static_cast<std::size_t>(k)].hi));
       return r;
@@ -253,7 +279,7 @@ void checkSegment(std::vector<LimitCheck>& out, const Segment& seg, double t_sta
   if (wanted("motor_thrust_min")) {
     Spec spec{"motor_thrust_min", "N", -f_min, true};
     auto enclose = [&](double a, double b) {
-      const auto m = detail::flatness(P.enclose(a, b), vehicle).motor;
+      const auto& m = P.flatness(a, b, vehicle).motor;
       Interval r = -m[0];
       for (int k = 1; k < 4; ++k) {
         const Interval n = -m[static_cast<std::size_t>(k)];

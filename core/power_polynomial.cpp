@@ -42,10 +42,20 @@ Interval bernsteinRange(const PowerPolynomial& p, double t0, double t1) {
   const std::size_t n1 = p.c.size();
   if (n1 == 0) return {0.0, 0.0};
   if (n1 == 1) return {p.c[0], p.c[0]};
-  // q(u) = p(t0 + h u): Taylor shift to t0 (Horner-like, O(n^2)), then scale by h^k.
-  std::vector<double> q(p.c);
-  for (std::size_t i = 0; i < n1; ++i) {
-    for (std::size_t k = n1 - 1; k > i; --k) q[k - 1] += t0 * q[k];
+  // Stack storage for the common degrees (the checker's are <= 20); heap beyond that.
+  std::array<double, 32> stack_q{};
+  std::vector<double> heap_q;
+  double* q = stack_q.data();
+  if (n1 > stack_q.size()) {
+    heap_q.resize(n1);
+    q = heap_q.data();
+  }
+  std::copy(p.c.begin(), p.c.end(), q);
+  // q(u) = p(t0 + h u): Taylor shift to t0 (O(n^2)), then scale coefficient k by h^k.
+  if (t0 != 0.0) {
+    for (std::size_t i = 0; i < n1; ++i) {
+      for (std::size_t k = n1 - 1; k > i; --k) q[k - 1] += t0 * q[k];
+    }
   }
   const double h = t1 - t0;
   double hk = 1.0;
@@ -53,20 +63,18 @@ Interval bernsteinRange(const PowerPolynomial& p, double t0, double t1) {
     q[k] *= hk;
     hk *= h;
   }
-  // Bernstein coefficients b_i = sum_{k<=i} C(i,k)/C(n,k) q_k, by the difference-table form:
-  // repeatedly accumulate, which is the same as the de Casteljau-style conversion.
+  // Bernstein coefficients b_i = sum_{k<=i} C(i,k)/C(n,k) q_k: divide by C(n,k), then n
+  // passes of running sums (the power-to-Bernstein conversion).
   const std::size_t n = n1 - 1;
-  // b = q / C(n, k) then prefix sums n times (standard power -> Bernstein conversion).
-  std::vector<double> b(n1);
   double binom = 1.0;  // C(n, k)
   for (std::size_t k = 0; k <= n; ++k) {
-    b[k] = q[k] / binom;
+    q[k] /= binom;
     binom = binom * static_cast<double>(n - k) / static_cast<double>(k + 1);
   }
   for (std::size_t level = 1; level <= n; ++level) {
-    for (std::size_t i = n; i >= level; --i) b[i] += b[i - 1];
+    for (std::size_t i = n; i >= level; --i) q[i] += q[i - 1];
   }
-  auto [lo, hi] = std::minmax_element(b.begin(), b.end());
+  auto [lo, hi] = std::minmax_element(q, q + n1);
   return {*lo, *hi};
 }
 
