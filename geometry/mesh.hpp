@@ -24,6 +24,9 @@ struct MeshReport {
   std::size_t polygons_read = 0;
   std::size_t degenerate_triangles_removed = 0;
   bool closed = false;             ///< every edge shared by exactly two triangles
+  bool self_intersection_checked = false;  ///< only closed meshes are checked
+  bool self_intersecting = false;  ///< two triangles cross (e.g. overlapping parts of a union)
+  bool inverted = false;           ///< closed, with its normals pointing inwards
   std::vector<std::string> warnings;
 };
 
@@ -37,5 +40,22 @@ TriangleMesh placeMesh(const TriangleMesh& mesh, const MeshShape& placement);
 
 /// R = Rz(yaw) Ry(pitch) Rx(roll), the mission file's rotation convention.
 Eigen::Matrix3d rotationFromRpy(const Eigen::Vector3d& roll_pitch_yaw);
+
+/// Closed and consistently oriented: every directed edge a->b is matched by as many b->a.
+/// (Counting undirected uses would call a union of touching closed boxes open.)
+bool isClosedAndOriented(const TriangleMesh& mesh);
+
+/// Volume enclosed by a closed mesh, negative when its normals point inwards.
+double signedVolume(const TriangleMesh& mesh);
+
+/// The same surface with every triangle's winding reversed (normals flipped).
+TriangleMesh flipped(TriangleMesh mesh);
+
+/// A closed, outward-oriented box mesh, each face split into `divisions` x `divisions` squares.
+TriangleMesh boxMesh(const Eigen::Vector3d& center_W, const Eigen::Vector3d& size, int divisions = 1);
+
+/// A closed, outward-oriented icosphere: 20 * 4^subdivisions triangles with corners on the
+/// sphere (so it lies inside the sphere, touching it at its vertices).
+TriangleMesh icosphere(const Eigen::Vector3d& center_W, double radius_m, int subdivisions);
 
 }  // namespace cfplan::geometry

@@ -1,12 +1,14 @@
-// The one file that includes CGAL's mesh readers.
+// The one file that includes CGAL: mesh reading, repair and the self-intersection check.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/IO/polygon_soup_io.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Surface_mesh.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <map>
 #include <utility>
 
 #include <Eigen/Geometry>
@@ -24,6 +26,26 @@ std::string lowerExtension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext;
+}
+
+// Only closed meshes: for them the inside test depends on it. Overlapping closed parts are
+// still a valid solid for the winding-number test (inside where any part is), so this is
+// a warning, not a refusal.
+void checkSelfIntersection(const TriangleMesh& mesh, MeshReport& report) {
+  std::vector<Point> points;
+  points.reserve(mesh.vertices.size());
+  for (const auto& v : mesh.vertices) points.emplace_back(v.x(), v.y(), v.z());
+  std::vector<std::array<std::size_t, 3>> triangles;
+  triangles.reserve(mesh.triangles.size());
+  for (const auto& t : mesh.triangles) {
+    triangles.push_back({static_cast<std::size_t>(t[0]), static_cast<std::size_t>(t[1]), static_cast<std::size_t>(t[2])});
+  }
+  // A closed mesh with a non-manifold vertex is no Surface_mesh: left unchecked.
+  if (!CGAL::Polygon_mesh_processing::is_polygon_soup_a_polygon_mesh(triangles)) return;
+  CGAL::Surface_mesh<Point> surface;
+  CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, triangles, surface);
+  report.self_intersection_checked = true;
+  report.self_intersecting = CGAL::Polygon_mesh_processing::does_self_intersect(surface);
 }
 
 }  // namespace
@@ -78,20 +100,18 @@ TriangleMesh readMesh(const std::string& path, MeshReport* report) {
   }
   if (mesh.triangles.empty()) throw InputError(path + ": mesh holds no triangle");
 
-  // Closed and consistently oriented: every directed edge a->b is matched by as many b->a.
-  // (Counting undirected uses would call a union of touching closed boxes open.)
-  std::map<std::pair<int, int>, int> directed;
-  for (const auto& t : mesh.triangles) {
-    for (int e = 0; e < 3; ++e) {
-      ++directed[{t[static_cast<std::size_t>(e)], t[static_cast<std::size_t>((e + 1) % 3)]}];
-    }
-  }
-  local.closed = std::all_of(directed.begin(), directed.end(), [&](const auto& kv) {
-    auto it = directed.find({kv.first.second, kv.first.first});
-    return it != directed.end() && it->second == kv.second;
-  });
+  local.closed = isClosedAndOriented(mesh);
   if (!local.closed) {
     local.warnings.push_back(path + ": mesh is not closed (or its triangles are not consistently oriented); distances are to its surface only, its inside is not detected");
+  } else {
+    local.inverted = signedVolume(mesh) < 0;
+    if (local.inverted) {
+      local.warnings.push_back(path + ": mesh normals point inwards; it is used as the solid it encloses");
+    }
+    checkSelfIntersection(mesh, local);
+    if (local.self_intersecting) {
+      local.warnings.push_back(path + ": mesh intersects itself; it is used as the union of the parts it encloses");
+    }
   }
   if (local.degenerate_triangles_removed > 0) {
     local.warnings.push_back(path + ": removed " + std::to_string(local.degenerate_triangles_removed) +
