@@ -28,6 +28,7 @@ int runMain(int argc, char** argv, std::ostream& out, std::ostream& err) {
   setupOrder(app, state, out, err);
   setupExport(app, state, out, err);
   setupInfo(app, state, out, err);
+  setupSolve(app, state, out, err);
   setupCheck(app, state, out, err);
 
   try {

@@ -33,6 +33,7 @@ void setupValidate(CLI::App& app, RunState& state, std::ostream& out, std::ostre
 void setupOrder(CLI::App& app, RunState& state, std::ostream& out, std::ostream& err);
 void setupExport(CLI::App& app, RunState& state, std::ostream& out, std::ostream& err);
 void setupInfo(CLI::App& app, RunState& state, std::ostream& out, std::ostream& err);
+void setupSolve(CLI::App& app, RunState& state, std::ostream& out, std::ostream& err);
 void setupCheck(CLI::App& app, RunState& state, std::ostream& out, std::ostream& err);
 
 }  // namespace cfplan::cli

@@ -532,7 +532,7 @@ class Reader {
     }
     if (const YAML::Node t = n["trajectory"]) {
       const std::string tpath = child(path, "trajectory");
-      if (checkMapping(t, tpath, {"objective", "backend", "time_weight", "time_limit", "max_iterations"})) {
+      if (checkMapping(t, tpath, {"objective", "backend", "time_weight", "time_limit", "max_iterations", "nlp_max_knots"})) {
         if (const YAML::Node o = t["objective"]) {
           if (o.IsScalar() && o.Scalar() == "fastest") m.solver.trajectory.objective = TrajectoryObjective::kFastest;
           else if (o.IsScalar() && o.Scalar() == "weighted") m.solver.trajectory.objective = TrajectoryObjective::kWeighted;
@@ -553,6 +553,12 @@ class Reader {
           if (auto v = integer(t["max_iterations"], child(tpath, "max_iterations"))) {
             if (*v < 1 || *v > 100000000) error(t["max_iterations"], child(tpath, "max_iterations"), "expected an integer >= 1");
             else m.solver.trajectory.max_iterations = static_cast<int>(*v);
+          }
+        }
+        if (t["nlp_max_knots"]) {
+          if (auto v = integer(t["nlp_max_knots"], child(tpath, "nlp_max_knots"))) {
+            if (*v < 0 || *v > 100000) error(t["nlp_max_knots"], child(tpath, "nlp_max_knots"), "expected an integer >= 0");
+            else m.solver.trajectory.nlp_max_knots = static_cast<int>(*v);
           }
         }
       }

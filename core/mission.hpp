@@ -109,6 +109,10 @@ struct TrajectorySettings {
   double time_weight = 500.0;          ///< weighted objective: J = snap + time_weight * T
   double time_limit_s = 10.0;          ///< budget for optimisation plus refinement
   int max_iterations = 200;
+  /// The fastest objective also runs the constrained NLP (times and knot derivatives, limits
+  /// at collocation points) when the trajectory has at most this many knots; above it the
+  /// segment-wise time refinement alone is used (the NLP grows cubically). 0 = never.
+  int nlp_max_knots = 30;
 };
 
 struct SolverSettings {

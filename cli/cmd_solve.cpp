@@ -1,0 +1,173 @@
+// `cfplan solve MISSION`: order + optimise + verify + export.
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <filesystem>
+#include <iomanip>
+#include <memory>
+#include <ostream>
+#include <sstream>
+
+#include "cli/app.hpp"
+#include "cli/json_util.hpp"
+#include "cli/mission_reader.hpp"
+#include "cli/pipeline.hpp"
+#include "core/error.hpp"
+#include "export/trajectory_io.hpp"
+
+namespace cfplan::cli {
+namespace {
+
+struct SolveOptions {
+  std::string mission;
+  std::optional<std::uint64_t> seed;
+  std::string output_dir;
+  std::string formats;  // comma-separated, overrides output.formats
+};
+
+const char* extensionOf(OutputFormat f) {
+  switch (f) {
+    case OutputFormat::kPoly4d: return ".poly4d";
+    case OutputFormat::kCompressed: return ".compressed";
+    case OutputFormat::kCsv: return ".csv";
+    case OutputFormat::kJson: return ".json";
+    case OutputFormat::kHeader: return ".h";
+  }
+  return "";
+}
+
+// File stem from the mission name: letters, digits, '-', '_' and '.' only.
+std::string stemFor(const Mission& m) {
+  std::string s;
+  for (char c : m.name) s += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.') ? c : '_';
+  return s.empty() ? "trajectory" : s;
+}
+
+std::vector<OutputFormat> parseFormats(const std::string& list) {
+  std::vector<OutputFormat> out;
+  std::stringstream ss(list);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    auto f = parseOutputFormat(item);
+    if (!f) throw InputError("--formats: unknown format '" + item + "', expected poly4d, compressed, csv, json or header");
+    if (std::find(out.begin(), out.end(), *f) == out.end()) out.push_back(*f);
+  }
+  if (out.empty()) throw InputError("--formats: expected at least one format");
+  return out;
+}
+
+std::string fmt(double v, int precision = 4) {
+  std::ostringstream s;
+  s << std::setprecision(precision) << v;
+  return s.str();
+}
+
+int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, std::ostream& err) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Mission mission = loadMissionOrThrow(o.mission);
+  if (!mission.obstacles.empty()) {
+    throw InputError(o.mission + ": obstacles: collision-free planning is not available in this build of cfplan solve; "
+                     "remove the obstacles or use a mission without them");
+  }
+  if (!o.formats.empty()) mission.output.formats = parseFormats(o.formats);
+  const std::string dir = o.output_dir.empty() ? mission.output.directory : o.output_dir;
+
+  PlanOptions plan_options;
+  plan_options.seed = o.seed;
+  const bool progress = progressAllowed(g);
+  if (progress) plan_options.progress = [&err](const std::string& s) { err << "\r\033[K" << s << "..." << std::flush; };
+  Plan plan = planMission(mission, plan_options);
+  if (progress) err << "\r\033[K" << std::flush;
+
+  const auto t_export = std::chrono::steady_clock::now();
+  firmware::WriteOptions w;
+  w.metadata.mission_name = mission.name;
+  w.metadata.vehicle_preset = mission.vehicle.preset;
+  w.metadata.limits = mission.limits;
+  w.metadata.seed = o.seed.value_or(mission.solver.seed);
+  w.memory.memory_bytes = mission.output.memory_bytes;
+  w.header_symbol = "cfplan_" + stemFor(mission);
+  for (char& c : w.header_symbol) {
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  }
+  std::vector<firmware::WriteResult> written;
+  for (OutputFormat f : mission.output.formats) {
+    const std::string path = (std::filesystem::path(dir) / (stemFor(mission) + extensionOf(f))).string();
+    written.push_back(firmware::writeTrajectoryFile(path, plan.trajectory, f, w));
+  }
+  plan.times.export_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_export).count();
+  plan.times.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  if (g.json) {
+    Json order = Json::array();
+    for (std::size_t w_index : plan.order) order.push_back(mission.waypoints[w_index].id);
+    Json checks = Json::array();
+    for (const auto& c : plan.report.checks) checks.push_back(toJson(c));
+    Json outputs = Json::array();
+    for (std::size_t k = 0; k < written.size(); ++k) {
+      for (const auto& f : written[k].files) {
+        outputs.push_back({{"format", formatName(f.format)}, {"path", f.path}, {"bytes", f.bytes}});
+      }
+      if (written[k].manifest_path) {
+        outputs.push_back({{"format", "manifest"}, {"path", *written[k].manifest_path}, {"bytes", std::filesystem::file_size(*written[k].manifest_path)}});
+      }
+    }
+    Json doc = {{"mission", mission.name},
+                {"order", order},
+                {"length_m", plan.length_m},
+                {"duration_s", plan.trajectory.duration_s()},
+                {"pieces", plan.trajectory.size()},
+                {"feasible", plan.report.feasible()},
+                {"checks", checks},
+                {"min_clearance_m", plan.min_clearance_m ? Json(*plan.min_clearance_m) : Json(nullptr)},
+                {"timings_s",
+                 {{"order", plan.times.order_s},
+                  {"trajectory", plan.times.trajectory_s},
+                  {"verify", plan.times.verify_s},
+                  {"export", plan.times.export_s},
+                  {"total", plan.times.total_s}}},
+                {"outputs", outputs},
+                {"seed", o.seed.value_or(mission.solver.seed)},
+                {"optimiser", plan.optimiser},
+                {"time_scale", plan.time_scale}};
+    out << doc.dump(2) << "\n";
+    return 0;
+  }
+  if (g.quiet) return 0;
+  out << o.mission << ": feasible, certified over the whole trajectory\n";
+  out << "  order      ";
+  for (std::size_t i = 0; i < plan.order.size(); ++i) out << (i ? " " : "") << mission.waypoints[plan.order[i]].id;
+  out << "\n  route      " << fmt(plan.length_m) << " m\n";
+  out << "  trajectory " << plan.trajectory.size() << " pieces, " << fmt(plan.trajectory.duration_s()) << " s\n";
+  out << "  peaks      ";
+  const char* sep = "";
+  for (const auto& c : plan.report.checks) {
+    if (c.name == "continuity" || c.name == "workspace") continue;
+    const bool lower = c.name == "thrust_min" || c.name == "motor_thrust_min";
+    out << sep << c.name << " " << fmt(c.peak) << (lower ? " >= " : " <= ") << fmt(c.limit) << " " << c.unit;
+    sep = ", ";
+  }
+  out << "\n  outputs   ";
+  for (const auto& r : written) {
+    for (const auto& f : r.files) out << " " << f.path << " (" << f.bytes << " B)";
+    if (r.manifest_path) out << " " << *r.manifest_path;
+  }
+  out << "\n  time       order " << fmt(plan.times.order_s, 3) << " s, trajectory " << fmt(plan.times.trajectory_s, 3)
+      << " s, verify " << fmt(plan.times.verify_s, 3) << " s, export " << fmt(plan.times.export_s, 3) << " s, total "
+      << fmt(plan.times.total_s, 3) << " s\n";
+  return 0;
+}
+
+}  // namespace
+
+void setupSolve(CLI::App& app, RunState& state, std::ostream& out, std::ostream& err) {
+  auto o = std::make_shared<SolveOptions>();
+  CLI::App* cmd = app.add_subcommand("solve", "order + optimise + verify + export a mission");
+  cmd->add_option("MISSION", o->mission, "mission file (YAML, cfplan: 1)")->required();
+  cmd->add_option("--seed", o->seed, "random seed (default: solver.seed)");
+  cmd->add_option("-o,--output", o->output_dir, "output folder (default: output.directory)");
+  cmd->add_option("--formats", o->formats, "comma-separated formats, e.g. poly4d,csv (default: output.formats)");
+  cmd->callback([o, &state, &out, &err] { state.exit_code = runSolve(*o, state.global, out, err); });
+}
+
+}  // namespace cfplan::cli

@@ -1,0 +1,46 @@
+#pragma once
+// The planning pipeline behind `cfplan solve`: order the waypoints, optimise the
+// trajectory, certify it, and say what each stage cost. Composes solvers/, geometry/ and
+// core/; printing and files stay in the subcommands.
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/feasibility.hpp"
+#include "core/mission.hpp"
+#include "core/trajectory.hpp"
+
+namespace cfplan::cli {
+
+struct PlanOptions {
+  std::optional<std::uint64_t> seed;  ///< overrides solver.seed
+  /// Called with a short status line while a stage runs (for a TTY progress display).
+  std::function<void(const std::string&)> progress;
+};
+
+struct StageTimes {
+  double order_s = 0.0;
+  double trajectory_s = 0.0;
+  double verify_s = 0.0;
+  double export_s = 0.0;
+  double total_s = 0.0;
+};
+
+struct Plan {
+  std::vector<std::size_t> order;      ///< indices into mission.waypoints, in flight order
+  double length_m = 0.0;               ///< route length start -> order -> finish
+  Trajectory trajectory;
+  FeasibilityReport report;            ///< certified, peaks refined
+  std::optional<double> min_clearance_m;
+  double min_clearance_time_s = 0.0;
+  std::string optimiser;               ///< which path produced the trajectory, one line
+  double time_scale = 1.0;             ///< stretch applied after optimisation to certify it
+  StageTimes times;
+};
+
+/// Orders, optimises and certifies. Throws PlanningError (exit 3) when no certified
+/// feasible trajectory is found within the budget, naming the limits that failed.
+Plan planMission(const Mission& mission, const PlanOptions& options);
+
+}  // namespace cfplan::cli
