@@ -1,0 +1,382 @@
+// The roadmap: nodes at the mission points, along the edges of every obstacle's inflated
+// bounding box (where shortest routes bend and where gaps between obstacles are) and at
+// quasi-random free points; each node joined to its nearest neighbours where the segment is
+// certified free. A segment is free when balls around points on it, each free of obstacles
+// (the distance is 1-Lipschitz), cover it: node clearances are computed once, so most short
+// edges need no query at all, and only stretches near obstacles are bisected.
+#include "geometry/routes.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <numeric>
+#include <queue>
+#include <thread>
+
+namespace cfplan::geometry {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct Counters {
+  std::size_t segment_checks = 0;
+  std::size_t distance_queries = 0;
+};
+
+/// Clearance beyond the inflation radius, capped (bigger balls than the cap are not needed).
+double clearance(const CollisionWorld& world, const Eigen::Vector3d& p, double inflation, double cap, Counters& c) {
+  ++c.distance_queries;
+  return world.pointDistance(p, inflation + cap) - inflation;
+}
+
+/// The ball cover of a segment whose end clearances are known.
+bool coverSegment(const CollisionWorld& world, const Eigen::Vector3d& a, double ra, const Eigen::Vector3d& b, double rb,
+                  double inflation, double resolution, Counters& c) {
+  ++c.segment_checks;
+  struct Piece {
+    Eigen::Vector3d a, b;
+    double ra, rb;
+  };
+  thread_local std::vector<Piece> stack;
+  stack.clear();
+  stack.push_back({a, b, ra, rb});
+  while (!stack.empty()) {
+    const Piece p = stack.back();
+    stack.pop_back();
+    if (p.ra <= 0 || p.rb <= 0) return false;
+    const double len = (p.b - p.a).norm();
+    if (p.ra + p.rb >= len) continue;
+    if (len < resolution) return false;
+    const Eigen::Vector3d m = 0.5 * (p.a + p.b);
+    const double rm = clearance(world, m, inflation, 0.5 * len, c);
+    stack.push_back({m, p.b, rm, p.rb});
+    stack.push_back({p.a, m, p.ra, rm});
+  }
+  return true;
+}
+
+double radicalInverse(std::uint64_t i, std::uint64_t base) {
+  double f = 1.0, r = 0.0;
+  while (i > 0) {
+    f /= static_cast<double>(base);
+    r += f * static_cast<double>(i % base);
+    i /= base;
+  }
+  return r;
+}
+
+/// Point k of the 3-D Halton sequence (bases 2, 3, 5), offset by the seed.
+Eigen::Vector3d halton(std::uint64_t seed, std::uint64_t k) {
+  const std::uint64_t i = 1 + (seed % 1000003) * 104729 + k;
+  return {radicalInverse(i, 2), radicalInverse(i, 3), radicalInverse(i, 5)};
+}
+
+class Roadmap {
+ public:
+  Roadmap(const CollisionWorld& world, double inflation, std::optional<Workspace> workspace, const RouteOptions& o)
+      : world_(world), inflation_(inflation), workspace_(std::move(workspace)), o_(o) {}
+
+  /// Mission points always become nodes (unusable ones simply get no edges).
+  void addPoint(const Eigen::Vector3d& p) { addNode(p, true); }
+
+  /// A sampled node, kept only where the inflated sphere fits and inside the workspace.
+  void addSample(const Eigen::Vector3d& p) { addNode(p, false); }
+
+  void addBoundsNodes() {
+    const double grow = inflation_ + o_.bounds_margin_m;
+    for (std::size_t i = 0; i < world_.size(); ++i) {
+      const ObstacleInfo& info = world_.info(i);
+      const Eigen::Vector3d lo = info.bounds_min_W - Eigen::Vector3d::Constant(grow);
+      const Eigen::Vector3d hi = info.bounds_max_W + Eigen::Vector3d::Constant(grow);
+      for (int axis = 0; axis < 3; ++axis) {
+        const int n = std::max(1, static_cast<int>(std::ceil((hi[axis] - lo[axis]) / o_.bounds_spacing_m)));
+        for (int corner = 0; corner < 4; ++corner) {  // the four box edges along `axis`
+          Eigen::Vector3d p;
+          const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+          p[a] = (corner & 1) ? hi[a] : lo[a];
+          p[b] = (corner & 2) ? hi[b] : lo[b];
+          // Corners belong to the x edges only, so that each is added once.
+          for (int k = (axis == 0 ? 0 : 1); k <= (axis == 0 ? n : n - 1); ++k) {
+            p[axis] = lo[axis] + (hi[axis] - lo[axis]) * k / n;
+            addSample(clampToWorkspace(p));
+          }
+        }
+      }
+    }
+  }
+
+  void addFreeSamples(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, int count, std::uint64_t stream) {
+    for (int k = 0; k < count; ++k) {
+      const Eigen::Vector3d u = halton(o_.seed + stream, static_cast<std::uint64_t>(k));
+      addSample(lo + u.cwiseProduct(hi - lo));
+    }
+  }
+
+  /// Joins every node from `first` on to its nearest neighbours (older nodes get the new
+  /// nodes as neighbours through the same symmetric edges).
+  void connect(std::size_t first, std::size_t mission_points) {
+    std::vector<std::pair<std::size_t, std::size_t>> candidates;
+    std::vector<std::pair<double, std::size_t>> near;
+    for (std::size_t i = first; i < nodes_.size(); ++i) {
+      if (clearance_[i] <= 0) continue;
+      near.clear();
+      for (std::size_t j = 0; j < nodes_.size(); ++j) {
+        if (j != i && clearance_[j] > 0) near.emplace_back((nodes_[j] - nodes_[i]).squaredNorm(), j);
+      }
+      const std::size_t k = std::min(near.size(), static_cast<std::size_t>(o_.neighbours) * (i < mission_points ? 2 : 1));
+      std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(k), near.end());
+      for (std::size_t n = 0; n < k; ++n) candidates.emplace_back(std::min(i, near[n].second), std::max(i, near[n].second));
+    }
+    std::sort(candidates.begin(), candidates.end());
+    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+    for (const auto& [i, j] : candidates) {
+      if (std::find_if(edges_[i].begin(), edges_[i].end(), [&](const auto& e) { return e.first == j; }) != edges_[i].end()) continue;
+      if (free(i, j, counters_)) {
+        const double w = (nodes_[i] - nodes_[j]).norm();
+        edges_[i].emplace_back(j, w);
+        edges_[j].emplace_back(i, w);
+        ++edge_count_;
+      }
+    }
+  }
+
+  bool free(std::size_t i, std::size_t j, Counters& c) const {
+    return coverSegment(world_, nodes_[i], clearance_[i], nodes_[j], clearance_[j], inflation_, o_.resolution_m, c);
+  }
+
+  /// Connected component of every node.
+  std::vector<std::size_t> components() const {
+    std::vector<std::size_t> comp(nodes_.size(), kNone);
+    std::size_t next = 0;
+    for (std::size_t s = 0; s < nodes_.size(); ++s) {
+      if (comp[s] != kNone) continue;
+      std::vector<std::size_t> stack{s};
+      comp[s] = next;
+      while (!stack.empty()) {
+        const std::size_t u = stack.back();
+        stack.pop_back();
+        for (const auto& [v, w] : edges_[u]) {
+          if (comp[v] == kNone) {
+            comp[v] = next;
+            stack.push_back(v);
+          }
+        }
+      }
+      ++next;
+    }
+    return comp;
+  }
+
+  /// Shortest-path predecessors from `source` (kNone where unreachable).
+  std::vector<std::size_t> dijkstra(std::size_t source) const {
+    std::vector<double> dist(nodes_.size(), kInf);
+    std::vector<std::size_t> prev(nodes_.size(), kNone);
+    using Item = std::pair<double, std::size_t>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+    dist[source] = 0;
+    open.emplace(0.0, source);
+    while (!open.empty()) {
+      const auto [d, u] = open.top();
+      open.pop();
+      if (d > dist[u]) continue;
+      for (const auto& [v, w] : edges_[u]) {
+        // Ties broken by the node index keep the result independent of edge order.
+        if (d + w < dist[v] || (d + w == dist[v] && u < prev[v])) {
+          if (d + w < dist[v]) open.emplace(d + w, v);
+          dist[v] = d + w;
+          prev[v] = u;
+        }
+      }
+    }
+    return prev;
+  }
+
+  /// Greedy line-of-sight shortcut of a node path: from each kept node, the farthest later
+  /// node it sees.
+  std::vector<Eigen::Vector3d> shortcut(const std::vector<std::size_t>& path, Counters& c) const {
+    std::vector<Eigen::Vector3d> out{nodes_[path.front()]};
+    std::size_t cur = 0;
+    while (cur + 1 < path.size()) {
+      std::size_t next = cur + 1;
+      for (std::size_t t = path.size() - 1; t > cur + 1; --t) {
+        if (free(path[cur], path[t], c)) {
+          next = t;
+          break;
+        }
+      }
+      out.push_back(nodes_[path[next]]);
+      cur = next;
+    }
+    return out;
+  }
+
+  const Eigen::Vector3d& node(std::size_t i) const { return nodes_[i]; }
+  std::size_t nodeCount() const { return nodes_.size(); }
+  std::size_t edgeCount() const { return edge_count_; }
+  const Counters& counters() const { return counters_; }
+  static constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+
+ private:
+  void addNode(const Eigen::Vector3d& p, bool always) {
+    const bool in_workspace = !workspace_ || workspace_->contains(p);
+    if (!always && !in_workspace) return;
+    const double c = clearance(world_, p, inflation_, kBallCap_m, counters_);
+    if (!always && c <= o_.resolution_m) return;
+    nodes_.push_back(p);
+    clearance_.push_back(always && !in_workspace ? 0.0 : c);
+    edges_.emplace_back();
+  }
+
+  Eigen::Vector3d clampToWorkspace(const Eigen::Vector3d& p) const {
+    if (!workspace_) return p;
+    return p.cwiseMax(workspace_->min_W).cwiseMin(workspace_->max_W);
+  }
+
+  static constexpr double kBallCap_m = 2.0;
+  const CollisionWorld& world_;
+  double inflation_;
+  std::optional<Workspace> workspace_;
+  RouteOptions o_;
+  std::vector<Eigen::Vector3d> nodes_;
+  std::vector<double> clearance_;
+  std::vector<std::vector<std::pair<std::size_t, double>>> edges_;
+  std::size_t edge_count_ = 0;
+  Counters counters_;
+};
+
+double polylineLength(const std::vector<Eigen::Vector3d>& line) {
+  double l = 0;
+  for (std::size_t k = 1; k < line.size(); ++k) l += (line[k] - line[k - 1]).norm();
+  return l;
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3d> RouteMap::path(std::size_t i, std::size_t j) const {
+  const std::size_t n = size();
+  if (i >= n || j >= n) return {};
+  if (i == j) return {points_[i]};
+  if (i < j) return paths_[i * n + j];
+  std::vector<Eigen::Vector3d> p = paths_[j * n + i];
+  std::reverse(p.begin(), p.end());
+  return p;
+}
+
+bool RouteMap::reachable(std::size_t i, std::size_t j) const { return std::isfinite(distance(i, j)); }
+
+std::vector<std::size_t> RouteMap::unreachableFrom(std::size_t origin) const {
+  std::vector<std::size_t> out;
+  for (std::size_t j = 0; j < size(); ++j) {
+    if (j != origin && !reachable(origin, j)) out.push_back(j);
+  }
+  return out;
+}
+
+RouteMap buildRoutes(const CollisionWorld& world, std::vector<Eigen::Vector3d> points, double inflation_m,
+                     std::optional<Workspace> workspace, const RouteOptions& options) {
+  const std::size_t n = points.size();
+  Roadmap map(world, inflation_m, workspace, options);
+  for (const auto& p : points) map.addPoint(p);
+
+  Eigen::Vector3d lo, hi;
+  if (workspace) {
+    lo = workspace->min_W;
+    hi = workspace->max_W;
+  } else {
+    lo = world.boundsMin();
+    hi = world.boundsMax();
+    for (const auto& p : points) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    const Eigen::Vector3d pad = Eigen::Vector3d::Constant(inflation_m + 0.5);
+    lo -= pad;
+    hi += pad;
+  }
+  if (!world.empty()) {
+    map.addBoundsNodes();
+    map.addFreeSamples(lo, hi, options.free_samples, 0);
+  }
+  map.connect(0, n);
+
+  // Points cut off from the first by the sampling rather than by the obstacles get denser
+  // nodes around them, in growing cubes.
+  for (int round = 0; round < options.repair_rounds && !world.empty() && n > 1; ++round) {
+    const auto comp = map.components();
+    std::vector<std::size_t> cut_off;
+    for (std::size_t j = 1; j < n; ++j) {
+      if (comp[j] != comp[0]) cut_off.push_back(j);
+    }
+    if (cut_off.empty()) break;
+    if (cut_off.size() * 2 > n) cut_off.push_back(0);  // perhaps the first one is the stranded one
+    const std::size_t first_new = map.nodeCount();
+    const double half = 0.5 * std::pow(2.0, round);
+    for (std::size_t j : cut_off) {
+      Eigen::Vector3d a = points[j] - Eigen::Vector3d::Constant(half), b = points[j] + Eigen::Vector3d::Constant(half);
+      if (workspace) {
+        a = a.cwiseMax(workspace->min_W);
+        b = b.cwiseMin(workspace->max_W);
+      }
+      map.addFreeSamples(a, b, options.repair_samples, 1 + static_cast<std::uint64_t>(round) * 7919 + j);
+    }
+    map.connect(first_new, n);
+  }
+
+  RouteMap out;
+  out.points_ = points;
+  out.distances_ = Eigen::MatrixXd::Constant(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n), kInf);
+  out.paths_.assign(n * n, {});
+  const auto comp = map.components();
+  unsigned threads = options.threads > 0 ? static_cast<unsigned>(options.threads) : std::max(1u, std::thread::hardware_concurrency());
+  threads = std::min<unsigned>(threads, static_cast<unsigned>(std::max<std::size_t>(1, n)));
+  std::vector<Counters> counters(threads);
+  std::atomic<std::size_t> next_row{0};
+  auto work = [&](unsigned worker) {
+    for (std::size_t i = next_row++; i < n; i = next_row++) {
+      out.distances_(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)) = 0.0;
+      bool any = false;
+      for (std::size_t j = i + 1; j < n; ++j) any = any || comp[j] == comp[i];
+      if (!any) continue;
+      const auto prev = map.dijkstra(i);
+      for (std::size_t j = i + 1; j < n; ++j) {
+        if (comp[j] != comp[i]) continue;
+        std::vector<std::size_t> nodes;
+        for (std::size_t v = j; v != Roadmap::kNone; v = prev[v]) nodes.push_back(v);
+        std::reverse(nodes.begin(), nodes.end());
+        auto line = map.shortcut(nodes, counters[worker]);
+        const double length = polylineLength(line);
+        out.distances_(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = length;
+        out.distances_(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(i)) = length;
+        out.paths_[i * n + j] = std::move(line);
+      }
+    }
+  };
+  if (threads <= 1) {
+    work(0);
+  } else {
+    std::vector<std::thread> pool;
+    for (unsigned w = 0; w < threads; ++w) pool.emplace_back(work, w);
+    for (auto& t : pool) t.join();
+  }
+  out.stats_.nodes = map.nodeCount();
+  out.stats_.edges = map.edgeCount();
+  out.stats_.segment_checks = map.counters().segment_checks;
+  out.stats_.distance_queries = map.counters().distance_queries;
+  for (const auto& c : counters) {
+    out.stats_.segment_checks += c.segment_checks;
+    out.stats_.distance_queries += c.distance_queries;
+  }
+  return out;
+}
+
+bool segmentFree(const CollisionWorld& world, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double inflation_m,
+                 double resolution_m) {
+  Counters c;
+  const double cap = 0.5 * (b - a).norm() + resolution_m;
+  return coverSegment(world, a, clearance(world, a, inflation_m, cap, c), b, clearance(world, b, inflation_m, cap, c),
+                      inflation_m, resolution_m, c);
+}
+
+}  // namespace cfplan::geometry
