@@ -90,6 +90,24 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
   for (char& c : w.header_symbol) {
     if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
   }
+  // What the Crazyflie flies is the firmware table, not the double-precision trajectory:
+  // decode each firmware format as the firmware would and certify that too.
+  Json exported_checks = Json::array();
+  for (OutputFormat f : mission.output.formats) {
+    if (f != OutputFormat::kPoly4d && f != OutputFormat::kCompressed) continue;
+    const std::string bytes = firmware::serialiseTrajectory(plan.trajectory, f, w);
+    const firmware::LoadedTrajectory decoded = firmware::parseTrajectory(bytes, f, formatName(f));
+    const FeasibilityReport r = checkFeasibility(decoded.trajectory, mission.vehicle, mission.limits, mission.workspace);
+    exported_checks.push_back({{"format", formatName(f)}, {"feasible", r.feasible()}});
+    if (!r.feasible()) {
+      std::string failed;
+      for (const auto& c : r.checks) {
+        if (!c.ok()) failed += (failed.empty() ? "" : ", ") + c.name;
+      }
+      throw PlanningError(o.mission + ": the " + formatName(f) + " table is not certified after the format's rounding (" + failed +
+                          "); raise solver.trajectory.limit_margin");
+    }
+  }
   std::vector<firmware::WriteResult> written;
   for (OutputFormat f : mission.output.formats) {
     const std::string path = (std::filesystem::path(dir) / (stemFor(mission) + extensionOf(f))).string();
@@ -127,6 +145,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
                   {"export", plan.times.export_s},
                   {"total", plan.times.total_s}}},
                 {"outputs", outputs},
+                {"exported_checks", exported_checks},
                 {"seed", o.seed.value_or(mission.solver.seed)},
                 {"optimiser", plan.optimiser},
                 {"time_scale", plan.time_scale}};

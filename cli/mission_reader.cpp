@@ -532,7 +532,7 @@ class Reader {
     }
     if (const YAML::Node t = n["trajectory"]) {
       const std::string tpath = child(path, "trajectory");
-      if (checkMapping(t, tpath, {"objective", "backend", "time_weight", "time_limit", "max_iterations", "nlp_max_knots"})) {
+      if (checkMapping(t, tpath, {"objective", "backend", "time_weight", "time_limit", "max_iterations", "nlp_max_knots", "limit_margin"})) {
         if (const YAML::Node o = t["objective"]) {
           if (o.IsScalar() && o.Scalar() == "fastest") m.solver.trajectory.objective = TrajectoryObjective::kFastest;
           else if (o.IsScalar() && o.Scalar() == "weighted") m.solver.trajectory.objective = TrajectoryObjective::kWeighted;
@@ -553,6 +553,12 @@ class Reader {
           if (auto v = integer(t["max_iterations"], child(tpath, "max_iterations"))) {
             if (*v < 1 || *v > 100000000) error(t["max_iterations"], child(tpath, "max_iterations"), "expected an integer >= 1");
             else m.solver.trajectory.max_iterations = static_cast<int>(*v);
+          }
+        }
+        if (t["limit_margin"]) {
+          if (auto v = numberAtLeast(t["limit_margin"], child(tpath, "limit_margin"), 0.0, false)) {
+            if (*v >= 0.5) error(t["limit_margin"], child(tpath, "limit_margin"), "expected a fraction in [0, 0.5), got " + t["limit_margin"].Scalar());
+            else m.solver.trajectory.limit_margin = *v;
           }
         }
         if (t["nlp_max_knots"]) {

@@ -24,10 +24,21 @@ bool isLowerCheck(const LimitCheck& c) { return c.name == "thrust_min" || c.name
 // above 1 for anything not proven. Uses verdict-only checking (fast); peaks are refined
 // once at the end.
 solvers::FeasibilityOracle certifiedOracle(const Mission& m) {
-  return [&m](const Trajectory& t) {
+  // Aim inside the limits by the margin (see TrajectorySettings::limit_margin).
+  const double keep = 1.0 - m.solver.trajectory.limit_margin;
+  Limits limits = m.limits;
+  limits.velocity_mps *= keep;
+  limits.acceleration_mps2 *= keep;
+  limits.roll_pitch_rate_radps *= keep;
+  limits.yaw_rate_radps *= keep;
+  limits.tilt_rad *= keep;
+  limits.motor_thrust_fraction *= keep;
+  Vehicle vehicle = m.vehicle;
+  vehicle.motor_thrust_min_N += (1.0 - keep) * (vehicle.hoverMotorThrust_N() - vehicle.motor_thrust_min_N);
+  return [limits, vehicle, &m](const Trajectory& t) {
     FeasibilityOptions o;
     o.refine_peaks = false;
-    const FeasibilityReport r = checkFeasibility(t, m.vehicle, m.limits, m.workspace, o);
+    const FeasibilityReport r = checkFeasibility(t, vehicle, limits, m.workspace, o);
     double worst = 0.0;
     for (const auto& c : r.checks) {
       double ratio = 0.0;
@@ -111,6 +122,19 @@ Plan planMission(const Mission& mission, const PlanOptions& options) {
   for (std::size_t node : tour.order) plan.order.push_back(node - 1);
   plan.length_m = tour.length_m;
   plan.times.order_s = since(t0);
+
+  // Hovering must be possible at all, or no timing can help.
+  {
+    const double f_hover = mission.vehicle.hoverMotorThrust_N();
+    const double f_max = mission.limits.motor_thrust_fraction * mission.vehicle.motor_thrust_max_N;
+    if (f_hover >= f_max || f_hover <= mission.vehicle.motor_thrust_min_N) {
+      std::ostringstream m;
+      m << mission.file << ": motor_thrust_max: hovering needs " << f_hover << " N per motor, but the limits allow "
+        << mission.vehicle.motor_thrust_min_N << " .. " << f_max << " N (motor_thrust_fraction " << mission.limits.motor_thrust_fraction
+        << " x motor_thrust_max " << mission.vehicle.motor_thrust_max_N << " N): no trajectory can be feasible";
+      throw PlanningError(m.str());
+    }
+  }
 
   // 2. trajectory: min-snap knots, time allocation, then the smallest stretch that the
   //    certified checker accepts.

@@ -361,13 +361,18 @@ FeasibilityReport checkFeasibility(const Trajectory& trajectory, const Vehicle& 
 
   // continuity of position .. jerk (all four axes) at the joins
   for (const JoinContinuity& j : trajectory.continuity()) {
+    static const char* kUnits[4] = {"m", "m/s", "m/s^2", "m/s^3"};
+    std::size_t worst = 0;
+    for (std::size_t k = 1; k < 4; ++k) {
+      if (j.jump[k] / o.continuity_tolerance[k] > j.jump[worst] / o.continuity_tolerance[worst]) worst = k;
+    }
     LimitCheck c;
     c.name = "continuity";
-    c.unit = "";
-    c.limit = o.continuity_tolerance;
+    c.unit = kUnits[worst];
+    c.limit = o.continuity_tolerance[worst];
     c.segment = j.join + 1;
     c.time_s = trajectory.startTime(j.join + 1);
-    c.peak = c.attained = *std::max_element(j.jump.begin(), j.jump.begin() + 4);
+    c.peak = c.attained = j.jump[worst];
     c.verdict = c.peak > c.limit ? Verdict::kViolated : Verdict::kSatisfied;
     report.per_segment.push_back(c);
   }
@@ -407,7 +412,8 @@ FeasibilityReport checkFeasibility(const Trajectory& trajectory, const Vehicle& 
       if (name == "continuity") {
         LimitCheck c;
         c.name = name;
-        c.limit = o.continuity_tolerance;
+        c.limit = o.continuity_tolerance[0];
+        c.unit = "m";
         report.checks.push_back(c);
       }
       continue;

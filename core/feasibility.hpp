@@ -4,6 +4,7 @@
 // satisfied (an enclosure proves it over the whole segment, within kRelativeTolerance),
 // violated (a witness time where the value exceeds the limit) or indeterminate (the
 // subdivision budget ran out before either could be shown — never silently "satisfied").
+#include <array>
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -44,8 +45,13 @@ struct FeasibilityOptions {
   bool refine_peaks = true;
   /// Subintervals examined per segment and limit before the verdict is indeterminate.
   int max_subintervals = 4096;
-  /// Jumps of position .. jerk at the joins above this (m, m/s, ...) are violations.
-  double continuity_tolerance = 1e-6;
+  /// Jumps of position, velocity, acceleration and jerk at the joins above these (m, m/s,
+  /// m/s^2, m/s^3; yaw in rad and its rates) are violations. They leave room for the
+  /// firmware formats' quantisation (float32; compressed: 1 mm control points, where one
+  /// unit of a 7th-degree piece of 0.75 s is already 9 mm/s of velocity, 0.075 m/s^2 of
+  /// acceleration and 0.5 m/s^3 of jerk). A 0.5 m/s^2 step is a 3 degree tilt step and a
+  /// 5 m/s^3 jerk step a body-rate feed-forward step of about 0.5 rad/s at hover thrust.
+  std::array<double, 4> continuity_tolerance{1e-3, 2e-2, 0.5, 5.0};
   /// Collective thrust must stay above this fraction of g: below it the attitude is
   /// undefined (free fall) and the Crazyflie cannot follow.
   double min_thrust_fraction_of_g = 0.1;

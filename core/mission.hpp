@@ -113,6 +113,9 @@ struct TrajectorySettings {
   /// at collocation points) when the trajectory has at most this many knots; above it the
   /// segment-wise time refinement alone is used (the NLP grows cubically). 0 = never.
   int nlp_max_knots = 30;
+  /// The optimiser aims this fraction inside every limit, so that the firmware formats'
+  /// rounding (float32, compressed millimetres) cannot push a peak over it.
+  double limit_margin = 0.01;
 };
 
 struct SolverSettings {

@@ -267,6 +267,15 @@ CompressedEncoding planCompressed(const Trajectory& trajectory, std::size_t firs
           stored[2] = p2.value;
           decoded[2] = decodeStored(p2.value, a);
           report.acceleration_matched[ua] = p2.on_target;
+          // And jerk through P3 where the piece is 7th degree (a cubic's P3 is its end).
+          if (n >= 7 && smoothUpTo(trajectory, i, a, 3)) {
+            const double jerk = derivativeAtEnd(previous.axes[ua], previous.duration_s, 3);
+            const double t3 = duration_f * duration_f * duration_f / (dn * (dn - 1.0) * (dn - 2.0));
+            const double target3 = jerk * t3 + 3.0 * decoded[2] - 3.0 * decoded[1] + decoded[0];
+            const auto p3 = nearestWithinOneUnit(target3, exact[3], a, i, "control point P3");
+            stored[3] = p3.value;
+            decoded[3] = decodeStored(p3.value, a);
+          }
         }
       }
       for (int j = 1; j <= n; ++j) points.push_back(stored[static_cast<std::size_t>(j)]);

@@ -1,0 +1,163 @@
+// End-to-end `cfplan check`: verdicts, exit codes, JSON and JUnit XML.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "support/run_binary.hpp"
+
+namespace cfplan {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::runCfplan;
+
+// A rest-to-rest straight line of length L over T seconds along x at z = 1 (peak speed
+// 2.1875 L / T), as a Crazyswarm CSV.
+std::string lineCsv(double L, double T) {
+  const double k[8] = {0, 0, 0, 0, 35, -84, 70, -20};
+  std::ostringstream s;
+  s.precision(17);
+  s << "duration";
+  for (const char* a : {"x", "y", "z", "yaw"})
+    for (int i = 0; i < 8; ++i) s << "," << a << "^" << i;
+  s << "\n" << T;
+  for (int i = 0; i < 8; ++i) s << "," << L * k[i] / std::pow(T, i);
+  for (int i = 0; i < 8; ++i) s << ",0";
+  s << ",1";
+  for (int i = 1; i < 8; ++i) s << ",0";
+  for (int i = 0; i < 8; ++i) s << ",0";
+  s << "\n";
+  return s.str();
+}
+
+class CheckCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("cfplan-check-" + std::to_string(::getpid()) + "-" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+    write("slow.csv", lineCsv(2.0, 6.0));   // peak 0.73 m/s
+    write("fast.csv", lineCsv(2.0, 1.0));   // peak 4.4 m/s, 15 m/s^2
+    write("broken.csv", "duration,x^0\n1.0,2,3\n");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  void write(const std::string& name, const std::string& text) { std::ofstream(dir_ / name) << text; }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+
+TEST_F(CheckCli, FeasibleFileExitsZeroAndReportsEveryCheck) {
+  auto r = runCfplan("check --json '" + path("slow.csv") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto doc = nlohmann::json::parse(r.out);
+  ASSERT_EQ(doc["files"].size(), 1u);
+  EXPECT_EQ(doc["files"][0]["status"], "feasible");
+  bool saw_velocity = false;
+  for (const auto& c : doc["files"][0]["checks"]) {
+    EXPECT_TRUE(c.contains("name") && c.contains("peak") && c.contains("limit") && c.contains("time_s") && c.contains("ok"));
+    EXPECT_TRUE(c["ok"].get<bool>()) << c.dump();
+    if (c["name"] == "velocity") {
+      saw_velocity = true;
+      EXPECT_NEAR(c["peak"].get<double>(), 2.1875 * 2.0 / 6.0, 1e-3);
+    }
+  }
+  EXPECT_TRUE(saw_velocity);
+}
+
+TEST_F(CheckCli, InfeasibleFileExitsOneWithAWitness) {
+  auto r = runCfplan("check --json '" + path("fast.csv") + "'");
+  ASSERT_EQ(r.exit_code, 1) << r.err;
+  auto doc = nlohmann::json::parse(r.out);
+  EXPECT_EQ(doc["files"][0]["status"], "infeasible");
+  for (const auto& c : doc["files"][0]["checks"]) {
+    if (c["name"] == "velocity") {
+      EXPECT_FALSE(c["ok"].get<bool>());
+      EXPECT_EQ(c["verdict"], "violated");
+      EXPECT_NEAR(c["time_s"].get<double>(), 0.5, 0.01);
+      EXPECT_GT(c["attained"].get<double>(), c["limit"].get<double>());
+    }
+  }
+}
+
+TEST_F(CheckCli, UnreadableInputExitsTwoButTheOthersAreStillChecked) {
+  auto r = runCfplan("check --json -j 2 '" + path("slow.csv") + "' '" + path("broken.csv") + "' '" + path("fast.csv") + "' '" +
+                     path("missing.csv") + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  auto doc = nlohmann::json::parse(r.out);
+  ASSERT_EQ(doc["files"].size(), 4u);
+  EXPECT_EQ(doc["files"][0]["status"], "feasible");
+  EXPECT_EQ(doc["files"][1]["status"], "error");
+  EXPECT_NE(doc["files"][1]["message"].get<std::string>().find("broken.csv"), std::string::npos);
+  EXPECT_EQ(doc["files"][2]["status"], "infeasible");
+  EXPECT_EQ(doc["files"][3]["status"], "error");
+  EXPECT_EQ(doc["summary"]["error"], 2);
+}
+
+TEST_F(CheckCli, TimescaleSlowsAFastFileDownUntilItIsFeasible) {
+  // At timescale 6 the 1 s line takes 6 s, like slow.csv.
+  EXPECT_EQ(runCfplan("check --quiet --timescale 6 '" + path("fast.csv") + "'").exit_code, 0);
+  EXPECT_EQ(runCfplan("check --quiet --timescale 0.5 '" + path("slow.csv") + "'").exit_code, 1);
+}
+
+TEST_F(CheckCli, LimitOverridesAndTheirErrors) {
+  EXPECT_EQ(runCfplan("check --quiet --limit velocity=0.5 '" + path("slow.csv") + "'").exit_code, 1);
+  EXPECT_EQ(runCfplan("check --quiet --limit velocity=5 --limit acceleration=20 --limit tilt=1.5 --limit roll_pitch_rate=20 "
+                      "--vehicle cf21bl '" + path("fast.csv") + "'")
+                .exit_code,
+            0);
+  auto bad = runCfplan("check --limit speed=1 '" + path("slow.csv") + "'");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("speed"), std::string::npos);
+  EXPECT_EQ(runCfplan("check --limit velocity=-1 '" + path("slow.csv") + "'").exit_code, 2);
+  EXPECT_EQ(runCfplan("check --vehicle cf9 '" + path("slow.csv") + "'").exit_code, 2);
+}
+
+TEST_F(CheckCli, MissionLimitsApply) {
+  write("strict.yaml", "cfplan: 1\nlimits: {velocity: 0.3}\nstart: {position: [0, 0, 1]}\nwaypoints: [{id: a, position: [1, 0, 1]}]\n");
+  EXPECT_EQ(runCfplan("check --quiet --mission '" + path("strict.yaml") + "' '" + path("slow.csv") + "'").exit_code, 1);
+  EXPECT_EQ(runCfplan("check --quiet --mission '" + path("nope.yaml") + "' '" + path("slow.csv") + "'").exit_code, 2);
+}
+
+TEST_F(CheckCli, JunitReportHasOneTestcasePerFileAndFailureDetails) {
+  const std::string xml_path = path("report.xml");
+  auto r = runCfplan("check --quiet --junit '" + xml_path + "' '" + path("slow.csv") + "' '" + path("fast.csv") + "' '" +
+                     path("broken.csv") + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  std::ifstream in(xml_path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string xml = ss.str();
+  ASSERT_FALSE(xml.empty());
+  EXPECT_EQ(xml.rfind("<?xml", 0), 0u);
+  auto count = [&](const std::string& needle) {
+    std::size_t n = 0;
+    for (std::size_t at = xml.find(needle); at != std::string::npos; at = xml.find(needle, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count("<testsuites"), 1u);
+  EXPECT_EQ(count("</testsuites>"), 1u);
+  EXPECT_EQ(count("<testsuite "), 1u);
+  EXPECT_EQ(count("<testcase "), 3u);
+  EXPECT_EQ(count("<failure "), 1u);
+  EXPECT_EQ(count("<error "), 1u);
+  EXPECT_NE(xml.find("tests=\"3\" failures=\"1\" errors=\"1\""), std::string::npos) << xml;
+  EXPECT_NE(xml.find("velocity violated"), std::string::npos);
+  // The feasible file's testcase closes itself; the other two have bodies.
+  EXPECT_EQ(count("</testcase>"), 2u);
+  EXPECT_EQ(count("</failure>"), 1u);
+}
+
+TEST_F(CheckCli, HumanTableGoesToStdout) {
+  auto r = runCfplan("check '" + path("fast.csv") + "'");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.out.find("infeasible"), std::string::npos);
+  EXPECT_NE(r.out.find("velocity"), std::string::npos);
+  EXPECT_NE(r.out.find("violated"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace cfplan

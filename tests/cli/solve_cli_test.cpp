@@ -1,0 +1,136 @@
+// End-to-end `cfplan solve` on bundled and hand-made missions.
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "support/run_binary.hpp"
+
+namespace cfplan {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::runCfplan;
+using testing::slurp;
+
+class SolveCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("cfplan-solve-" + std::to_string(::getpid()) + "-" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  void write(const std::string& name, const std::string& text) { std::ofstream(dir_ / name) << text; }
+  fs::path dir_;
+};
+
+TEST_F(SolveCli, SolvesTheFigureEightIntoCertifiedOutputsOfEveryFormat) {
+  auto r = runCfplan("solve --json missions/figure8.yaml -o '" + path("out") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto doc = nlohmann::json::parse(r.out);
+  for (const char* key : {"order", "length_m", "duration_s", "pieces", "feasible", "checks", "min_clearance_m", "timings_s", "outputs"}) {
+    EXPECT_TRUE(doc.contains(key)) << key;
+  }
+  EXPECT_TRUE(doc["feasible"].get<bool>());
+  EXPECT_EQ(doc["order"].size(), 7u);
+  EXPECT_TRUE(doc["min_clearance_m"].is_null());
+  for (const char* stage : {"order", "trajectory", "verify", "export", "total"}) EXPECT_TRUE(doc["timings_s"].contains(stage));
+  for (const auto& c : doc["checks"]) EXPECT_TRUE(c["ok"].get<bool>()) << c.dump();
+  std::set<std::string> formats;
+  for (const auto& o : doc["outputs"]) {
+    formats.insert(o["format"].get<std::string>());
+    EXPECT_TRUE(fs::exists(o["path"].get<std::string>()));
+    EXPECT_EQ(fs::file_size(o["path"].get<std::string>()), o["bytes"].get<std::size_t>());
+  }
+  EXPECT_EQ(formats, (std::set<std::string>{"poly4d", "compressed", "csv", "json", "header"}));
+  // Every readable output passes the independent `cfplan check` against the same mission.
+  for (const char* ext : {".csv", ".json", ".poly4d", ".compressed"}) {
+    auto c = runCfplan("check --quiet --mission missions/figure8.yaml '" + path("out") + "/figure8" + ext + "'");
+    EXPECT_EQ(c.exit_code, 0) << ext << "\n" << c.err;
+  }
+}
+
+TEST_F(SolveCli, SameSeedGivesByteIdenticalOutputs) {
+  write("m.yaml", R"(cfplan: 1
+name: repeat
+start: {position: [0, 0, 1]}
+waypoints:
+  - {id: a, position: [1, 1, 1], priority: 1}
+  - {id: b, position: [-1, 1, 1.5], priority: 1}
+  - {id: c, position: [1, -1, 0.8], priority: 2}
+  - {id: d, position: [-1, -1, 1.2], priority: 2}
+  - {id: e, position: [0, 1.5, 1], priority: 2}
+solver: {seed: 5}
+)");
+  ASSERT_EQ(runCfplan("solve --quiet '" + path("m.yaml") + "' -o '" + path("a") + "'").exit_code, 0);
+  ASSERT_EQ(runCfplan("solve --quiet '" + path("m.yaml") + "' -o '" + path("b") + "'").exit_code, 0);
+  int compared = 0;
+  for (const auto& e : fs::directory_iterator(dir_ / "a")) {
+    const fs::path other = dir_ / "b" / e.path().filename();
+    ASSERT_TRUE(fs::exists(other)) << other;
+    EXPECT_EQ(slurp(e.path().string()), slurp(other.string())) << e.path().filename();
+    ++compared;
+  }
+  EXPECT_EQ(compared, 5);
+}
+
+TEST_F(SolveCli, HoldsYawTargetsAndPrioritiesAreRespected) {
+  write("m.yaml", R"(cfplan: 1
+name: holds
+start: {position: [0, 0, 1], yaw: 3.0}
+finish: last
+waypoints:
+  - {id: late, position: [2, 0, 1], priority: 2}
+  - {id: early, position: [0, 2, 1], yaw: -3.0, hold: 1.0}
+solver: {order: optimize}
+output: {formats: [json]}
+)");
+  auto r = runCfplan("solve --json '" + path("m.yaml") + "' -o '" + path("out") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto doc = nlohmann::json::parse(r.out);
+  EXPECT_EQ(doc["order"], (nlohmann::json{"early", "late"}));
+  auto traj = nlohmann::json::parse(slurp(path("out") + "/holds.json"));
+  // One piece is the 1 s hover: constant polynomials.
+  int hover = 0;
+  for (const auto& p : traj["pieces"]) {
+    bool constant = true;
+    for (const char* axis : {"x", "y", "z", "yaw"}) {
+      for (std::size_t k = 1; k < p[axis].size(); ++k) constant &= p[axis][k].get<double>() == 0.0;
+    }
+    if (constant && std::abs(p["duration"].get<double>() - 1.0) < 1e-12) {
+      ++hover;
+      EXPECT_NEAR(p["x"][0].get<double>(), 0.0, 1e-12);
+      EXPECT_NEAR(p["y"][0].get<double>(), 2.0, 1e-12);
+      // 3.0 -> -3.0 rad is unwrapped to 3.0 + (2 pi - 6) rad, a 0.28 rad turn.
+      EXPECT_NEAR(p["yaw"][0].get<double>(), 6.283185307179586 - 3.0, 1e-9);
+    }
+  }
+  EXPECT_EQ(hover, 1);
+}
+
+TEST_F(SolveCli, LimitsThatCannotHoverFailWithExitThree) {
+  write("m.yaml", "cfplan: 1\nlimits: {motor_thrust_fraction: 0.5}\nstart: {position: [0, 0, 1]}\n"
+                  "waypoints: [{id: a, position: [1, 0, 1]}]\n");
+  auto r = runCfplan("solve '" + path("m.yaml") + "' -o '" + path("out") + "'");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("motor_thrust_max"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(path("out") + "/m.poly4d"));
+}
+
+TEST_F(SolveCli, UnwritableOutputExitsFour) {
+  write("blocker", "a file where a folder should go");
+  auto r = runCfplan("solve --formats csv missions/figure8.yaml -o '" + path("blocker") + "/sub'");
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+}
+
+TEST_F(SolveCli, BadFormatsFlagIsAUsageError) {
+  EXPECT_EQ(runCfplan("solve --formats csv,bezier missions/figure8.yaml -o '" + path("out") + "'").exit_code, 2);
+}
+
+}  // namespace
+}  // namespace cfplan
