@@ -11,6 +11,8 @@ namespace cfplan::geometry {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+/// Room (m) below which the advancement probes ahead for a crossing.
+constexpr double kProbeRoom_m = 1e-4;
 
 /// |v|^2 of one segment in local time, for certified speed bounds over subintervals.
 class SpeedBound {
@@ -75,6 +77,20 @@ SegmentResult advance(const Segment& seg, const CollisionWorld& world, double re
     double v = speed.over(t, T);
     if (v * (T - t) <= room) return r;
     double h = room / v;
+    // Steps shrink geometrically as the curve runs into the requirement and never cross it
+    // (Zeno); near it, probes at doubling distances ahead find the crossing as a witness.
+    if (room < kProbeRoom_m) {
+      for (double ahead = std::max(h, 1e-4 * T); t + ahead <= T && queries < o.max_queries; ahead *= 2) {
+        ++queries;
+        const Sample probe = distanceAt(world, seg.position(t + ahead));
+        if (probe.distance_m < required - o.tolerance_m) {
+          r.outcome = Outcome::kViolated;
+          r.min_distance_m = probe.distance_m;
+          r.min_time_s = t + ahead;
+          return r;
+        }
+      }
+    }
     const double h2 = room / speed.over(t, t + h);
     if (h2 > h && t + h2 <= T && speed.over(t, t + h2) * h2 <= room) h = h2;
     t = std::min(T, t + h);

@@ -212,6 +212,49 @@ class Roadmap {
     return out;
   }
 
+  /// Pulls the polyline taut: each inner vertex moves towards the chord of its neighbours
+  /// as far as both legs stay free (halving the move until they do), then vertices whose
+  /// neighbours see each other are dropped. Roadmap routes bend at sampled nodes; this
+  /// brings the bends onto the inflated obstacles.
+  std::vector<Eigen::Vector3d> relax(std::vector<Eigen::Vector3d> line, Counters& c) const {
+    if (line.size() < 3) return line;
+    std::vector<double> room(line.size());
+    for (std::size_t k = 0; k < line.size(); ++k) room[k] = clearance(world_, line[k], inflation_, kBallCap_m, c);
+    for (int pass = 0; pass < o_.relax_passes; ++pass) {
+      bool moved = false;
+      for (std::size_t k = 1; k + 1 < line.size(); ++k) {
+        const Eigen::Vector3d a = line[k - 1], b = line[k + 1];
+        const Eigen::Vector3d ab = b - a;
+        const double s = std::clamp(ab.squaredNorm() > 0 ? (line[k] - a).dot(ab) / ab.squaredNorm() : 0.0, 0.0, 1.0);
+        const Eigen::Vector3d target = a + s * ab;
+        for (double f = 1.0; f >= 1.0 / 256; f *= 0.5) {
+          const Eigen::Vector3d p = line[k] + f * (target - line[k]);
+          if ((p - line[k]).norm() < 5 * o_.resolution_m) break;
+          if (workspace_ && !workspace_->contains(p)) continue;
+          const double rp = clearance(world_, p, inflation_, kBallCap_m, c);
+          if (rp <= o_.resolution_m) continue;
+          if (coverSegment(world_, a, room[k - 1], p, rp, inflation_, o_.resolution_m, c) &&
+              coverSegment(world_, p, rp, b, room[k + 1], inflation_, o_.resolution_m, c)) {
+            line[k] = p;
+            room[k] = rp;
+            moved = true;
+            break;
+          }
+        }
+      }
+      for (std::size_t k = 1; k + 1 < line.size();) {
+        if (coverSegment(world_, line[k - 1], room[k - 1], line[k + 1], room[k + 1], inflation_, o_.resolution_m, c)) {
+          line.erase(line.begin() + static_cast<std::ptrdiff_t>(k));
+          room.erase(room.begin() + static_cast<std::ptrdiff_t>(k));
+        } else {
+          ++k;
+        }
+      }
+      if (!moved) break;
+    }
+    return line;
+  }
+
   const Eigen::Vector3d& node(std::size_t i) const { return nodes_[i]; }
   std::size_t nodeCount() const { return nodes_.size(); }
   std::size_t edgeCount() const { return edge_count_; }
@@ -345,7 +388,7 @@ RouteMap buildRoutes(const CollisionWorld& world, std::vector<Eigen::Vector3d> p
         std::vector<std::size_t> nodes;
         for (std::size_t v = j; v != Roadmap::kNone; v = prev[v]) nodes.push_back(v);
         std::reverse(nodes.begin(), nodes.end());
-        auto line = map.shortcut(nodes, counters[worker]);
+        auto line = map.relax(map.shortcut(nodes, counters[worker]), counters[worker]);
         const double length = polylineLength(line);
         out.distances_(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = length;
         out.distances_(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(i)) = length;

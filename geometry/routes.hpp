@@ -32,6 +32,9 @@ struct RouteOptions {
   /// Extra sampling rounds around mission points that are not yet connected to the first.
   int repair_rounds = 4;
   int repair_samples = 200;
+  /// Passes that pull each shortcut route taut around the obstacles (0 = keep the bends at
+  /// roadmap nodes, shorter to compute, up to ~10 % longer).
+  int relax_passes = 20;
   /// Worker threads for the searches and shortcuts (0 = one per core); results do not depend on it.
   int threads = 0;
 };
