@@ -7,7 +7,8 @@
 // Last, the ordered clustered TSP of Ahmed (2014) with its proven optima (shared/notes/tsp.md,
 // table 2.3): depot = node 1, clusters by consecutive labels, closed tour.
 //
-// Usage: bench_tsp [--seeds N] [--plain | --priority | --octsp] [instance ...]
+// Usage: bench_tsp [--seeds N] [--plain | --priority | --octsp] [--open] [instance ...]
+// (--open: the priority variant ends at the last waypoint instead of returning.)
 // Targets (issue 6): median gap <= 0.05 % within 0.5 s up to 200 nodes, <= 0.5 % within 10 s
 // for rat783 and pr1002.
 #include <algorithm>
@@ -67,7 +68,7 @@ Run solveOnce(const TspProblem& p, std::uint64_t seed, double budget_s, int popu
 
 int main(int argc, char** argv) {
   int seeds = 5;
-  bool plain = false, priority = false, octsp = false;
+  bool plain = false, priority = false, octsp = false, open_end = false;
   std::vector<std::string> only;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -75,6 +76,7 @@ int main(int argc, char** argv) {
     else if (a == "--plain") plain = true;
     else if (a == "--priority") priority = true;
     else if (a == "--octsp") octsp = true;
+    else if (a == "--open") open_end = true;
     else only.push_back(a);
   }
   if (!plain && !priority && !octsp) plain = priority = octsp = true;
@@ -110,7 +112,8 @@ int main(int argc, char** argv) {
   }
 
   if (priority) {
-    std::printf("\nPriority variant (start = node 1, 3 classes by index blocks, return), %d seeds\n", seeds);
+    std::printf("\nPriority variant (start = node 1, 3 classes by index blocks, %s), %d seeds\n",
+                open_end ? "open end" : "return", seeds);
     std::printf("%-9s %5s %12s %10s %9s %9s %6s %8s\n", "instance", "N", "ref", "median", "gap_med%", "gap_max%",
                 "hits", "med_s");
     for (const auto& inst : kInstances) {
@@ -119,7 +122,8 @@ int main(int argc, char** argv) {
       const std::size_t n = tsp.points.size();
       std::vector<int> pr(n - 1);
       for (std::size_t i = 0; i < n - 1; ++i) pr[i] = 1 + static_cast<int>(3 * i / (n - 1));
-      const auto p = TspProblem::fromMatrix(tsp.roundedDistances(), RouteEnd::kReturnToStart, pr);
+      const auto p = TspProblem::fromMatrix(tsp.roundedDistances(),
+                                            open_end ? RouteEnd::kOpen : RouteEnd::kReturnToStart, pr);
       std::vector<double> lens, times;
       for (int s = 1; s <= seeds; ++s) {
         const Run r = solveOnce(p, static_cast<std::uint64_t>(s), budgetFor(n));

@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <set>
 #include <sstream>
 #include <unordered_map>
 
@@ -94,7 +93,8 @@ std::string TspProblem::validate() const {
 std::string TspOptions::validate() const {
   std::ostringstream why;
   if (!std::isfinite(time_limit_s)) why << "time_limit_s must be finite";
-  else if (population < 0 || population == 1) why << "population = " << population << " must be 0 (auto) or >= 2";
+  else if (population < 0 || population == 1 || population > 10000)
+    why << "population = " << population << " must be 0 (auto) or in [2, 10000]";
   else if (children < 1) why << "children = " << children << " must be >= 1";
   else if (max_generations < 0) why << "max_generations = " << max_generations << " must be >= 0";
   else if (stagnation_generations < 0) why << "stagnation_generations must be >= 0";
