@@ -293,6 +293,70 @@ double heldKarpBound(const TspModel& m, int iterations, double upper) {
   return best;
 }
 
+// Distinct local optima of random feasible tours; gives up on duplicates after 3 * target
+// tries (small instances have few local optima) and stops early, with at least two, when
+// the clock runs out.
+template <class OutOfTime>
+std::vector<Tour> initialPopulation(const TspModel& m, int target, LocalSearch& ls, Rng& rng,
+                                    std::unordered_map<std::uint64_t, int>& hash_count, const OutOfTime& out_of_time,
+                                    bool& stopped_by_time) {
+  std::vector<Tour> pop;
+  for (int attempt = 0; static_cast<int>(pop.size()) < target && attempt < 3 * target; ++attempt) {
+    Tour t = randomFeasibleTour(m, rng);
+    ls.run(t, {}, rng);
+    t.refresh(m);  // drop rounding drift from the incremental gains
+    if (!m.feasible(t.order)) throw LogicError("TSP: local search left the feasible set");
+    if (hash_count.count(t.hash)) continue;
+    hash_count[t.hash] = 1;
+    pop.push_back(std::move(t));
+    if (pop.size() >= 2 && out_of_time()) {
+      stopped_by_time = true;
+      break;
+    }
+  }
+  return pop;
+}
+
+// Edge counts of the population and the entropy H = -sum_e (F_e / Np) log(F_e / Np) of
+// Nagata & Kobayashi's selection rule.
+class EdgeEntropy {
+ public:
+  EdgeEntropy(int nodes, const std::vector<Tour>& population)
+      : n_(static_cast<std::size_t>(nodes)), count_(n_ * n_, 0), h_(population.size() + 2, 0.0) {
+    const double np = static_cast<double>(population.size());
+    for (std::size_t f = 1; f < h_.size(); ++f) h_[f] = -(static_cast<double>(f) / np) * std::log(static_cast<double>(f) / np);
+    for (const auto& t : population) add(t, +1);
+  }
+  /// Counts (sign +1) or uncounts (-1) the edges of a tour.
+  void add(const Tour& t, int sign) {
+    for (int i = 0; i < t.n(); ++i) {
+      auto& f = count_[index(t.order[static_cast<std::size_t>(i)], t.order[static_cast<std::size_t>((i + 1) % t.n())])];
+      f = static_cast<std::uint16_t>(f + sign);
+    }
+  }
+  /// H(population with A replaced by the child) - H(population).
+  double change(const ChildEdges& child) const {
+    double dh = 0.0;
+    for (const auto& [u, w] : child.removed) {
+      const auto f = count_[index(u, w)];  // >= 1: the edge is in A
+      dh += h_[f - 1u] - h_[f];
+    }
+    for (const auto& [u, w] : child.added) {
+      const auto f = count_[index(u, w)];
+      dh += h_[f + 1u] - h_[f];
+    }
+    return dh;
+  }
+
+ private:
+  std::size_t index(int a, int b) const {
+    return static_cast<std::size_t>(std::min(a, b)) * n_ + static_cast<std::size_t>(std::max(a, b));
+  }
+  std::size_t n_;
+  std::vector<std::uint16_t> count_;  // the population size is capped at 10000 in validate()
+  std::vector<double> h_;
+};
+
 }  // namespace
 
 TspSummary solveTsp(const TspProblem& problem, const TspOptions& options) {
@@ -311,45 +375,14 @@ TspSummary solveTsp(const TspProblem& problem, const TspOptions& options) {
   const bool timed = options.time_limit_s > 0.0;
   const auto out_of_time = [&] { return timed && elapsed() >= options.time_limit_s; };
 
-  // Initial population: distinct local optima of random feasible tours.
-  const int target = options.population > 0 ? options.population : 100;
   LocalSearch ls(m);
-  std::vector<Tour> pop;
-  std::unordered_map<std::uint64_t, int> hash_count;
+  std::unordered_map<std::uint64_t, int> hash_count;  // edge-set hashes of the population
   bool stopped_by_time = false;
-  for (int attempt = 0; static_cast<int>(pop.size()) < target && attempt < 3 * target; ++attempt) {
-    Tour t = randomFeasibleTour(m, rng);
-    ls.run(t, {}, rng);
-    t.refresh(m);  // drop rounding drift from the incremental gains
-    if (!m.feasible(t.order)) throw LogicError("TSP: local search left the feasible set");
-    if (hash_count.count(t.hash)) continue;
-    hash_count[t.hash] = 1;
-    pop.push_back(std::move(t));
-    if (pop.size() >= 2 && out_of_time()) {
-      stopped_by_time = true;
-      break;
-    }
-  }
+  std::vector<Tour> pop = initialPopulation(m, options.population > 0 ? options.population : 100, ls, rng,
+                                            hash_count, out_of_time, stopped_by_time);
   const int np = static_cast<int>(pop.size());
 
-  // Edge frequencies of the population, for the entropy of the selection rule.
-  const std::size_t n = static_cast<std::size_t>(m.n);
-  std::vector<std::uint16_t> freq(n * n, 0);
-  const auto edge_index = [&](int a, int b) {
-    return static_cast<std::size_t>(std::min(a, b)) * n + static_cast<std::size_t>(std::max(a, b));
-  };
-  const auto count_edges = [&](const Tour& t, int sign) {
-    for (int i = 0; i < t.n(); ++i) {
-      auto& f = freq[edge_index(t.order[static_cast<std::size_t>(i)], t.order[static_cast<std::size_t>((i + 1) % t.n())])];
-      f = static_cast<std::uint16_t>(f + sign);
-    }
-  };
-  for (const auto& t : pop) count_edges(t, +1);
-  std::vector<double> h(static_cast<std::size_t>(np) + 2, 0.0);
-  for (int f = 1; f <= np + 1; ++f) {
-    const double q = static_cast<double>(f) / np;
-    h[static_cast<std::size_t>(f)] = -q * std::log(q);
-  }
+  EdgeEntropy entropy(m.n, pop);
 
   const auto best_of = [&] {
     return static_cast<int>(std::min_element(pop.begin(), pop.end(), [](const Tour& a, const Tour& b) {
@@ -406,16 +439,8 @@ TspSummary solveTsp(const TspProblem& problem, const TspOptions& options) {
         if (hash_count.count(hash)) continue;  // a copy of another individual
         double eval = -child.delta;
         if (options.entropy_selection) {
-          double dh = 0.0;
-          for (const auto& [u, w] : child.removed) {
-            const auto f = freq[edge_index(u, w)];
-            dh += h[f - 1u] - h[f];
-          }
-          for (const auto& [u, w] : child.added) {
-            const auto f = freq[edge_index(u, w)];
-            dh += h[f + 1u] - h[f];
-          }
           // Shortening per unit of entropy lost; children that keep the entropy come first.
+          const double dh = entropy.change(child);
           eval = dh < 0.0 ? child.delta / dh : -child.delta / 1e-12;
         }
         if (eval > best_eval) {
@@ -426,7 +451,7 @@ TspSummary solveTsp(const TspProblem& problem, const TspOptions& options) {
       }
       if (have) {
         if (--hash_count[a.hash] == 0) hash_count.erase(a.hash);
-        count_edges(a, -1);
+        entropy.add(a, -1);
         eax.apply(a, best_child);
         a.refresh(m);
         if (options.local_search_offspring) {
@@ -437,7 +462,7 @@ TspSummary solveTsp(const TspProblem& problem, const TspOptions& options) {
           ls.run(a, touched, rng);
           a.refresh(m);
         }
-        count_edges(a, +1);
+        entropy.add(a, +1);
         ++hash_count[a.hash];
       }
       if (out_of_time()) stopped_by_time = true;
