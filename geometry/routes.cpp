@@ -196,18 +196,38 @@ class Roadmap {
   /// Greedy line-of-sight shortcut of a node path: from each kept node, the farthest later
   /// node it sees.
   std::vector<Eigen::Vector3d> shortcut(const std::vector<std::size_t>& path, Counters& c) const {
+    // From each kept node, the farthest later node it sees, searched by doubling then
+    // bisection: O(log n) checks per kept node instead of O(n) on long roadmap paths.
+    // (Visibility along a path is not monotone, so this may keep a node more than needed;
+    // every kept leg is still checked, and relax() pulls the rest taut.)
     std::vector<Eigen::Vector3d> out{nodes_[path.front()]};
     std::size_t cur = 0;
-    while (cur + 1 < path.size()) {
-      std::size_t next = cur + 1;
-      for (std::size_t t = path.size() - 1; t > cur + 1; --t) {
+    const std::size_t last = path.size() - 1;
+    while (cur < last) {
+      std::size_t seen = cur + 1;  // a roadmap edge: free
+      std::size_t step = 2, blocked = last + 1;
+      while (true) {
+        const std::size_t t = std::min(cur + step, last);
+        if (t <= seen) break;
         if (free(path[cur], path[t], c)) {
-          next = t;
+          seen = t;
+          if (t == last) break;
+          step *= 2;
+        } else {
+          blocked = t;
           break;
         }
       }
-      out.push_back(nodes_[path[next]]);
-      cur = next;
+      while (blocked <= last && blocked - seen > 1) {
+        const std::size_t mid = seen + (blocked - seen) / 2;
+        if (free(path[cur], path[mid], c)) {
+          seen = mid;
+        } else {
+          blocked = mid;
+        }
+      }
+      out.push_back(nodes_[path[seen]]);
+      cur = seen;
     }
     return out;
   }
@@ -218,6 +238,8 @@ class Roadmap {
   /// brings the bends onto the inflated obstacles.
   std::vector<Eigen::Vector3d> relax(std::vector<Eigen::Vector3d> line, Counters& c) const {
     if (line.size() < 3) return line;
+    // Moved vertices keep this much room beyond the inflation: legs that graze the inflated
+    // obstacles would need many small balls to be shown free.
     std::vector<double> room(line.size());
     for (std::size_t k = 0; k < line.size(); ++k) room[k] = clearance(world_, line[k], inflation_, kBallCap_m, c);
     for (int pass = 0; pass < o_.relax_passes; ++pass) {
@@ -227,14 +249,15 @@ class Roadmap {
         const Eigen::Vector3d ab = b - a;
         const double s = std::clamp(ab.squaredNorm() > 0 ? (line[k] - a).dot(ab) / ab.squaredNorm() : 0.0, 0.0, 1.0);
         const Eigen::Vector3d target = a + s * ab;
-        for (double f = 1.0; f >= 1.0 / 256; f *= 0.5) {
+        for (double f = 1.0; f >= 1.0 / 64; f *= 0.25) {
           const Eigen::Vector3d p = line[k] + f * (target - line[k]);
           if ((p - line[k]).norm() < 5 * o_.resolution_m) break;
           if (workspace_ && !workspace_->contains(p)) continue;
           const double rp = clearance(world_, p, inflation_, kBallCap_m, c);
-          if (rp <= o_.resolution_m) continue;
-          if (coverSegment(world_, a, room[k - 1], p, rp, inflation_, o_.resolution_m, c) &&
-              coverSegment(world_, p, rp, b, room[k + 1], inflation_, o_.resolution_m, c)) {
+          if (rp <= o_.relax_margin_m) continue;
+          const double m = o_.relax_margin_m;
+          if (coverSegment(world_, a, room[k - 1] - m, p, rp - m, inflation_ + m, o_.resolution_m, c) &&
+              coverSegment(world_, p, rp - m, b, room[k + 1] - m, inflation_ + m, o_.resolution_m, c)) {
             line[k] = p;
             room[k] = rp;
             moved = true;
@@ -243,7 +266,8 @@ class Roadmap {
         }
       }
       for (std::size_t k = 1; k + 1 < line.size();) {
-        if (coverSegment(world_, line[k - 1], room[k - 1], line[k + 1], room[k + 1], inflation_, o_.resolution_m, c)) {
+        if (coverSegment(world_, line[k - 1], room[k - 1] - o_.relax_margin_m, line[k + 1], room[k + 1] - o_.relax_margin_m,
+                         inflation_ + o_.relax_margin_m, o_.resolution_m, c)) {
           line.erase(line.begin() + static_cast<std::ptrdiff_t>(k));
           room.erase(room.begin() + static_cast<std::ptrdiff_t>(k));
         } else {
@@ -405,6 +429,7 @@ RouteMap buildRoutes(const CollisionWorld& world, std::vector<Eigen::Vector3d> p
   }
   out.stats_.nodes = map.nodeCount();
   out.stats_.edges = map.edgeCount();
+  out.stats_.roadmap_queries = map.counters().distance_queries;
   out.stats_.segment_checks = map.counters().segment_checks;
   out.stats_.distance_queries = map.counters().distance_queries;
   for (const auto& c : counters) {

@@ -32,9 +32,14 @@ struct RouteOptions {
   /// Extra sampling rounds around mission points that are not yet connected to the first.
   int repair_rounds = 4;
   int repair_samples = 200;
-  /// Passes that pull each shortcut route taut around the obstacles (0 = keep the bends at
-  /// roadmap nodes, shorter to compute, up to ~10 % longer).
-  int relax_passes = 20;
+  /// Passes that pull each shortcut route taut around the obstacles. 0 keeps the bends at
+  /// roadmap nodes: routes a few per cent longer, but each pass costs about as much as the
+  /// whole matrix without it (stress world: 4 s -> 20 s for 3 passes), so it is off for
+  /// the all-pairs matrix; worth a few passes on small missions.
+  int relax_passes = 0;
+  /// Vertices moved by the relaxation keep this room beyond the inflation (keeps their legs
+  /// cheap to certify; costs about this much length per bend).
+  double relax_margin_m = 0.01;
   /// Worker threads for the searches and shortcuts (0 = one per core); results do not depend on it.
   int threads = 0;
 };
@@ -44,6 +49,7 @@ struct RouteStats {
   std::size_t edges = 0;          ///< roadmap edges shown free
   std::size_t segment_checks = 0;
   std::size_t distance_queries = 0;
+  std::size_t roadmap_queries = 0;  ///< of distance_queries, those spent building the roadmap
 };
 
 class RouteMap {

@@ -9,6 +9,13 @@ namespace {
 
 constexpr double kInflation = 0.12;  // cf21 radius 0.07 + clearance 0.05
 
+/// Routes pulled taut, for the tests that bound their lengths.
+RouteOptions taut() {
+  RouteOptions o;
+  o.relax_passes = 20;
+  return o;
+}
+
 BoxShape box(Eigen::Vector3d center, Eigen::Vector3d size) {
   BoxShape b;
   b.center_W = center;
@@ -56,7 +63,7 @@ TEST(Routes, GoAroundAWallThatTheStraightLineHits) {
   const Workspace ws{{-3, -3, 0}, {3, 3, 3}};
   const std::vector<Eigen::Vector3d> points = {{0, -1, 1}, {0, 1, 1}};
   EXPECT_FALSE(segmentFree(world, points[0], points[1], kInflation));
-  const RouteMap routes = buildRoutes(world, points, kInflation, ws);
+  const RouteMap routes = buildRoutes(world, points, kInflation, ws, taut());
   ASSERT_TRUE(routes.reachable(0, 1));
   expectValidRoute(world, routes, 0, 1, points, ws);
   // Any route crosses the wall's plane beyond its inflated end, |x| >= 1 + r.
@@ -75,7 +82,7 @@ TEST(Routes, PassThroughANarrowGap) {
   const Workspace ws{{-2, -2, 0}, {2, 2, 1.6}};
   const std::vector<Eigen::Vector3d> points = {{-1, -1.5, 0.5}, {0.8, 1.5, 0.8}};
   EXPECT_FALSE(segmentFree(world, points[0], points[1], kInflation));
-  const RouteMap routes = buildRoutes(world, points, kInflation, ws);
+  const RouteMap routes = buildRoutes(world, points, kInflation, ws, taut());
   ASSERT_TRUE(routes.reachable(0, 1));
   expectValidRoute(world, routes, 0, 1, points, ws);
   // It crosses y = 0 inside the 0.4 m gap, and no longer than via the gap's centre.
@@ -99,7 +106,7 @@ TEST(Routes, FollowAnLShapedCorridor) {
   const Workspace ws{{-0.2, -0.2, 0}, {4.4, 4.2, 2}};
   const std::vector<Eigen::Vector3d> points = {{0.3, 0.0, 1}, {4.2, 3.75, 1}};
   EXPECT_FALSE(segmentFree(world, points[0], points[1], kInflation));
-  const RouteMap routes = buildRoutes(world, points, kInflation, ws);
+  const RouteMap routes = buildRoutes(world, points, kInflation, ws, taut());
   ASSERT_TRUE(routes.reachable(0, 1));
   expectValidRoute(world, routes, 0, 1, points, ws);
   // Around the inner corner at (0.6, 3.5) inflated: at least the two legs through it.
@@ -115,7 +122,7 @@ TEST(Routes, RunAroundTheEndsOfShelves) {
   for (double y : {2.0, 5.0, 8.0}) world.addBox(box({6.0, y, 1.1}, {10.0, 0.6, 2.2}), "rack");
   const Workspace ws{{-1, -1, 0}, {13, 9, 3}};
   const std::vector<Eigen::Vector3d> points = {{0, 0, 0.4}, {6, 3.5, 1.0}, {6, 6.5, 1.0}, {11, 3.5, 2.0}};
-  const RouteMap routes = buildRoutes(world, points, kInflation, ws);
+  const RouteMap routes = buildRoutes(world, points, kInflation, ws, taut());
   for (std::size_t i = 0; i < points.size(); ++i) {
     for (std::size_t j = i + 1; j < points.size(); ++j) {
       ASSERT_TRUE(routes.reachable(i, j)) << i << "->" << j;
