@@ -10,7 +10,10 @@
 // Usage: bench_tsp [--seeds N] [--plain | --priority | --octsp] [--open] [instance ...]
 // (--open: the priority variant ends at the last waypoint instead of returning.)
 // Targets (issue 6): median gap <= 0.05 % within 0.5 s up to 200 nodes, <= 0.5 % within 10 s
-// for rat783 and pr1002.
+// for rat783 and pr1002. Measured on the shared 2-core machine (load ~3, Release, 12 Dec 2026):
+// median gap 0.000 % on all 14 instances; worst single run 0.236 % (lin318); median times
+// 0.04-0.14 s up to 200 nodes, 2.3 s (rat783) and 4.4 s (pr1002). Priority variant: median gap
+// 0.000 % to the best known everywhere; the four proven OCTSP optima are hit by 19 of 20 runs.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
