@@ -48,7 +48,7 @@ int runOrder(const OrderOptions& o, const GlobalOptions& g, std::ostream& out, s
   if (o.time_limit_s) options.time_limit_s = *o.time_limit_s;
   // A Held-Karp bound tells the user how far from optimal the order can be; it costs
   // O(N^2) per iteration, negligible next to the GA for mission sizes.
-  options.lower_bound_iterations = mission.waypoints.size() <= 3000 ? 100 : 0;
+  options.lower_bound_iterations = mission.waypoints.size() <= 1000 ? 100 : 0;
   const bool as_given = mission.solver.order == OrderMode::kAsGiven;
 
   solvers::TspSummary s;
