@@ -18,6 +18,8 @@
 #include "core/error.hpp"
 #include "core/feasibility.hpp"
 #include "export/trajectory_io.hpp"
+#include "geometry/clearance.hpp"
+#include "geometry/world.hpp"
 
 namespace cfplan::cli {
 namespace {
@@ -63,6 +65,8 @@ struct Setting {
   std::optional<Limits> limits;
   std::optional<Workspace> workspace;
   std::vector<std::pair<std::string, double>> limit_overrides;
+  std::shared_ptr<const geometry::CollisionWorld> world;  ///< the mission's obstacles
+  double required_clearance_m = 0.0;                       ///< vehicle radius + clearance
 };
 
 void applyLimit(Limits& l, const std::string& key, double value) {
@@ -118,6 +122,7 @@ FileResult checkOne(const std::string& path, const Setting& setting, const Check
     r.duration_s = flown.duration_s();
     r.vehicle = vehicle.preset;
     r.report = checkFeasibility(flown, vehicle, limits, setting.workspace);
+    if (setting.world) r.report.checks.push_back(geometry::certifyClearance(flown, *setting.world, setting.required_clearance_m));
     switch (r.report.overall()) {
       case Verdict::kSatisfied: r.status = FileStatus::kFeasible; break;
       case Verdict::kViolated: r.status = FileStatus::kInfeasible; break;
@@ -149,7 +154,7 @@ std::string fmt(double v, int precision = 4) {
 
 std::string describeFailure(const LimitCheck& c) {
   std::ostringstream s;
-  const bool lower = c.name == "thrust_min" || c.name == "motor_thrust_min";
+  const bool lower = c.lowerBound();
   s << c.name << " " << verdictName(c.verdict) << ": ";
   if (c.verdict == Verdict::kViolated) {
     s << fmt(c.attained) << " " << c.unit << (lower ? " below the bound " : " above the limit ") << fmt(c.limit) << " " << c.unit
@@ -242,6 +247,10 @@ int runCheck(const CheckOptions& o, const GlobalOptions& g, std::ostream& out, s
     setting.vehicle = m.vehicle;
     setting.limits = m.limits;
     setting.workspace = m.workspace;
+    if (!m.obstacles.empty()) {
+      setting.world = std::make_shared<const geometry::CollisionWorld>(geometry::CollisionWorld::fromMission(m));
+      setting.required_clearance_m = m.vehicle.radius_m + m.clearance_m;
+    }
   }
   if (!o.vehicle.empty()) {
     auto v = Vehicle::fromPreset(o.vehicle);

@@ -65,10 +65,6 @@ std::string fmt(double v, int precision = 4) {
 int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, std::ostream& err) {
   const auto t0 = std::chrono::steady_clock::now();
   Mission mission = loadMissionOrThrow(o.mission);
-  if (!mission.obstacles.empty()) {
-    throw InputError(o.mission + ": obstacles: collision-free planning is not available in this build of cfplan solve; "
-                     "remove the obstacles or use a mission without them");
-  }
   if (!o.formats.empty()) mission.output.formats = parseFormats(o.formats);
   const std::string dir = o.output_dir.empty() ? mission.output.directory : o.output_dir;
 
@@ -78,6 +74,9 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
   if (progress) plan_options.progress = [&err](const std::string& s) { err << "\r\033[K" << s << "..." << std::flush; };
   Plan plan = planMission(mission, plan_options);
   if (progress) err << "\r\033[K" << std::flush;
+  if (!g.json && !g.quiet) {
+    for (const auto& warning : plan.warnings) err << "cfplan: warning: " << warning << "\n";
+  }
 
   const auto t_export = std::chrono::steady_clock::now();
   firmware::WriteOptions w;
@@ -97,6 +96,8 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
     if (f != OutputFormat::kPoly4d && f != OutputFormat::kCompressed) continue;
     const std::string bytes = firmware::serialiseTrajectory(plan.trajectory, f, w);
     const firmware::LoadedTrajectory decoded = firmware::parseTrajectory(bytes, f, formatName(f));
+    // (Clearance is a property of the path, which the rounding moves by the certified
+    // quantisation bound at most; the dynamic limits are re-certified here.)
     const FeasibilityReport r = checkFeasibility(decoded.trajectory, mission.vehicle, mission.limits, mission.workspace);
     exported_checks.push_back({{"format", formatName(f)}, {"feasible", r.feasible()}});
     if (!r.feasible()) {
@@ -138,8 +139,14 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
                 {"feasible", plan.report.feasible()},
                 {"checks", checks},
                 {"min_clearance_m", plan.min_clearance_m ? Json(*plan.min_clearance_m) : Json(nullptr)},
+                {"min_clearance", plan.min_clearance_m ? Json{{"time_s", plan.min_clearance_time_s}, {"obstacle", plan.min_clearance_obstacle}}
+                                                       : Json(nullptr)},
+                {"knots", plan.knots},
+                {"repair_rounds", plan.repair_rounds},
+                {"warnings", plan.warnings},
                 {"timings_s",
-                 {{"order", plan.times.order_s},
+                 {{"routes", plan.times.routes_s},
+                  {"order", plan.times.order_s},
                   {"trajectory", plan.times.trajectory_s},
                   {"verify", plan.times.verify_s},
                   {"export", plan.times.export_s},
@@ -156,22 +163,26 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
   out << o.mission << ": feasible, certified over the whole trajectory\n";
   out << "  order      ";
   for (std::size_t i = 0; i < plan.order.size(); ++i) out << (i ? " " : "") << mission.waypoints[plan.order[i]].id;
-  out << "\n  route      " << fmt(plan.length_m) << " m\n";
+  out << "\n  route      " << fmt(plan.length_m) << " m" << (mission.obstacles.empty() ? "" : " (around the obstacles)") << "\n";
   out << "  trajectory " << plan.trajectory.size() << " pieces, " << fmt(plan.trajectory.duration_s()) << " s\n";
   out << "  peaks      ";
   const char* sep = "";
   for (const auto& c : plan.report.checks) {
     if (c.name == "continuity" || c.name == "workspace") continue;
-    const bool lower = c.name == "thrust_min" || c.name == "motor_thrust_min";
+    const bool lower = c.lowerBound();
     out << sep << c.name << " " << fmt(c.peak) << (lower ? " >= " : " <= ") << fmt(c.limit) << " " << c.unit;
     sep = ", ";
+  }
+  if (plan.min_clearance_m) {
+    out << "\n  clearance  " << fmt(*plan.min_clearance_m) << " m from the vehicle's surface to " << plan.min_clearance_obstacle
+        << " at t = " << fmt(plan.min_clearance_time_s) << " s (required " << fmt(mission.clearance_m) << " m, certified)";
   }
   out << "\n  outputs   ";
   for (const auto& r : written) {
     for (const auto& f : r.files) out << " " << f.path << " (" << f.bytes << " B)";
     if (r.manifest_path) out << " " << *r.manifest_path;
   }
-  out << "\n  time       order " << fmt(plan.times.order_s, 3) << " s, trajectory " << fmt(plan.times.trajectory_s, 3)
+  out << "\n  time       routes " << fmt(plan.times.routes_s, 3) << " s, order " << fmt(plan.times.order_s, 3) << " s, trajectory " << fmt(plan.times.trajectory_s, 3)
       << " s, verify " << fmt(plan.times.verify_s, 3) << " s, export " << fmt(plan.times.export_s, 3) << " s, total "
       << fmt(plan.times.total_s, 3) << " s\n";
   return 0;

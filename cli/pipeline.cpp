@@ -1,10 +1,15 @@
 #include "cli/pipeline.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
 
 #include "core/error.hpp"
+#include "geometry/clearance.hpp"
+#include "geometry/mission_check.hpp"
+#include "geometry/routes.hpp"
+#include "geometry/world.hpp"
 #include "solvers/minsnap.hpp"
 #include "solvers/time_allocation.hpp"
 #include "solvers/time_refinement.hpp"
@@ -16,9 +21,12 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+// Routes keep this much more than vehicle radius + clearance from the obstacles.
+constexpr double kRouteMargin_m = 0.05;
+// Rounds of knot insertion where a curve comes too close to an obstacle.
+constexpr std::size_t kMaxRepairRounds = 8;
 
-bool isLowerCheck(const LimitCheck& c) { return c.name == "thrust_min" || c.name == "motor_thrust_min"; }
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 // The certified checker as the stretch search's oracle: the worst peak-to-limit ratio,
 // above 1 for anything not proven. Uses verdict-only checking (fast); peaks are refined
@@ -44,7 +52,7 @@ solvers::FeasibilityOracle certifiedOracle(const Mission& m) {
       double ratio = 0.0;
       if (c.name == "workspace" || c.name == "continuity") {
         ratio = c.ok() ? 0.0 : 1e6;  // the path itself, not its timing: stretching cannot help
-      } else if (isLowerCheck(c)) {
+      } else if (c.lowerBound()) {
         ratio = c.peak > 0 ? c.limit / c.peak : 1e6;
       } else {
         ratio = c.limit > 0 ? c.peak / c.limit : 1e6;
@@ -57,14 +65,28 @@ solvers::FeasibilityOracle certifiedOracle(const Mission& m) {
   };
 }
 
-std::vector<solvers::Knot> knotsFor(const Mission& m, const std::vector<std::size_t>& order) {
+// Knots through the mission points in flight order; with obstacles, the interior vertices
+// of each leg's collision-free route become pass-through knots.
+std::vector<solvers::Knot> knotsFor(const Mission& m, const std::vector<std::size_t>& order, const geometry::RouteMap* routes) {
   std::vector<solvers::Knot> knots;
   solvers::Knot start;
   start.position_W = m.start.position_W;
   start.yaw_rad = m.start.yaw_rad;
   start.rest = true;
   knots.push_back(start);
+  std::size_t previous_node = 0;  // route nodes: 0 start, 1..N waypoints, N + 1 fixed finish
+  auto via = [&](std::size_t node) {
+    if (!routes) return;
+    const std::vector<Eigen::Vector3d> path = routes->path(previous_node, node);
+    for (std::size_t k = 1; k + 1 < path.size(); ++k) {
+      solvers::Knot v;
+      v.position_W = path[k];
+      knots.push_back(v);
+    }
+    previous_node = node;
+  };
   for (std::size_t w : order) {
+    via(w + 1);
     const Waypoint& wp = m.waypoints[w];
     solvers::Knot k;
     k.position_W = wp.position_W;
@@ -73,7 +95,9 @@ std::vector<solvers::Knot> knotsFor(const Mission& m, const std::vector<std::siz
     knots.push_back(k);
   }
   if (m.finish.mode != FinishMode::kLast || order.empty()) {
-    const Pose end = m.finish.mode == FinishMode::kFixed ? m.finish.pose : m.start;
+    const bool fixed = m.finish.mode == FinishMode::kFixed;
+    via(fixed ? m.waypoints.size() + 1 : 0);
+    const Pose end = fixed ? m.finish.pose : m.start;
     solvers::Knot k;
     k.position_W = end.position_W;
     k.yaw_rad = end.yaw_rad;
@@ -107,10 +131,60 @@ Plan planMission(const Mission& mission, const PlanOptions& options) {
     if (options.progress) options.progress(s);
   };
 
-  // 1. order
+  // 0. obstacles: the collision world, the mission points against it, the routes
   auto t0 = Clock::now();
+  std::optional<geometry::CollisionWorld> world;
+  std::optional<geometry::RouteMap> routes;
+  const double required = mission.vehicle.radius_m + mission.clearance_m;
+  if (!mission.obstacles.empty()) {
+    say("building the collision world");
+    world = geometry::CollisionWorld::fromMission(mission, &plan.warnings);
+    const Diagnostics points = geometry::checkMissionPoints(mission, *world);
+    for (const auto& d : points.items()) {
+      if (d.severity == Severity::kWarning) plan.warnings.push_back(d.format());
+    }
+    if (points.hasErrors()) {
+      std::string message;
+      for (const auto& d : points.items()) {
+        if (d.severity == Severity::kError) message += (message.empty() ? "" : "\n") + d.format();
+      }
+      throw InputError(message);
+    }
+    say("finding obstacle-aware routes");
+    geometry::RouteOptions ro;
+    ro.seed = options.seed.value_or(mission.solver.seed);
+    // Routes keep a little more than the required clearance, so that the smooth curve
+    // around them has room before it touches the requirement.
+    // The margin shrinks when a mission point is closer than that (it still meets the
+    // requirement, or checkMissionPoints would have refused it).
+    const std::vector<Eigen::Vector3d> route_points = solvers::missionPoints(mission);
+    double margin = kRouteMargin_m;
+    for (const auto& p : route_points) {
+      if (auto d = world->nearest(p, 0.0)) margin = std::min(margin, 0.9 * (d->distance_m - required));
+    }
+    routes = geometry::buildRoutes(*world, route_points, required + std::max(0.0, margin), mission.workspace, ro);
+    const std::vector<std::size_t> lost = routes->unreachableFrom(0);
+    if (!lost.empty()) {
+      std::string names;
+      for (std::size_t node : lost) {
+        const std::string name = node == 0 ? "the start"
+                                 : node <= mission.waypoints.size() ? "waypoint '" + mission.waypoints[node - 1].id + "'"
+                                                                    : "the finish";
+        names += (names.empty() ? "" : ", ") + name;
+      }
+      throw PlanningError(mission.file + ": no collision-free route reaches " + names + " from the start (vehicle radius " +
+                          std::to_string(mission.vehicle.radius_m) + " m + clearance " + std::to_string(mission.clearance_m) + " m)");
+    }
+  }
+  plan.times.routes_s = since(t0);
+
+  // 1. order
   say("ordering waypoints");
-  const solvers::TspProblem problem = solvers::missionProblem(mission);
+  const solvers::TspProblem problem =
+      routes ? solvers::missionProblem(mission, solvers::DistanceMatrix::fromFunction(routes->size(), [&](std::size_t i, std::size_t j) {
+        return routes->distance(i, j);
+      }))
+             : solvers::missionProblem(mission);
   solvers::TspSummary tour;
   if (mission.solver.order == OrderMode::kAsGiven) {
     tour = solvers::summarizeOrder(problem, problem.waypoints);
@@ -136,79 +210,131 @@ Plan planMission(const Mission& mission, const PlanOptions& options) {
     }
   }
 
-  // 2. trajectory: min-snap knots, time allocation, then the smallest stretch that the
-  //    certified checker accepts.
+  // 2. trajectory: min-snap through the knots, time allocation, the smallest stretch the
+  //    certified checker accepts; where a curve comes too close to an obstacle, the leg's
+  //    straight (collision-free) route edge gets its midpoint as a new knot, and again.
   t0 = Clock::now();
-  say("optimising the trajectory");
-  const std::vector<solvers::Knot> knots = knotsFor(mission, plan.order);
-  const solvers::MinSnapProblem snap(knots);
+  std::vector<solvers::Knot> knots = knotsFor(mission, plan.order, routes ? &*routes : nullptr);
   const Limits& L = mission.limits;
-  const std::vector<double> initial =
-      solvers::heuristicDurations(knots, L.velocity_mps, L.acceleration_mps2, 0.1, L.yaw_rate_radps);
   const TrajectorySettings& ts = mission.solver.trajectory;
   const solvers::FeasibilityOracle oracle = certifiedOracle(mission);
-  // Candidates, each stretched until the certified checker accepts it; the shortest wins.
-  std::vector<std::pair<std::string, solvers::StretchResult>> candidates;
-  auto certify = [&](const std::string& name, const std::vector<double>& durations, const std::vector<solvers::KnotState>& states) {
-    say("certifying " + name);
-    solvers::StretchResult s = solvers::stretchUntilFeasible(snap, durations, states, oracle);
-    if (s.feasible) candidates.emplace_back(name, std::move(s));
-  };
-  if (ts.objective == TrajectoryObjective::kFastest) {
-    // Segment-wise refinement of min-snap times: milliseconds, and close to the fastest.
-    say("refining segment times");
-    const solvers::RefineResult refined = solvers::refineTimesPerSegment(snap, initial, L, mission.vehicle);
-    certify("min-snap with segment-wise time refinement (" + std::to_string(refined.iterations) + " iterations)",
-            refined.durations_s, refined.solution.knot_states);
-    if (ts.backend == TrajectoryBackend::kIpopt || ts.backend == TrajectoryBackend::kNlopt) {
-      // The constrained NLP (limits at collocation points, exact Jacobians), started from the
-      // refined times, within the remaining budget.
-      solvers::FastestOptions fo;
-      fo.limits = solvers::DynamicLimits::from(L, mission.vehicle);
-      fo.backend = ts.backend == TrajectoryBackend::kIpopt ? solvers::NlpBackend::kIpopt : solvers::NlpBackend::kNlopt;
-      fo.max_iterations = ts.max_iterations;
-      fo.time_limit_s = std::max(0.1, ts.time_limit_s - since(t0));
+  solvers::StretchResult chosen;
+  bool found = false;
+  for (std::size_t round = 0; round <= kMaxRepairRounds && !found; ++round) {
+    const solvers::MinSnapProblem snap(knots);
+    const std::vector<double> initial =
+        solvers::heuristicDurations(knots, L.velocity_mps, L.acceleration_mps2, 0.1, L.yaw_rate_radps);
+    // Candidates, each stretched until the certified checker accepts it; the shortest wins.
+    std::vector<std::pair<std::string, solvers::StretchResult>> candidates;
+    auto certify = [&](const std::string& name, const std::vector<double>& durations, const std::vector<solvers::KnotState>& states) {
+      say("certifying " + name);
+      solvers::StretchResult s = solvers::stretchUntilFeasible(snap, durations, states, oracle);
+      if (s.feasible) candidates.emplace_back(name, std::move(s));
+    };
+    if (ts.objective == TrajectoryObjective::kFastest) {
+      // Segment-wise refinement of min-snap times: milliseconds, and close to the fastest.
+      say("refining segment times");
+      const solvers::RefineResult refined = solvers::refineTimesPerSegment(snap, initial, L, mission.vehicle);
+      certify("min-snap with segment-wise time refinement", refined.durations_s, refined.solution.knot_states);
       if (knots.size() <= static_cast<std::size_t>(ts.nlp_max_knots)) {
-        say("optimising times and derivatives (" + std::string(ts.backend == TrajectoryBackend::kIpopt ? "Ipopt" : "NLopt") + ")");
+        // The constrained NLP (limits at collocation points, exact Jacobians), started from
+        // the refined times, within the remaining budget.
+        solvers::FastestOptions fo;
+        fo.limits = solvers::DynamicLimits::from(L, mission.vehicle);
+        fo.backend = ts.backend == TrajectoryBackend::kIpopt ? solvers::NlpBackend::kIpopt : solvers::NlpBackend::kNlopt;
+        fo.max_iterations = ts.max_iterations;
+        fo.time_limit_s = std::max(0.1, ts.time_limit_s - since(t0));
+        say(std::string("optimising times and derivatives (") + (ts.backend == TrajectoryBackend::kIpopt ? "Ipopt" : "NLopt") + ")");
         const solvers::TimeAllocationResult nlp = solvers::allocateTimeFastest(snap, refined.durations_s, fo);
-        certify(std::string("fastest NLP (") + solvers::terminationName(nlp.summary.termination) + ")", nlp.durations_s,
-                nlp.knot_states);
+        certify(std::string("fastest NLP, ") + (ts.backend == TrajectoryBackend::kIpopt ? "Ipopt" : "NLopt") + " (" +
+                    solvers::terminationName(nlp.summary.termination) + ")",
+                nlp.durations_s, nlp.knot_states);
       }
+    } else {
+      solvers::WeightedTimeOptions wo;
+      wo.time_weight = ts.time_weight;
+      wo.time_limit_s = ts.time_limit_s;
+      const solvers::TimeAllocationResult weighted = solvers::allocateTimeWeighted(snap, initial, wo);
+      certify("weighted snap + time (L-BFGS)", weighted.durations_s, weighted.knot_states);
     }
-  } else {
-    solvers::WeightedTimeOptions wo;
-    wo.time_weight = ts.time_weight;
-    wo.time_limit_s = ts.time_limit_s;
-    const solvers::TimeAllocationResult weighted = solvers::allocateTimeWeighted(snap, initial, wo);
-    certify("weighted snap + time (L-BFGS)", weighted.durations_s, weighted.knot_states);
-  }
-  if (candidates.empty()) {
-    // Last resort: the plain min-snap split of the heuristic times, stretched.
-    certify("min-snap with heuristic times", initial, snap.solve(initial).knot_states);
-  }
-  solvers::StretchResult stretched;
-  if (!candidates.empty()) {
-    auto best = std::min_element(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) {
+    if (candidates.empty()) certify("min-snap with heuristic times", initial, snap.solve(initial).knot_states);
+    if (candidates.empty()) {
+      // Dynamically infeasible whatever the timing: report the best effort's failures.
+      chosen = solvers::stretchUntilFeasible(snap, initial, snap.solve(initial).knot_states, oracle);
+      plan.optimiser = "none certified";
+      break;
+    }
+    std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) {
       return a.second.trajectory.duration_s() < b.second.trajectory.duration_s();
     });
-    plan.optimiser = best->first;
-    stretched = std::move(best->second);
-  } else {
-    stretched = solvers::stretchUntilFeasible(snap, initial, snap.solve(initial).knot_states, oracle);
-    plan.optimiser = "none certified";
+    // Uniform stretching keeps the path, so clearance is a property of each candidate.
+    std::vector<std::size_t> colliding_pieces;
+    for (auto& [name, candidate] : candidates) {
+      if (!world) {
+        chosen = std::move(candidate);
+        plan.optimiser = name;
+        found = true;
+        break;
+      }
+      say("certifying clearance");
+      std::vector<std::size_t> segment_of_piece;
+      snap.buildTrajectory(candidate.durations_s, candidate.knot_states, &segment_of_piece);
+      const std::vector<LimitCheck> by_segment = geometry::certifyClearanceBySegment(candidate.trajectory, *world, required);
+      std::vector<std::size_t> bad;
+      for (const auto& c : by_segment) {
+        if (c.ok()) continue;
+        const auto it = std::find(segment_of_piece.begin(), segment_of_piece.end(), c.segment);
+        if (it != segment_of_piece.end()) bad.push_back(static_cast<std::size_t>(it - segment_of_piece.begin()));
+      }
+      if (bad.empty() && std::all_of(by_segment.begin(), by_segment.end(), [](const LimitCheck& c) { return c.ok(); })) {
+        chosen = std::move(candidate);
+        plan.optimiser = name;
+        found = true;
+        break;
+      }
+      if (colliding_pieces.empty()) colliding_pieces = bad;  // repair from the fastest candidate
+    }
+    if (found) break;
+    if (colliding_pieces.empty() || round == kMaxRepairRounds) {
+      chosen = std::move(candidates.front().second);
+      plan.optimiser = candidates.front().first;
+      break;
+    }
+    // Pull the colliding pieces towards their straight route edges.
+    std::sort(colliding_pieces.begin(), colliding_pieces.end());
+    colliding_pieces.erase(std::unique(colliding_pieces.begin(), colliding_pieces.end()), colliding_pieces.end());
+    for (auto it = colliding_pieces.rbegin(); it != colliding_pieces.rend(); ++it) {
+      solvers::Knot mid;
+      mid.position_W = 0.5 * (knots[*it].position_W + knots[*it + 1].position_W);
+      knots.insert(knots.begin() + static_cast<std::ptrdiff_t>(*it) + 1, mid);
+    }
+    ++plan.repair_rounds;
+    say("adding knots where the curve came too close (round " + std::to_string(plan.repair_rounds) + ")");
   }
-  plan.time_scale = stretched.scale;
-  plan.trajectory = stretched.trajectory;
+  plan.knots = knots.size();
+  plan.time_scale = chosen.scale;
+  plan.trajectory = chosen.trajectory;
   plan.times.trajectory_s = since(t0);
 
-  // 3. verify with refined peaks
+  // 3. verify with refined peaks, and clearance over the whole curve
   t0 = Clock::now();
+  say("verifying");
   plan.report = checkFeasibility(plan.trajectory, mission.vehicle, mission.limits, mission.workspace);
+  if (world) {
+    const LimitCheck clearance = geometry::certifyClearance(plan.trajectory, *world, required);
+    plan.report.checks.push_back(clearance);
+    if (auto m = geometry::minimumClearance(plan.trajectory, *world)) {
+      plan.min_clearance_m = m->distance_m - mission.vehicle.radius_m;
+      plan.min_clearance_time_s = m->time_s;
+      plan.min_clearance_obstacle = world->id(m->obstacle);
+    }
+  }
   plan.times.verify_s = since(t0);
   plan.times.total_s = since(t_total);
   if (!plan.report.feasible()) {
-    throw PlanningError(mission.file + ": no trajectory within the limits was found: " + failedChecks(plan.report) +
-                        ". Raise the limits (e.g. limits.motor_thrust_fraction, limits.velocity) or move the waypoints");
+    throw PlanningError(mission.file + ": no certified feasible" + std::string(world ? ", collision-free" : "") +
+                        " trajectory was found within the budget: " + failedChecks(plan.report) +
+                        ". Raise the limits (e.g. limits.velocity, limits.motor_thrust_fraction), move the waypoints or obstacles");
   }
   return plan;
 }

@@ -20,6 +20,7 @@ struct PlanOptions {
 };
 
 struct StageTimes {
+  double routes_s = 0.0;   ///< obstacle-aware distances (part of order_s)
   double order_s = 0.0;
   double trajectory_s = 0.0;
   double verify_s = 0.0;
@@ -32,8 +33,12 @@ struct Plan {
   double length_m = 0.0;               ///< route length start -> order -> finish
   Trajectory trajectory;
   FeasibilityReport report;            ///< certified, peaks refined
-  std::optional<double> min_clearance_m;
+  std::optional<double> min_clearance_m;  ///< vehicle surface to the nearest obstacle; none without obstacles
   double min_clearance_time_s = 0.0;
+  std::string min_clearance_obstacle;
+  std::size_t repair_rounds = 0;          ///< knots added where a curve came too close to an obstacle
+  std::size_t knots = 0;
+  std::vector<std::string> warnings;
   std::string optimiser;               ///< which path produced the trajectory, one line
   double time_scale = 1.0;             ///< stretch applied after optimisation to certify it
   StageTimes times;

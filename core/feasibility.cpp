@@ -184,13 +184,10 @@ LimitCheck toCheck(const Spec& spec, const PeakResult& r, double segment_start, 
   return c;
 }
 
-// For the report: a lower-bound check's margin is peak - limit, so flip it for aggregation.
-bool isLowerCheck(const std::string& name) { return name == "thrust_min" || name == "motor_thrust_min"; }
-
 double severity(const LimitCheck& c) {
   // How far into (positive) or away from (negative) the limit, in units of the limit.
   const double scale = std::max(std::abs(c.limit), 1e-9);
-  return isLowerCheck(c.name) ? (c.limit - c.peak) / scale : (c.peak - c.limit) / scale;
+  return c.lowerBound() ? (c.limit - c.peak) / scale : (c.peak - c.limit) / scale;
 }
 
 // Checks one segment (starting at absolute time t_start) against every limit, or only

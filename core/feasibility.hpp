@@ -30,8 +30,11 @@ struct LimitCheck {
   double time_s = 0.0;          ///< absolute time of `attained` (the witness when violated)
   std::size_t segment = 0;
   std::string unit;
-  /// limit - peak: positive when satisfied with room to spare.
-  double margin() const { return limit - peak; }
+  /// True for quantities that must stay above their limit (thrust_min, motor_thrust_min,
+  /// clearance); `peak` is then the smallest value.
+  bool lowerBound() const { return name == "thrust_min" || name == "motor_thrust_min" || name == "clearance"; }
+  /// Room to spare: positive when the limit is met.
+  double margin() const { return lowerBound() ? peak - limit : limit - peak; }
   bool ok() const { return verdict == Verdict::kSatisfied; }
 };
 

@@ -107,7 +107,7 @@ struct TrajectorySettings {
   TrajectoryObjective objective = TrajectoryObjective::kFastest;
   TrajectoryBackend backend = TrajectoryBackend::kIpopt;
   double time_weight = 500.0;          ///< weighted objective: J = snap + time_weight * T
-  double time_limit_s = 10.0;          ///< budget for optimisation plus refinement
+  double time_limit_s = 2.0;           ///< budget for optimisation plus refinement
   int max_iterations = 200;
   /// The fastest objective also runs the constrained NLP (times and knot derivatives, limits
   /// at collocation points) when the trajectory has at most this many knots; above it the

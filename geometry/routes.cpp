@@ -6,6 +6,8 @@
 // edges need no query at all, and only stretches near obstacles are bisected.
 #include "geometry/routes.hpp"
 
+#include "core/error.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -183,7 +185,9 @@ class Roadmap {
       if (d > dist[u]) continue;
       for (const auto& [v, w] : edges_[u]) {
         // Ties broken by the node index keep the result independent of edge order.
-        if (d + w < dist[v] || (d + w == dist[v] && u < prev[v])) {
+        // (Only through positive-length edges: a zero-length edge between coincident
+        // points, e.g. a fixed finish on the start, would let two ties point at each other.)
+        if (d + w < dist[v] || (w > 0.0 && d + w == dist[v] && u < prev[v])) {
           if (d + w < dist[v]) open.emplace(d + w, v);
           dist[v] = d + w;
           prev[v] = u;
@@ -410,7 +414,8 @@ RouteMap buildRoutes(const CollisionWorld& world, std::vector<Eigen::Vector3d> p
       for (std::size_t j = i + 1; j < n; ++j) {
         if (comp[j] != comp[i]) continue;
         std::vector<std::size_t> nodes;
-        for (std::size_t v = j; v != Roadmap::kNone; v = prev[v]) nodes.push_back(v);
+        for (std::size_t v = j; v != Roadmap::kNone && nodes.size() <= prev.size(); v = prev[v]) nodes.push_back(v);
+        if (nodes.size() > prev.size()) throw LogicError("buildRoutes: the shortest-path tree has a cycle");
         std::reverse(nodes.begin(), nodes.end());
         auto line = map.relax(map.shortcut(nodes, counters[worker]), counters[worker]);
         const double length = polylineLength(line);
