@@ -15,8 +15,7 @@ function(cfplan_add_test_folder folder)
   target_compile_definitions(${target} PRIVATE
     CFPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CFPLAN_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-    CFPLAN_BINARY="$<TARGET_FILE:cfplan>"
-    CFPLAN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+    CFPLAN_BINARY="$<TARGET_FILE:cfplan>")
   add_dependencies(${target} cfplan)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder})
 endfunction()

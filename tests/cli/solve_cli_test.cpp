@@ -1,4 +1,5 @@
 // End-to-end `cfplan solve` on bundled and hand-made missions.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -126,6 +127,88 @@ TEST_F(SolveCli, UnwritableOutputExitsFour) {
   write("blocker", "a file where a folder should go");
   auto r = runCfplan("solve --formats csv missions/figure8.yaml -o '" + path("blocker") + "/sub'");
   EXPECT_EQ(r.exit_code, 4) << r.err;
+}
+
+TEST_F(SolveCli, SolvesTheDemoAroundItsTablesShelfAndPillar) {
+  auto r = runCfplan("solve --json missions/demo.yaml -o '" + path("out") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto doc = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(doc["feasible"].get<bool>());
+  ASSERT_TRUE(doc["min_clearance_m"].is_number());
+  EXPECT_GE(doc["min_clearance_m"].get<double>(), 0.05 - 1e-9);  // mission clearance
+  bool clearance_checked = false;
+  for (const auto& c : doc["checks"]) clearance_checked |= c["name"] == "clearance" && c["ok"].get<bool>();
+  EXPECT_TRUE(clearance_checked);
+  // The ten priority-1 waypoints come first.
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(doc["order"][static_cast<std::size_t>(i)].get<std::string>()[0], 'l');
+  // And the independent checker agrees, clearance included.
+  auto c = runCfplan("check --quiet --mission missions/demo.yaml '" + path("out") + "/demo.csv'");
+  EXPECT_EQ(c.exit_code, 0) << c.err;
+}
+
+TEST_F(SolveCli, AWaypointInsideAnObstacleIsAnInputErrorNamingBoth) {
+  write("m.yaml", "cfplan: 1\nstart: {position: [0, 0, 1]}\nwaypoints: [{id: buried, position: [2, 0, 1]}]\n"
+                  "obstacles: [{id: crate, box: {center: [2, 0, 1], size: [1, 1, 1]}}]\n");
+  auto r = runCfplan("solve '" + path("m.yaml") + "' -o '" + path("out") + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("buried"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("crate"), std::string::npos) << r.err;
+}
+
+TEST_F(SolveCli, AnEnclosedWaypointIsUnreachableWithExitThree) {
+  // A waypoint inside a hollow cage of four walls, floor and ceiling.
+  write("m.yaml", R"(cfplan: 1
+start: {position: [0, 0, 1]}
+workspace: {min: [-1, -3, 0], max: [5, 3, 3]}
+waypoints: [{id: caged, position: [3, 0, 1]}]
+obstacles:
+  - box: {center: [3, 0, 0.3], size: [2, 2, 0.2]}
+  - box: {center: [3, 0, 1.7], size: [2, 2, 0.2]}
+  - box: {center: [2.1, 0, 1], size: [0.2, 2, 1.6]}
+  - box: {center: [3.9, 0, 1], size: [0.2, 2, 1.6]}
+  - box: {center: [3, 0.9, 1], size: [2, 0.2, 1.6]}
+  - box: {center: [3, -0.9, 1], size: [2, 0.2, 1.6]}
+)");
+  auto r = runCfplan("solve '" + path("m.yaml") + "' -o '" + path("out") + "'");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("caged"), std::string::npos) << r.err;
+}
+
+TEST_F(SolveCli, AWallBetweenStartAndWaypointIsFlownAround) {
+  write("m.yaml", R"(cfplan: 1
+start: {position: [0, 0, 1]}
+workspace: {min: [-2, -3, 0], max: [4, 3, 2]}
+waypoints: [{id: behind, position: [2.5, 0, 1]}]
+obstacles: [{id: wall, box: {center: [1.2, 0, 1], size: [0.2, 2.0, 2.0]}}]
+output: {formats: [csv]}
+)");
+  auto r = runCfplan("solve --json '" + path("m.yaml") + "' -o '" + path("out") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto doc = nlohmann::json::parse(r.out);
+  EXPECT_GT(doc["length_m"].get<double>(), 2 * 2.5 + 0.5);  // the straight line would be 5 m
+  EXPECT_GE(doc["min_clearance_m"].get<double>(), 0.05 - 1e-9);
+  auto c = runCfplan("check --json --mission '" + path("m.yaml") + "' '" + path("out") + "/m.csv'");
+  EXPECT_EQ(c.exit_code, 0) << c.err;
+  // The straight rest-to-rest line through the wall is refused by check --mission.
+  std::ostringstream line;
+  line.precision(17);
+  line << "duration";
+  for (const char* a : {"x", "y", "z", "yaw"})
+    for (int i = 0; i < 8; ++i) line << "," << a << "^" << i;
+  const double T = 8.0, k[8] = {0, 0, 0, 0, 35, -84, 70, -20};
+  line << "\n" << T;
+  for (int i = 0; i < 8; ++i) line << "," << 2.5 * k[i] / std::pow(T, i);
+  for (int i = 0; i < 8; ++i) line << ",0";
+  line << ",1,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0\n";
+  write("straight.csv", line.str());
+  auto s = runCfplan("check --json --mission '" + path("m.yaml") + "' '" + path("straight.csv") + "'");
+  EXPECT_EQ(s.exit_code, 1) << s.err;
+  auto report = nlohmann::json::parse(s.out);
+  bool clearance_violated = false;
+  for (const auto& chk : report["files"][0]["checks"]) {
+    if (chk["name"] == "clearance") clearance_violated = chk["verdict"] == "violated";
+  }
+  EXPECT_TRUE(clearance_violated) << s.out;
 }
 
 TEST_F(SolveCli, BadFormatsFlagIsAUsageError) {

@@ -281,7 +281,7 @@ TEST(Tsp, LowerBoundIsBelowTheBruteForceOptimum) {
 }
 
 TEST(Tsplib, ReadsEil51WithItsOptimalTour) {
-  const std::string dir = std::string(CFPLAN_SHARED_DIR) + "/data/tsplib/";
+  const std::string dir = std::string(CFPLAN_TESTS_DIR) + "/data/tsplib/";
   const auto inst = readTsplib(dir + "eil51.tsp");
   EXPECT_EQ(inst.name, "eil51");
   ASSERT_EQ(inst.points.size(), 51u);
@@ -294,7 +294,7 @@ TEST(Tsplib, ReadsEil51WithItsOptimalTour) {
 }
 
 TEST(Tsp, Eil51IsWithinOnePercentOfItsOptimum) {
-  const auto inst = readTsplib(std::string(CFPLAN_SHARED_DIR) + "/data/tsplib/eil51.tsp");
+  const auto inst = readTsplib(std::string(CFPLAN_TESTS_DIR) + "/data/tsplib/eil51.tsp");
   const auto p = TspProblem::closedTour(inst.roundedDistances());
   const auto s = solveTsp(p, quickOptions(3));
   EXPECT_EQ(s.order.size(), 50u);
@@ -312,7 +312,7 @@ TEST(Tsp, ReachesTheProvenOptimaOfOrderedClusteredTsplibInstances) {
     double optimum;
   };
   for (const Case& c : {Case{"berlin52", {25, 26}, 10422}, Case{"st70", {34, 35}, 916}}) {
-    const auto inst = readTsplib(std::string(CFPLAN_SHARED_DIR) + "/data/tsplib/" + c.name + ".tsp");
+    const auto inst = readTsplib(std::string(CFPLAN_TESTS_DIR) + "/data/tsplib/" + c.name + ".tsp");
     std::vector<int> pr;
     for (std::size_t k = 0; k < c.sizes.size(); ++k) pr.insert(pr.end(), static_cast<std::size_t>(c.sizes[k]), static_cast<int>(k) + 1);
     const auto p = TspProblem::fromMatrix(inst.roundedDistances(), RouteEnd::kReturnToStart, pr);
