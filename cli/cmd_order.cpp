@@ -1,5 +1,6 @@
-// `cfplan order MISSION`: order the waypoints only (the priority TSP), with straight-line
-// distances, and print the order, the route length and the length per priority class.
+// `cfplan order MISSION`: order the waypoints only (the priority TSP), with obstacle-aware
+// route lengths when the mission has obstacles, and print the order, the route length and
+// the length per priority class.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include "cli/app.hpp"
 #include "cli/json_util.hpp"
 #include "cli/mission_reader.hpp"
+#include "cli/pipeline.hpp"
 #include "core/error.hpp"
 #include "solvers/tsp.hpp"
 #include "solvers/tsp_mission.hpp"
@@ -42,9 +44,14 @@ std::string metres(double v) {
 
 int runOrder(const OrderOptions& o, const GlobalOptions& g, std::ostream& out, std::ostream& err) {
   const Mission mission = loadMissionOrThrow(o.mission);
-  const solvers::TspProblem problem = solvers::missionProblem(mission);
   solvers::TspOptions options = solvers::missionOptions(mission);
   if (o.seed) options.seed = *o.seed;
+  // With obstacles the distances are the lengths of collision-free routes.
+  const MissionWorld world = prepareWorld(mission, options.seed);
+  if (!g.json && !g.quiet) {
+    for (const auto& w : world.warnings) err << "cfplan: warning: " << w << "\n";
+  }
+  const solvers::TspProblem problem = orderingProblem(mission, world);
   if (o.time_limit_s) options.time_limit_s = *o.time_limit_s;
   // A Held-Karp bound tells the user how far from optimal the order can be; it costs
   // O(N^2) per iteration, negligible next to the GA for mission sizes.
@@ -123,7 +130,7 @@ int runOrder(const OrderOptions& o, const GlobalOptions& g, std::ostream& out, s
 
 void setupOrder(CLI::App& app, RunState& state, std::ostream& out, std::ostream& err) {
   auto options = std::make_shared<OrderOptions>();
-  CLI::App* cmd = app.add_subcommand("order", "order the waypoints only (priority TSP, straight-line distances)");
+  CLI::App* cmd = app.add_subcommand("order", "order the waypoints only (priority TSP; route lengths around the obstacles)");
   cmd->add_option("MISSION", options->mission, "mission file (YAML, cfplan: 1)")->required();
   cmd->add_option("--seed", options->seed, "random seed of the genetic algorithm (default: solver.seed)");
   cmd->add_option("--time-limit", options->time_limit_s,

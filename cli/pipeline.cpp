@@ -124,6 +124,51 @@ std::string failedChecks(const FeasibilityReport& r) {
 
 }  // namespace
 
+MissionWorld prepareWorld(const Mission& mission, std::uint64_t seed) {
+  MissionWorld mw;
+  if (mission.obstacles.empty()) return mw;
+  const double required = mission.vehicle.radius_m + mission.clearance_m;
+  mw.world = geometry::CollisionWorld::fromMission(mission, &mw.warnings);
+  const Diagnostics points = geometry::checkMissionPoints(mission, *mw.world);
+  std::string errors;
+  for (const auto& d : points.items()) {
+    if (d.severity == Severity::kWarning) mw.warnings.push_back(d.format());
+    else errors += (errors.empty() ? "" : "\n") + d.format();
+  }
+  if (!errors.empty()) throw InputError(errors);
+  // Routes keep a little more than the required clearance, so that the smooth curve around
+  // them has room before it touches the requirement; the margin shrinks when a mission point
+  // is closer than that (it still meets the requirement, or the check above refused it).
+  const std::vector<Eigen::Vector3d> route_points = solvers::missionPoints(mission);
+  double margin = kRouteMargin_m;
+  for (const auto& p : route_points) {
+    if (auto d = mw.world->nearest(p, 0.0)) margin = std::min(margin, 0.9 * (d->distance_m - required));
+  }
+  geometry::RouteOptions ro;
+  ro.seed = seed;
+  mw.routes = geometry::buildRoutes(*mw.world, route_points, required + std::max(0.0, margin), mission.workspace, ro);
+  const std::vector<std::size_t> lost = mw.routes->unreachableFrom(0);
+  if (!lost.empty()) {
+    std::string names;
+    for (std::size_t node : lost) {
+      const std::string name = node <= mission.waypoints.size() ? "waypoint '" + mission.waypoints[node - 1].id + "'" : "the finish";
+      names += (names.empty() ? "" : ", ") + name;
+    }
+    std::ostringstream m;
+    m << mission.file << ": no collision-free route reaches " << names << " from the start (vehicle radius "
+      << mission.vehicle.radius_m << " m + clearance " << mission.clearance_m << " m)";
+    throw PlanningError(m.str());
+  }
+  return mw;
+}
+
+solvers::TspProblem orderingProblem(const Mission& mission, const MissionWorld& mw) {
+  if (!mw.routes) return solvers::missionProblem(mission);
+  const geometry::RouteMap& routes = *mw.routes;
+  return solvers::missionProblem(
+      mission, solvers::DistanceMatrix::fromFunction(routes.size(), [&](std::size_t i, std::size_t j) { return routes.distance(i, j); }));
+}
+
 Plan planMission(const Mission& mission, const PlanOptions& options) {
   const auto t_total = Clock::now();
   Plan plan;
@@ -133,58 +178,17 @@ Plan planMission(const Mission& mission, const PlanOptions& options) {
 
   // 0. obstacles: the collision world, the mission points against it, the routes
   auto t0 = Clock::now();
-  std::optional<geometry::CollisionWorld> world;
-  std::optional<geometry::RouteMap> routes;
+  say("building the collision world and routes");
+  MissionWorld mw = prepareWorld(mission, options.seed.value_or(mission.solver.seed));
+  plan.warnings = mw.warnings;
+  const std::optional<geometry::CollisionWorld>& world = mw.world;
+  const std::optional<geometry::RouteMap>& routes = mw.routes;
   const double required = mission.vehicle.radius_m + mission.clearance_m;
-  if (!mission.obstacles.empty()) {
-    say("building the collision world");
-    world = geometry::CollisionWorld::fromMission(mission, &plan.warnings);
-    const Diagnostics points = geometry::checkMissionPoints(mission, *world);
-    for (const auto& d : points.items()) {
-      if (d.severity == Severity::kWarning) plan.warnings.push_back(d.format());
-    }
-    if (points.hasErrors()) {
-      std::string message;
-      for (const auto& d : points.items()) {
-        if (d.severity == Severity::kError) message += (message.empty() ? "" : "\n") + d.format();
-      }
-      throw InputError(message);
-    }
-    say("finding obstacle-aware routes");
-    geometry::RouteOptions ro;
-    ro.seed = options.seed.value_or(mission.solver.seed);
-    // Routes keep a little more than the required clearance, so that the smooth curve
-    // around them has room before it touches the requirement.
-    // The margin shrinks when a mission point is closer than that (it still meets the
-    // requirement, or checkMissionPoints would have refused it).
-    const std::vector<Eigen::Vector3d> route_points = solvers::missionPoints(mission);
-    double margin = kRouteMargin_m;
-    for (const auto& p : route_points) {
-      if (auto d = world->nearest(p, 0.0)) margin = std::min(margin, 0.9 * (d->distance_m - required));
-    }
-    routes = geometry::buildRoutes(*world, route_points, required + std::max(0.0, margin), mission.workspace, ro);
-    const std::vector<std::size_t> lost = routes->unreachableFrom(0);
-    if (!lost.empty()) {
-      std::string names;
-      for (std::size_t node : lost) {
-        const std::string name = node == 0 ? "the start"
-                                 : node <= mission.waypoints.size() ? "waypoint '" + mission.waypoints[node - 1].id + "'"
-                                                                    : "the finish";
-        names += (names.empty() ? "" : ", ") + name;
-      }
-      throw PlanningError(mission.file + ": no collision-free route reaches " + names + " from the start (vehicle radius " +
-                          std::to_string(mission.vehicle.radius_m) + " m + clearance " + std::to_string(mission.clearance_m) + " m)");
-    }
-  }
   plan.times.routes_s = since(t0);
 
   // 1. order
   say("ordering waypoints");
-  const solvers::TspProblem problem =
-      routes ? solvers::missionProblem(mission, solvers::DistanceMatrix::fromFunction(routes->size(), [&](std::size_t i, std::size_t j) {
-        return routes->distance(i, j);
-      }))
-             : solvers::missionProblem(mission);
+  const solvers::TspProblem problem = orderingProblem(mission, mw);
   solvers::TspSummary tour;
   if (mission.solver.order == OrderMode::kAsGiven) {
     tour = solvers::summarizeOrder(problem, problem.waypoints);

@@ -10,6 +10,9 @@
 #include "core/feasibility.hpp"
 #include "core/mission.hpp"
 #include "core/trajectory.hpp"
+#include "geometry/routes.hpp"
+#include "geometry/world.hpp"
+#include "solvers/tsp.hpp"
 
 namespace cfplan::cli {
 
@@ -43,6 +46,22 @@ struct Plan {
   double time_scale = 1.0;             ///< stretch applied after optimisation to certify it
   StageTimes times;
 };
+
+/// The obstacles of a mission as a collision world with routes between its points
+/// (start = 0, waypoints 1..N, fixed finish N + 1), or nothing without obstacles.
+struct MissionWorld {
+  std::optional<geometry::CollisionWorld> world;
+  std::optional<geometry::RouteMap> routes;
+  std::vector<std::string> warnings;
+};
+
+/// Builds the world and routes. Throws InputError (exit 2) when a mission point lies in or
+/// too near an obstacle and PlanningError (exit 3) when a point cannot be reached.
+MissionWorld prepareWorld(const Mission& mission, std::uint64_t seed);
+
+/// The priority TSP of the mission: obstacle-aware route lengths when there are routes,
+/// straight lines otherwise.
+solvers::TspProblem orderingProblem(const Mission& mission, const MissionWorld& world);
 
 /// Orders, optimises and certifies. Throws PlanningError (exit 3) when no certified
 /// feasible trajectory is found within the budget, naming the limits that failed.
