@@ -247,7 +247,9 @@ Plan planMission(const Mission& mission, const PlanOptions& options) {
         fo.limits = solvers::DynamicLimits::from(L, mission.vehicle);
         fo.backend = ts.backend == TrajectoryBackend::kIpopt ? solvers::NlpBackend::kIpopt : solvers::NlpBackend::kNlopt;
         fo.max_iterations = ts.max_iterations;
-        fo.time_limit_s = std::max(0.1, ts.time_limit_s - since(t0));
+        // The iteration count bounds the NLP, so that the same mission gives the same bytes
+        // on any machine; the time limit is only a safety net (a run cut by it may differ).
+        fo.time_limit_s = ts.time_limit_s;
         say(std::string("optimising times and derivatives (") + (ts.backend == TrajectoryBackend::kIpopt ? "Ipopt" : "NLopt") + ")");
         const solvers::TimeAllocationResult nlp = solvers::allocateTimeFastest(snap, refined.durations_s, fo);
         certify(std::string("fastest NLP, ") + (ts.backend == TrajectoryBackend::kIpopt ? "Ipopt" : "NLopt") + " (" +
