@@ -1,0 +1,96 @@
+// End-to-end `cfplan solve` pipeline (routes, order, optimise, certify; export is timed by
+// the CLI's --json report): the bundled missions, and a stress mission of 100 waypoints
+// among 50 mesh obstacles with more than 100,000 triangles. Prints per-stage times, the
+// flight time against the route length / speed limit, and the certified peaks.
+//   build/bench/bench_solve [--skip-stress]
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+
+#include "cli/mission_reader.hpp"
+#include "cli/pipeline.hpp"
+#include "core/error.hpp"
+#include "geometry/mesh.hpp"
+
+namespace {
+
+using namespace cfplan;
+
+void writeObj(const std::string& path, const geometry::TriangleMesh& mesh) {
+  std::ofstream f(path);
+  for (const auto& v : mesh.vertices) f << "v " << v.x() << " " << v.y() << " " << v.z() << "\n";
+  for (const auto& t : mesh.triangles) f << "f " << t[0] + 1 << " " << t[1] + 1 << " " << t[2] + 1 << "\n";
+}
+
+// 50 icospheres of 2,560 triangles (128,000 in all) on a 10 x 5 grid in a 20 x 12 x 4 m
+// hall, 100 waypoints between them in three priority classes.
+std::string stressMission(const std::filesystem::path& dir) {
+  std::filesystem::create_directories(dir / "meshes");
+  const geometry::TriangleMesh ball = geometry::icosphere({0, 0, 0}, 0.5, 3);
+  writeObj((dir / "meshes" / "ball.obj").string(), ball);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> jitter(-0.3, 0.3);
+  std::ofstream m(dir / "stress.yaml");
+  m << "cfplan: 1\nname: stress\nvehicle: cf21\nlimits: {velocity: 1.5, acceleration: 2.5}\n"
+    << "workspace: {min: [-1, -1, 0], max: [21, 13, 4]}\nstart: {position: [0, 0, 1]}\nwaypoints:\n";
+  int k = 0;
+  for (int i = 0; i < 10; ++i) {
+    for (int j = 0; j < 10; ++j) {
+      // between the balls: ball centres sit at (2 + 2i, 2 + 2.2j') for j' < 5
+      const double x = 1.0 + 2.0 * i + jitter(rng), y = 1.0 + 1.1 * j + jitter(rng) * 0.3;
+      const double z = 0.8 + 0.25 * (j % 4);
+      m << "  - {id: w" << k << ", position: [" << x << ", " << y << ", " << z << "], priority: " << 1 + k % 3 << "}\n";
+      ++k;
+    }
+  }
+  m << "obstacles:\n";
+  for (int i = 0; i < 10; ++i) {
+    for (int j = 0; j < 5; ++j) {
+      m << "  - {mesh: meshes/ball.obj, position: [" << 2.0 + 2.0 * i << ", " << 1.55 + 2.2 * j << ", 2.8]}\n";
+    }
+  }
+  m << "solver: {seed: 1, tsp: {time_limit: 3.0}}\n";
+  return (dir / "stress.yaml").string();
+}
+
+void run(const std::string& path) {
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    const Mission mission = cli::loadMissionOrThrow(path);
+    const double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const cli::Plan plan = cli::planMission(mission, {});
+    const auto& t = plan.times;
+    const double ratio = plan.trajectory.duration_s() / (plan.length_m / mission.limits.velocity_mps);
+    std::printf("%-16s %4zu %4zu %8.1f %7.2f %6.3f %6.3f %6.3f %7.3f %6.3f %7.3f  %s\n", mission.name.c_str(),
+                mission.waypoints.size(), plan.trajectory.size(), plan.trajectory.duration_s(), ratio, read_s, t.routes_s,
+                t.order_s - t.routes_s, t.trajectory_s, t.verify_s, read_s + t.total_s, plan.optimiser.c_str());
+    for (const auto& c : plan.report.checks) {
+      if (c.name == "continuity" || c.name == "workspace") continue;
+      std::printf("%*s%s %.4g %s %.4g %s\n", 22, "", c.name.c_str(), c.peak, c.lowerBound() ? ">=" : "<=", c.limit, c.unit.c_str());
+    }
+  } catch (const Error& e) {
+    std::printf("%-16s failed: %s\n", path.c_str(), e.what());
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool stress = true;
+  for (int i = 1; i < argc; ++i) stress &= std::string(argv[i]) != "--skip-stress";
+  std::printf("%-16s %4s %4s %8s %7s %6s %6s %6s %7s %6s %7s  %s\n", "mission", "wps", "pcs", "flight s", "ratio", "read", "routes",
+              "order", "traj", "verify", "total s", "optimiser");
+  std::printf("(ratio = flight time / (route length / speed limit); holds included in the flight time)\n");
+  for (const char* name : {"figure8", "photo_tour", "narrow_gap", "demo", "inventory"}) {
+    run(std::string(CFPLAN_SOURCE_DIR) + "/missions/" + name + ".yaml");
+  }
+  if (stress) {
+    const auto dir = std::filesystem::temp_directory_path() / "cfplan-bench-stress";
+    run(stressMission(dir));
+    std::filesystem::remove_all(dir);
+  }
+  return 0;
+}
