@@ -27,15 +27,6 @@ struct OrderOptions {
   std::optional<double> time_limit_s;      ///< overrides solver.tsp.time_limit
 };
 
-const char* finishName(FinishMode f) {
-  switch (f) {
-    case FinishMode::kStart: return "start";
-    case FinishMode::kLast: return "last";
-    case FinishMode::kFixed: return "fixed";
-  }
-  return "?";
-}
-
 std::string metres(double v) {
   std::ostringstream s;
   s << std::fixed << std::setprecision(3) << v;
@@ -95,7 +86,7 @@ int runOrder(const OrderOptions& o, const GlobalOptions& g, std::ostream& out, s
     Json doc = {{"order", order}, {"length_m", s.length_m}, {"classes", classes}};
     doc["final_leg_m"] = s.final_leg_m;
     doc["lower_bound_m"] = s.lower_bound_m ? Json(*s.lower_bound_m) : Json(nullptr);
-    doc["finish"] = finishName(mission.finish.mode);
+    doc["finish"] = finishModeName(mission.finish.mode);
     doc["mode"] = as_given ? "as_given" : "optimize";
     if (!as_given) {
       doc["seed"] = options.seed;
@@ -106,7 +97,7 @@ int runOrder(const OrderOptions& o, const GlobalOptions& g, std::ostream& out, s
     return 0;
   }
   if (g.quiet) return 0;
-  out << o.mission << ": " << s.order.size() << (s.order.size() == 1 ? " waypoint" : " waypoints") << ", finish " << finishName(mission.finish.mode)
+  out << o.mission << ": " << s.order.size() << (s.order.size() == 1 ? " waypoint" : " waypoints") << ", finish " << finishModeName(mission.finish.mode)
       << (as_given ? ", order as given" : "") << "\n";
   out << "  order     ";
   for (std::size_t i = 0; i < s.order.size(); ++i) out << (i ? " " : "") << id(s.order[i]);

@@ -26,15 +26,6 @@ std::string fmt(double v) {
 
 std::string fmt(const Eigen::Vector3d& v) { return "[" + fmt(v.x()) + ", " + fmt(v.y()) + ", " + fmt(v.z()) + "]"; }
 
-const char* finishName(FinishMode f) {
-  switch (f) {
-    case FinishMode::kStart: return "start";
-    case FinishMode::kLast: return "last";
-    case FinishMode::kFixed: return "fixed";
-  }
-  return "?";
-}
-
 std::map<std::string, int> obstacleKinds(const Mission& m) {
   std::map<std::string, int> kinds;
   for (const auto& o : m.obstacles) {
@@ -55,7 +46,7 @@ Json summaryJson(const Mission& m, std::size_t triangles) {
                       {"limits", toJson(m.limits)},
                       {"clearance", m.clearance_m},
                       {"start", {{"position", toJson(m.start.position_W)}, {"yaw", m.start.yaw_rad}}},
-                      {"finish", finishName(m.finish.mode)},
+                      {"finish", finishModeName(m.finish.mode)},
                       {"waypoints", {{"total", m.waypoints.size()}, {"by_priority", by_priority}}},
                       {"obstacles", {{"total", m.obstacles.size()}, {"by_kind", obstacleKinds(m)}, {"mesh_triangles", triangles}}}};
   j["workspace"] = m.workspace ? Json{{"min", toJson(m.workspace->min_W)}, {"max", toJson(m.workspace->max_W)}}
@@ -89,7 +80,7 @@ void printSummary(std::ostream& out, const std::string& file, const Mission& m, 
     if (kind == "mesh") out << " (" << triangles << " triangles)";
     sep = ", ";
   }
-  out << "\n  start       " << fmt(m.start.position_W) << " yaw " << fmt(m.start.yaw_rad) << ", finish: " << finishName(m.finish.mode);
+  out << "\n  start       " << fmt(m.start.position_W) << " yaw " << fmt(m.start.yaw_rad) << ", finish: " << finishModeName(m.finish.mode);
   if (m.finish.mode == FinishMode::kFixed) out << " " << fmt(m.finish.pose.position_W);
   out << ", clearance " << fmt(m.clearance_m) << " m\n";
 }

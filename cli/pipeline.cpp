@@ -133,7 +133,7 @@ MissionWorld prepareWorld(const Mission& mission, std::uint64_t seed) {
   std::string errors;
   for (const auto& d : points.items()) {
     if (d.severity == Severity::kWarning) mw.warnings.push_back(d.format());
-    else errors += (errors.empty() ? "" : "\n") + d.format();
+    else errors.append(errors.empty() ? "" : "\n").append(d.format());
   }
   if (!errors.empty()) throw InputError(errors);
   // Routes keep a little more than the required clearance, so that the smooth curve around
@@ -152,7 +152,7 @@ MissionWorld prepareWorld(const Mission& mission, std::uint64_t seed) {
     std::string names;
     for (std::size_t node : lost) {
       const std::string name = node <= mission.waypoints.size() ? "waypoint '" + mission.waypoints[node - 1].id + "'" : "the finish";
-      names += (names.empty() ? "" : ", ") + name;
+      names.append(names.empty() ? "" : ", ").append(name);
     }
     std::ostringstream m;
     m << mission.file << ": no collision-free route reaches " << names << " from the start (vehicle radius "

@@ -6,9 +6,10 @@ namespace cfplan {
 
 std::string Diagnostic::format() const {
   std::string out = where.file.empty() ? std::string("<input>") : where.file;
+  // (append, not "a" + b: GCC 12 warns falsely about the temporary's memcpy.)
   if (where.line > 0) {
-    out += ":" + std::to_string(where.line);
-    if (where.column > 0) out += ":" + std::to_string(where.column);
+    out.append(":").append(std::to_string(where.line));
+    if (where.column > 0) out.append(":").append(std::to_string(where.column));
   }
   out += severity == Severity::kError ? ": error: " : ": warning: ";
   if (!key_path.empty()) out += key_path + ": ";

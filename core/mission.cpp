@@ -6,6 +6,15 @@
 
 namespace cfplan {
 
+const char* finishModeName(FinishMode mode) {
+  switch (mode) {
+    case FinishMode::kStart: return "start";
+    case FinishMode::kLast: return "last";
+    case FinishMode::kFixed: return "fixed";
+  }
+  return "?";
+}
+
 const char* formatName(OutputFormat f) {
   switch (f) {
     case OutputFormat::kPoly4d: return "poly4d";

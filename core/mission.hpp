@@ -77,6 +77,9 @@ enum class FinishMode {
   kFixed,  ///< a fixed landing pose
 };
 
+/// "start", "last" or "fixed", as the mission file and the JSON outputs write them.
+const char* finishModeName(FinishMode mode);
+
 struct Finish {
   FinishMode mode = FinishMode::kStart;
   Pose pose;                           ///< used when mode == kFixed
