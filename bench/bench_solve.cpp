@@ -39,7 +39,7 @@ std::string stressMission(const std::filesystem::path& dir) {
   int k = 0;
   for (int i = 0; i < 10; ++i) {
     for (int j = 0; j < 10; ++j) {
-      // between the balls: ball centres sit at (2 + 2i, 2 + 2.2j') for j' < 5
+      // between the balls (centres at x = 2 + 2i, y = 1.55 + 2.2j, z = 1.1): at least 0.2 m from them
       const double x = 1.0 + 2.0 * i + jitter(rng), y = 1.0 + 1.1 * j + jitter(rng) * 0.3;
       const double z = 0.8 + 0.25 * (j % 4);
       m << "  - {id: w" << k << ", position: [" << x << ", " << y << ", " << z << "], priority: " << 1 + k % 3 << "}\n";
@@ -49,7 +49,7 @@ std::string stressMission(const std::filesystem::path& dir) {
   m << "obstacles:\n";
   for (int i = 0; i < 10; ++i) {
     for (int j = 0; j < 5; ++j) {
-      m << "  - {mesh: meshes/ball.obj, position: [" << 2.0 + 2.0 * i << ", " << 1.55 + 2.2 * j << ", 2.8]}\n";
+      m << "  - {mesh: meshes/ball.obj, position: [" << 2.0 + 2.0 * i << ", " << 1.55 + 2.2 * j << ", 1.1]}\n";
     }
   }
   m << "solver: {seed: 1, tsp: {time_limit: 3.0}}\n";
