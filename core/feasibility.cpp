@@ -142,19 +142,23 @@ struct SegmentPolys {
     for (const auto& e : cache_) {
       if (e.t0 == t0 && e.t1 == t1) return e.result;
     }
-    CacheEntry& slot = cache_[next_++ % cache_.size()];
-    slot.t0 = t0;
-    slot.t1 = t1;
-    slot.result = detail::flatness(enclose(t0, t1), v);
+    // A small ring, grown on demand: most segments are decided by one or two enclosures.
+    if (cache_.size() < kCacheSize) {
+      cache_.push_back({t0, t1, detail::flatness(enclose(t0, t1), v)});
+      return cache_.back().result;
+    }
+    CacheEntry& slot = cache_[next_++ % kCacheSize];
+    slot = {t0, t1, detail::flatness(enclose(t0, t1), v)};
     return slot.result;
   }
 
  private:
   struct CacheEntry {
-    double t0 = -1.0, t1 = -1.0;
-    detail::FlatResult<Interval> result{};
+    double t0, t1;
+    detail::FlatResult<Interval> result;
   };
-  mutable std::array<CacheEntry, 64> cache_{};
+  static constexpr std::size_t kCacheSize = 32;
+  mutable std::vector<CacheEntry> cache_;
   mutable std::size_t next_ = 0;
 };
 
