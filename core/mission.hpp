@@ -113,7 +113,7 @@ struct TrajectorySettings {
   /// Safety net only: the NLP stops at max_iterations, which keeps outputs byte-identical
   /// across machines; a run cut by this clock may differ from run to run.
   double time_limit_s = 30.0;
-  int max_iterations = 80;                ///< NLP iterations (Ipopt) or evaluations (NLopt)
+  int max_iterations = 60;                ///< NLP iterations (Ipopt) or evaluations (NLopt)
   /// The fastest objective also runs the constrained NLP (times and knot derivatives, limits
   /// at collocation points) when the trajectory has at most this many knots; above it the
   /// segment-wise time refinement alone is used (the NLP grows cubically). 0 = never.
