@@ -217,6 +217,15 @@ Plan planMission(const Mission& mission, const PlanOptions& options) {
   // 2. trajectory: min-snap through the knots, time allocation, the smallest stretch the
   //    certified checker accepts; where a curve comes too close to an obstacle, the leg's
   //    straight (collision-free) route edge gets its midpoint as a new knot, and again.
+  //
+  //    Why knots on the route rather than signed-distance constraints in the NLP or convex
+  //    corridors: every route edge is certified free for a sphere of the required radius
+  //    plus a margin, and a min-snap piece between two knots converges to its chord as the
+  //    piece shortens, so inserting route points is guaranteed to end collision-free (given
+  //    the margin) without making the NLP non-convex in the positions; the time allocation
+  //    stays a problem in durations and derivatives only, and uniform stretching (which the
+  //    certification uses) never changes the path, so clearance is checked once per
+  //    candidate. The cost is more knots than a corridor method needs on cluttered maps.
   t0 = Clock::now();
   std::vector<solvers::Knot> knots = knotsFor(mission, plan.order, routes ? &*routes : nullptr);
   const Limits& L = mission.limits;
