@@ -220,9 +220,10 @@ Plan planMission(const Mission& mission, const PlanOptions& options) {
   //
   //    Why knots on the route rather than signed-distance constraints in the NLP or convex
   //    corridors: every route edge is certified free for a sphere of the required radius
-  //    plus a margin, and a min-snap piece between two knots converges to its chord as the
-  //    piece shortens, so inserting route points is guaranteed to end collision-free (given
-  //    the margin) without making the NLP non-convex in the positions; the time allocation
+  //    plus a margin, and a min-snap piece between two knots approaches its chord as the
+  //    piece shortens, so inserting route points ends collision-free once the pieces are
+  //    short compared with the margin (8 rounds at most here, then exit 3), without making
+  //    the NLP non-convex in the positions; the time allocation
   //    stays a problem in durations and derivatives only, and uniform stretching (which the
   //    certification uses) never changes the path, so clearance is checked once per
   //    candidate. The cost is more knots than a corridor method needs on cluttered maps.
