@@ -10,6 +10,8 @@
 #include "cli/json_util.hpp"
 #include "cli/mission_reader.hpp"
 #include "core/error.hpp"
+#include "geometry/mission_check.hpp"
+#include "geometry/world.hpp"
 
 namespace cfplan::cli {
 namespace {
@@ -90,6 +92,17 @@ int runValidate(const ValidateOptions& o, const GlobalOptions& g, std::ostream& 
   int valid = 0, invalid = 0;
   for (const auto& path : o.missions) {
     MissionReadResult r = readMission(path);
+    if (r.mission && !r.mission->obstacles.empty()) {
+      // Points inside an obstacle or nearer than radius + clearance: as solve would refuse them.
+      try {
+        const geometry::CollisionWorld world = geometry::CollisionWorld::fromMission(*r.mission);
+        const Diagnostics points = geometry::checkMissionPoints(*r.mission, world);
+        for (const auto& d : points.items()) r.diagnostics.add(d);
+      } catch (const Error& e) {
+        r.diagnostics.error({path, 0, 0}, "obstacles", e.what());
+      }
+      if (r.diagnostics.hasErrors()) r.mission.reset();
+    }
     for (const auto& d : r.diagnostics.items()) {
       if (!g.json && (d.severity == Severity::kError || !g.quiet)) err << d.format() << "\n";
     }

@@ -273,6 +273,7 @@ class Reader {
       ok = false;
     } else if (auto v = vector3(n["position"], child(path, "position"))) {
       p.position_W = *v;
+      p.where = at(n["position"]);
     } else {
       ok = false;
     }

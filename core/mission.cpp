@@ -54,7 +54,7 @@ Pose Mission::finishPose(std::size_t last_waypoint) const {
       if (waypoints.empty()) return start;
       if (last_waypoint >= waypoints.size()) throw LogicError("finishPose: waypoint index out of range");
       const Waypoint& w = waypoints[last_waypoint];
-      return {w.position_W, w.yaw_rad.value_or(0.0)};
+      return {w.position_W, w.yaw_rad.value_or(0.0), w.where};
     }
   }
   return start;

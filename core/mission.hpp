@@ -69,6 +69,7 @@ struct Workspace {
 struct Pose {
   Eigen::Vector3d position_W = Eigen::Vector3d::Zero();
   double yaw_rad = 0.0;
+  SourceLocation where;                ///< of its position in the mission file, when read from one
 };
 
 enum class FinishMode {

@@ -37,9 +37,10 @@ Diagnostics checkMissionPoints(const Mission& mission, const CollisionWorld& wor
   Diagnostics out;
   const double required = mission.vehicle.radius_m + mission.clearance_m;
   const SourceLocation file_only{mission.file, 0, 0};
-  checkPoint(world, mission.start.position_W, required, "the start", file_only, "start.position", out);
+  auto located = [&](const Pose& p) { return p.where.file.empty() ? file_only : p.where; };
+  checkPoint(world, mission.start.position_W, required, "the start", located(mission.start), "start.position", out);
   if (mission.finish.mode == FinishMode::kFixed) {
-    checkPoint(world, mission.finish.pose.position_W, required, "the finish", file_only, "finish.position", out);
+    checkPoint(world, mission.finish.pose.position_W, required, "the finish", located(mission.finish.pose), "finish.position", out);
   }
   for (std::size_t k = 0; k < mission.waypoints.size(); ++k) {
     const Waypoint& w = mission.waypoints[k];

@@ -61,6 +61,28 @@ TEST(CfplanCli, RejectsEveryBrokenMissionWithCodeTwoAndTheKeyPath) {
   EXPECT_GE(count, 25);
 }
 
+// Missions whose every key is fine but whose points sit in or too near an obstacle:
+// validate (like solve) refuses them, naming the point, with its key path and line.
+TEST(CfplanCli, RejectsMissionPointsInsideOrTooNearObstacles) {
+  int count = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(CFPLAN_TESTS_DIR) / "missions" / "broken_geometry")) {
+    if (e.path().extension() != ".yaml") continue;
+    ++count;
+    std::ifstream in(e.path());
+    std::string first;
+    std::getline(in, first);
+    const auto key_at = first.find("key="), line_at = first.find(" line=");
+    ASSERT_NE(line_at, std::string::npos) << e.path();
+    const std::string key = first.substr(key_at + 4, line_at - key_at - 4);
+    const std::string line = first.substr(line_at + 6);
+    auto r = runCfplan("validate '" + e.path().string() + "'");
+    EXPECT_EQ(r.exit_code, 2) << e.path();
+    EXPECT_NE(r.err.find(e.path().string() + ":" + line + ":"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(key + ": "), std::string::npos) << r.err;
+  }
+  EXPECT_GE(count, 2);
+}
+
 TEST(CfplanCli, ValidateJsonIsTheOnlyThingOnStdout) {
   auto r = runCfplan("validate --json missions/demo.yaml tests/missions/broken/duplicate_id.yaml");
   EXPECT_EQ(r.exit_code, 2);
