@@ -65,6 +65,31 @@ solvers::FeasibilityOracle certifiedOracle(const Mission& m) {
   };
 }
 
+// Consecutive knots at the same place (a waypoint on the start, twins in the list) would
+// make zero-length pieces that any timing flies "feasibly", down to microseconds that no
+// firmware format holds. They become one knot: holds add up, a rest stays a rest, and a
+// yaw given later wins over a free one. Knots that differ only in yaw stay apart: a turn on
+// the spot is a real piece, timed by the yaw-rate limit.
+std::vector<solvers::Knot> mergeCoincident(const std::vector<solvers::Knot>& knots) {
+  constexpr double kSamePlace_m = 1e-6;
+  constexpr double kSameYaw_rad = 1e-9;
+  std::vector<solvers::Knot> out;
+  for (const solvers::Knot& k : knots) {
+    if (!out.empty() && (out.back().position_W - k.position_W).norm() < kSamePlace_m) {
+      solvers::Knot& prev = out.back();
+      const bool yaw_agrees = !k.yaw_rad || !prev.yaw_rad || std::abs(*k.yaw_rad - *prev.yaw_rad) < kSameYaw_rad;
+      if (yaw_agrees) {
+        if (k.yaw_rad) prev.yaw_rad = k.yaw_rad;
+        prev.hold_s += k.hold_s;
+        prev.rest = prev.rest || k.rest;
+        continue;
+      }
+    }
+    out.push_back(k);
+  }
+  return out;
+}
+
 // Knots through the mission points in flight order; with obstacles, the interior vertices
 // of each leg's collision-free route become pass-through knots.
 std::vector<solvers::Knot> knotsFor(const Mission& m, const std::vector<std::size_t>& order, const geometry::RouteMap* routes) {
@@ -107,7 +132,7 @@ std::vector<solvers::Knot> knotsFor(const Mission& m, const std::vector<std::siz
     // Ends with a hold at the last waypoint: the hover piece is the end of the flight.
     knots.back().rest = true;
   }
-  return knots;
+  return mergeCoincident(knots);
 }
 
 std::string failedChecks(const FeasibilityReport& r) {
@@ -229,11 +254,23 @@ Plan planMission(const Mission& mission, const PlanOptions& options) {
   //    candidate. The cost is more knots than a corridor method needs on cluttered maps.
   t0 = Clock::now();
   std::vector<solvers::Knot> knots = knotsFor(mission, plan.order, routes ? &*routes : nullptr);
+  if (knots.size() == 1) {
+    // Every point is the start: the flight is a hover there (the holds, or one second).
+    Segment hover;
+    hover.duration_s = knots[0].hold_s > 0.0 ? knots[0].hold_s : 1.0;
+    for (int a = 0; a < 3; ++a) hover.axes[static_cast<std::size_t>(a)] = Polynomial::constant(knots[0].position_W[a]);
+    hover.axes[3] = Polynomial::constant(knots[0].yaw_rad.value_or(mission.start.yaw_rad));
+    solvers::Knot twin = knots[0];
+    knots.push_back(twin);
+    plan.trajectory = Trajectory({hover});
+    plan.optimiser = "hover: every point is the start";
+  }
   const Limits& L = mission.limits;
   const TrajectorySettings& ts = mission.solver.trajectory;
   const solvers::FeasibilityOracle oracle = certifiedOracle(mission);
   solvers::StretchResult chosen;
   bool found = false;
+  found = !plan.trajectory.empty();
   for (std::size_t round = 0; round <= kMaxRepairRounds && !found; ++round) {
     const solvers::MinSnapProblem snap(knots);
     const std::vector<double> initial =
@@ -328,8 +365,10 @@ Plan planMission(const Mission& mission, const PlanOptions& options) {
     say("adding knots where the curve came too close (round " + std::to_string(plan.repair_rounds) + ")");
   }
   plan.knots = knots.size();
-  plan.time_scale = chosen.scale;
-  plan.trajectory = chosen.trajectory;
+  if (!chosen.trajectory.empty()) {
+    plan.time_scale = chosen.scale;
+    plan.trajectory = chosen.trajectory;
+  }
   plan.times.trajectory_s = since(t0);
 
   // 3. verify with refined peaks, and clearance over the whole curve

@@ -211,6 +211,27 @@ output: {formats: [csv]}
   EXPECT_TRUE(clearance_violated) << s.out;
 }
 
+TEST_F(SolveCli, WaypointsOnTheStartAndTwinsMakeNoZeroLengthPieces) {
+  write("m.yaml", R"(cfplan: 1
+start: {position: [0, 0, 1]}
+finish: last
+waypoints:
+  - {id: same, position: [0, 0, 1]}
+  - {id: twin1, position: [1, 0, 1]}
+  - {id: twin2, position: [1, 0, 1]}
+  - {id: up, position: [1, 0, 1.5], yaw: 3.1}
+)");
+  auto r = runCfplan("solve --json '" + path("m.yaml") + "' -o '" + path("out") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto traj = nlohmann::json::parse(slurp(path("out") + "/m.json"));
+  for (const auto& p : traj["pieces"]) EXPECT_GT(p["duration"].get<double>(), 0.05);
+  // Only the start is visited: the flight is the hold, hovering there.
+  write("h.yaml", "cfplan: 1\nstart: {position: [0, 0, 1]}\nwaypoints: [{id: only, position: [0, 0, 1], hold: 2}]\n");
+  auto h = runCfplan("solve --json '" + path("h.yaml") + "' -o '" + path("out2") + "'");
+  ASSERT_EQ(h.exit_code, 0) << h.err;
+  EXPECT_NEAR(nlohmann::json::parse(h.out)["duration_s"].get<double>(), 2.0, 1e-12);
+}
+
 TEST_F(SolveCli, BadFormatsFlagIsAUsageError) {
   EXPECT_EQ(runCfplan("solve --formats csv,bezier missions/figure8.yaml -o '" + path("out") + "'").exit_code, 2);
 }
