@@ -111,6 +111,9 @@ FileResult checkOne(const std::string& path, const Setting& setting, const Check
     if (!o.from.empty()) forced = parseOutputFormat(o.from);
     firmware::LoadedTrajectory loaded = firmware::readTrajectoryFile(path, forced);
     if (loaded.trajectory.empty()) throw InputError(path + ": the trajectory has no pieces");
+    if (loaded.format == OutputFormat::kCompressed && o.timescale != 1.0) {
+      throw InputError(path + ": --timescale: the firmware starts compressed trajectories only at timescale 1 (ENOEXEC otherwise)");
+    }
     Vehicle vehicle = setting.vehicle ? *setting.vehicle : *Vehicle::fromPreset("cf21");
     if (!setting.vehicle && loaded.metadata.vehicle_preset) {
       if (auto v = Vehicle::fromPreset(*loaded.metadata.vehicle_preset)) vehicle = *v;

@@ -103,6 +103,14 @@ TEST_F(CheckCli, TimescaleSlowsAFastFileDownUntilItIsFeasible) {
   EXPECT_EQ(runCfplan("check --quiet --timescale 0.5 '" + path("slow.csv") + "'").exit_code, 1);
 }
 
+TEST_F(CheckCli, CompressedFilesOnlyPlayAtTimescaleOne) {
+  ASSERT_EQ(runCfplan("export --quiet '" + path("slow.csv") + "' --to compressed -o '" + path("slow.compressed") + "'").exit_code, 0);
+  EXPECT_EQ(runCfplan("check --quiet '" + path("slow.compressed") + "'").exit_code, 0);
+  auto r = runCfplan("check --timescale 2 '" + path("slow.compressed") + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("timescale 1"), std::string::npos) << r.err;
+}
+
 TEST_F(CheckCli, LimitOverridesAndTheirErrors) {
   EXPECT_EQ(runCfplan("check --quiet --limit velocity=0.5 '" + path("slow.csv") + "'").exit_code, 1);
   EXPECT_EQ(runCfplan("check --quiet --limit velocity=5 --limit acceleration=20 --limit tilt=1.5 --limit roll_pitch_rate=20 "
