@@ -3,7 +3,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 
 #include <unistd.h>
 
@@ -27,9 +26,10 @@ TEST(CHeader, CarriesTheExactPoly4dBytes) {
   const std::string text = writeCHeader(t, figureEightMetadata(), "figure8");
   std::vector<std::uint8_t> bytes;
   const std::string body = text.substr(text.find("figure8_poly4d[264] = {"));
-  const std::regex hex("0x([0-9a-f]{2}),");
-  for (auto it = std::sregex_iterator(body.begin(), body.end(), hex); it != std::sregex_iterator(); ++it) {
-    bytes.push_back(static_cast<std::uint8_t>(std::stoi((*it)[1].str(), nullptr, 16)));
+  // Every "0xHH," of the array, in order (plain scanning: std::regex trips GCC 12 warnings).
+  for (std::size_t at = body.find("0x"); at != std::string::npos && at + 4 < body.size(); at = body.find("0x", at + 1)) {
+    if (body[at + 4] != ',') continue;
+    bytes.push_back(static_cast<std::uint8_t>(std::stoi(body.substr(at + 2, 2), nullptr, 16)));
   }
   EXPECT_EQ(bytes, encodePoly4d(t));
   EXPECT_NE(text.find("#define FIGURE8_PIECE_COUNT 2u"), std::string::npos);
