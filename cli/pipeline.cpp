@@ -248,8 +248,8 @@ Plan planMission(const Mission& mission, const PlanOptions& options) {
   //    plus a margin, and a min-snap piece between two knots approaches its chord as the
   //    piece shortens, so inserting route points ends collision-free once the pieces are
   //    short compared with the margin (8 rounds at most here, then exit 3), without making
-  //    the NLP non-convex in the positions; the time allocation
-  //    stays a problem in durations and derivatives only, and uniform stretching (which the
+  //    the NLP non-convex in the positions; the time allocation stays a problem in
+  //    durations and derivatives only, and uniform stretching (which the
   //    certification uses) never changes the path, so clearance is checked once per
   //    candidate. The cost is more knots than a corridor method needs on cluttered maps.
   t0 = Clock::now();
@@ -260,8 +260,6 @@ Plan planMission(const Mission& mission, const PlanOptions& options) {
     hover.duration_s = knots[0].hold_s > 0.0 ? knots[0].hold_s : 1.0;
     for (int a = 0; a < 3; ++a) hover.axes[static_cast<std::size_t>(a)] = Polynomial::constant(knots[0].position_W[a]);
     hover.axes[3] = Polynomial::constant(knots[0].yaw_rad.value_or(mission.start.yaw_rad));
-    solvers::Knot twin = knots[0];
-    knots.push_back(twin);
     plan.trajectory = Trajectory({hover});
     plan.optimiser = "hover: every point is the start";
   }
@@ -269,8 +267,7 @@ Plan planMission(const Mission& mission, const PlanOptions& options) {
   const TrajectorySettings& ts = mission.solver.trajectory;
   const solvers::FeasibilityOracle oracle = certifiedOracle(mission);
   solvers::StretchResult chosen;
-  bool found = false;
-  found = !plan.trajectory.empty();
+  bool found = !plan.trajectory.empty();  // the hover needs no optimisation
   for (std::size_t round = 0; round <= kMaxRepairRounds && !found; ++round) {
     const solvers::MinSnapProblem snap(knots);
     const std::vector<double> initial =
@@ -283,13 +280,13 @@ Plan planMission(const Mission& mission, const PlanOptions& options) {
       if (s.feasible) candidates.emplace_back(name, std::move(s));
     };
     if (ts.objective == TrajectoryObjective::kFastest) {
-      // Segment-wise refinement of min-snap times: milliseconds, and close to the fastest.
+      // Segment-wise refinement of min-snap times: milliseconds, a good start for the NLP.
       say("refining segment times");
       const solvers::RefineResult refined = solvers::refineTimesPerSegment(snap, initial, L, mission.vehicle);
       certify("min-snap with segment-wise time refinement", refined.durations_s, refined.solution.knot_states);
       if (knots.size() <= static_cast<std::size_t>(ts.nlp_max_knots)) {
         // The constrained NLP (limits at collocation points, exact Jacobians), started from
-        // the refined times, within the remaining budget.
+        // the refined times.
         solvers::FastestOptions fo;
         fo.limits = solvers::DynamicLimits::from(L, mission.vehicle);
         fo.backend = ts.backend == TrajectoryBackend::kIpopt ? solvers::NlpBackend::kIpopt : solvers::NlpBackend::kNlopt;
