@@ -16,6 +16,7 @@
 #include "core/feasibility.hpp"
 
 #include <algorithm>
+#include <initializer_list>
 #include <cmath>
 #include <numbers>
 #include <queue>
@@ -93,15 +94,36 @@ PeakResult certifyMaximum(Enclose&& enclose, Value&& value, double T, double lim
   return r;
 }
 
+// a0 b0 + a1 b1 + a2 b2 - (c0 d0 + ...) style products written straight into one
+// coefficient vector: the checker builds these for every segment, and temporaries of the
+// generic operators cost more than the arithmetic.
+PowerPolynomial sumOfProducts(std::initializer_list<std::pair<const PowerPolynomial*, const PowerPolynomial*>> plus,
+                              std::initializer_list<std::pair<const PowerPolynomial*, const PowerPolynomial*>> minus = {}) {
+  std::size_t n = 0;
+  for (const auto& [x, y] : plus) n = std::max(n, x->c.size() + y->c.size() - 1);
+  for (const auto& [x, y] : minus) n = std::max(n, x->c.size() + y->c.size() - 1);
+  PowerPolynomial r;
+  r.c.assign(n, 0.0);
+  auto accumulate = [&](const PowerPolynomial& x, const PowerPolynomial& y, double sign) {
+    for (std::size_t i = 0; i < x.c.size(); ++i) {
+      const double xi = sign * x.c[i];
+      for (std::size_t k = 0; k < y.c.size(); ++k) r.c[i + k] += xi * y.c[k];
+    }
+  };
+  for (const auto& [x, y] : plus) accumulate(*x, *y, 1.0);
+  for (const auto& [x, y] : minus) accumulate(*x, *y, -1.0);
+  return r;
+}
+
 // Polynomials of one segment, built once.
 struct SegmentPolys {
-  std::array<PowerPolynomial, 3> p, v, a, j, s;
-  PowerPolynomial yaw, yaw_rate, yaw_acc;
+  std::array<PowerPolynomial, 3> p, v, a, j;
   PowerPolynomial speed2, accel2, thrust2;  // |v|^2, |a|^2, |a + g e3|^2
   PowerPolynomial tz;                      // a_z + g
   PowerPolynomial rate_num;                // |j x (a + g e3)|^2
+  const Segment& segment;
 
-  explicit SegmentPolys(const Segment& seg) {
+  explicit SegmentPolys(const Segment& seg) : segment(seg) {
     // Derivative k of a degree-7 piece has degree 7 - k: drop its zero tail, which keeps
     // the products (speed^2 has degree 12, not 14) and every Bernstein range small.
     auto d = [](const Polynomial& q, int order) {
@@ -114,26 +136,25 @@ struct SegmentPolys {
       v[k] = d(q, 1);
       a[k] = d(q, 2);
       j[k] = d(q, 3);
-      s[k] = d(q, 4);
     }
-    yaw = d(seg.axes[3], 0);
-    yaw_rate = d(seg.axes[3], 1);
-    yaw_acc = d(seg.axes[3], 2);
-    speed2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-    accel2 = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
-    tz = a[2] + PowerPolynomial(std::vector<double>{kGravity_mps2});
-    thrust2 = a[0] * a[0] + a[1] * a[1] + tz * tz;
+    speed2 = sumOfProducts({{&v[0], &v[0]}, {&v[1], &v[1]}, {&v[2], &v[2]}});
+    accel2 = sumOfProducts({{&a[0], &a[0]}, {&a[1], &a[1]}, {&a[2], &a[2]}});
+    tz = a[2];
+    tz.c[0] += kGravity_mps2;
+    thrust2 = sumOfProducts({{&a[0], &a[0]}, {&a[1], &a[1]}, {&tz, &tz}});
     // j x t with t = (a_x, a_y, a_z + g)
-    const PowerPolynomial cx = j[1] * tz - j[2] * a[1];
-    const PowerPolynomial cy = j[2] * a[0] - j[0] * tz;
-    const PowerPolynomial cz = j[0] * a[1] - j[1] * a[0];
-    rate_num = cx * cx + cy * cy + cz * cz;
+    const PowerPolynomial cx = sumOfProducts({{&j[1], &tz}}, {{&j[2], &a[1]}});
+    const PowerPolynomial cy = sumOfProducts({{&j[2], &a[0]}}, {{&j[0], &tz}});
+    const PowerPolynomial cz = sumOfProducts({{&j[0], &a[1]}}, {{&j[1], &a[0]}});
+    rate_num = sumOfProducts({{&cx, &cx}, {&cy, &cy}, {&cz, &cz}});
   }
 
   detail::FlatInputs<Interval> enclose(double t0, double t1) const {
-    auto r = [&](const PowerPolynomial& q) { return bernsteinRange(q, t0, t1); };
-    return {{r(a[0]), r(a[1]), r(a[2])}, {r(j[0]), r(j[1]), r(j[2])}, {r(s[0]), r(s[1]), r(s[2])},
-            r(yaw), r(yaw_rate), r(yaw_acc)};
+    // One Taylor shift per axis serves all its derivatives.
+    std::array<std::array<Interval, 5>, 4> d{};
+    for (std::size_t axis = 0; axis < 3; ++axis) bernsteinDerivativeRanges(segment.axes[axis], t0, t1, 4, d[axis].data());
+    bernsteinDerivativeRanges(segment.axes[3], t0, t1, 2, d[3].data());
+    return {{d[0][2], d[1][2], d[2][2]}, {d[0][3], d[1][3], d[2][3]}, {d[0][4], d[1][4], d[2][4]}, d[3][0], d[3][1], d[3][2]};
   }
 
   /// The interval flatness map over [t0, t1]. Yaw rate and both motor checks split the
@@ -411,10 +432,11 @@ FeasibilityReport checkFeasibility(const Trajectory& trajectory, const Vehicle& 
     }
     if (!worst) {
       if (name == "continuity") {
+        // One segment, no join: nothing can jump.
         LimitCheck c;
         c.name = name;
         c.limit = o.continuity_tolerance[0];
-        c.unit = "m";
+        c.unit = std::string(1, 'm');  // (not = "m": GCC 12 warns falsely about that copy)
         report.checks.push_back(c);
       }
       continue;

@@ -38,6 +38,40 @@ PowerPolynomial operator*(double s, const PowerPolynomial& a) {
   return r;
 }
 
+namespace {
+
+// Range of the Bernstein coefficients of q(u) = sum_k q[k] u^k on [0, 1]; q is overwritten.
+Interval bernsteinOfUnitPolynomial(double* q, std::size_t n1) {
+  const std::size_t n = n1 - 1;
+  double binom = 1.0;  // C(n, k)
+  for (std::size_t k = 0; k <= n; ++k) {
+    q[k] /= binom;
+    binom = binom * static_cast<double>(n - k) / static_cast<double>(k + 1);
+  }
+  // b_i = sum_{k<=i} C(i,k) q_k / C(n,k): n passes of running sums.
+  for (std::size_t level = 1; level <= n; ++level) {
+    for (std::size_t i = n; i >= level; --i) q[i] += q[i - 1];
+  }
+  auto [lo, hi] = std::minmax_element(q, q + n1);
+  return {*lo, *hi};
+}
+
+// q <- coefficients of p(t0 + h u) in u (Taylor shift to t0, then scaling by h^k).
+void shiftToUnit(double* q, std::size_t n1, double t0, double h) {
+  if (t0 != 0.0) {
+    for (std::size_t i = 0; i < n1; ++i) {
+      for (std::size_t k = n1 - 1; k > i; --k) q[k - 1] += t0 * q[k];
+    }
+  }
+  double hk = 1.0;
+  for (std::size_t k = 0; k < n1; ++k) {
+    q[k] *= hk;
+    hk *= h;
+  }
+}
+
+}  // namespace
+
 Interval bernsteinRange(const PowerPolynomial& p, double t0, double t1) {
   const std::size_t n1 = p.c.size();
   if (n1 == 0) return {0.0, 0.0};
@@ -51,31 +85,29 @@ Interval bernsteinRange(const PowerPolynomial& p, double t0, double t1) {
     q = heap_q.data();
   }
   std::copy(p.c.begin(), p.c.end(), q);
-  // q(u) = p(t0 + h u): Taylor shift to t0 (O(n^2)), then scale coefficient k by h^k.
-  if (t0 != 0.0) {
-    for (std::size_t i = 0; i < n1; ++i) {
-      for (std::size_t k = n1 - 1; k > i; --k) q[k - 1] += t0 * q[k];
-    }
-  }
+  shiftToUnit(q, n1, t0, t1 - t0);
+  return bernsteinOfUnitPolynomial(q, n1);
+}
+
+void bernsteinDerivativeRanges(const Polynomial& p, double t0, double t1, int max_order, Interval* out) {
+  constexpr std::size_t n1 = kPolynomialCoefficients;
   const double h = t1 - t0;
-  double hk = 1.0;
-  for (std::size_t k = 0; k < n1; ++k) {
-    q[k] *= hk;
-    hk *= h;
+  std::array<double, n1> q = p.c;
+  shiftToUnit(q.data(), n1, t0, h);
+  // d^d/dt^d p(t0 + h u) = h^-d d^d/du^d q(u): differentiate the u-coefficients in place.
+  std::array<double, n1> r{};
+  for (int d = 0; d <= max_order; ++d) {
+    const std::size_t m = n1 - static_cast<std::size_t>(d);  // coefficients left
+    if (d > 0) {
+      for (std::size_t k = 0; k < m; ++k) q[k] = q[k + 1] * static_cast<double>(k + 1) / h;
+    }
+    if (m == 1) {
+      out[d] = {q[0], q[0]};
+      continue;
+    }
+    std::copy(q.begin(), q.begin() + static_cast<std::ptrdiff_t>(m), r.begin());
+    out[d] = bernsteinOfUnitPolynomial(r.data(), m);
   }
-  // Bernstein coefficients b_i = sum_{k<=i} C(i,k)/C(n,k) q_k: divide by C(n,k), then n
-  // passes of running sums (the power-to-Bernstein conversion).
-  const std::size_t n = n1 - 1;
-  double binom = 1.0;  // C(n, k)
-  for (std::size_t k = 0; k <= n; ++k) {
-    q[k] /= binom;
-    binom = binom * static_cast<double>(n - k) / static_cast<double>(k + 1);
-  }
-  for (std::size_t level = 1; level <= n; ++level) {
-    for (std::size_t i = n; i >= level; --i) q[i] += q[i - 1];
-  }
-  auto [lo, hi] = std::minmax_element(q, q + n1);
-  return {*lo, *hi};
 }
 
 }  // namespace cfplan

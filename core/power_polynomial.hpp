@@ -32,4 +32,8 @@ struct PowerPolynomial {
 /// overestimation shrinks quadratically with the interval width.
 Interval bernsteinRange(const PowerPolynomial& p, double t0, double t1);
 
+/// Bernstein range enclosures over [t0, t1] of the derivatives 0..max_order (<= 7) of a
+/// degree-7 polynomial, sharing one Taylor shift: out[k] encloses p^(k).
+void bernsteinDerivativeRanges(const Polynomial& p, double t0, double t1, int max_order, Interval* out);
+
 }  // namespace cfplan
