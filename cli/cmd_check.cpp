@@ -131,10 +131,7 @@ FileResult checkOne(const std::string& path, const Setting& setting, const Check
       case Verdict::kViolated: r.status = FileStatus::kInfeasible; break;
       case Verdict::kIndeterminate: r.status = FileStatus::kIndeterminate; break;
     }
-    std::string failed;
-    for (const auto& c : r.report.checks) {
-      if (!c.ok()) failed += (failed.empty() ? "" : ", ") + c.name;
-    }
+    const std::string failed = r.report.failedNames();
     r.message = failed.empty() ? "every limit certified over the whole trajectory"
                                : std::string(r.status == FileStatus::kInfeasible ? "violated: " : "not certified: ") + failed;
   } catch (const Error& e) {

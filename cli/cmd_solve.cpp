@@ -101,10 +101,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
     const FeasibilityReport r = checkFeasibility(decoded.trajectory, mission.vehicle, mission.limits, mission.workspace);
     exported_checks.push_back({{"format", formatName(f)}, {"feasible", r.feasible()}});
     if (!r.feasible()) {
-      std::string failed;
-      for (const auto& c : r.checks) {
-        if (!c.ok()) failed += (failed.empty() ? "" : ", ") + c.name;
-      }
+      const std::string failed = r.failedNames();
       throw PlanningError(o.mission + ": the " + formatName(f) + " table is not certified after the format's rounding (" + failed +
                           "); raise solver.trajectory.limit_margin");
     }

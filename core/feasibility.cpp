@@ -366,6 +366,16 @@ Verdict FeasibilityReport::overall() const {
   return indeterminate ? Verdict::kIndeterminate : Verdict::kSatisfied;
 }
 
+std::string FeasibilityReport::failedNames() const {
+  std::string names;
+  for (const auto& c : checks) {
+    if (c.ok()) continue;
+    if (!names.empty()) names.append(", ");
+    names.append(c.name);
+  }
+  return names;
+}
+
 const LimitCheck* FeasibilityReport::find(const std::string& name) const {
   for (const auto& c : checks) {
     if (c.name == name) return &c;

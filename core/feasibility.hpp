@@ -67,6 +67,8 @@ struct FeasibilityReport {
   /// Violated if any is violated, else indeterminate if any is, else satisfied.
   Verdict overall() const;
   const LimitCheck* find(const std::string& name) const;
+  /// The names of the checks that are not satisfied, comma-separated ("" when feasible).
+  std::string failedNames() const;
 };
 
 /// The names of the limits checked, in report order.
