@@ -127,8 +127,7 @@ struct SegmentPolys {
     // Derivative k of a degree-7 piece has degree 7 - k: drop its zero tail, which keeps
     // the products (speed^2 has degree 12, not 14) and every Bernstein range small.
     auto d = [](const Polynomial& q, int order) {
-      const Polynomial dq = q.derivative(order);
-      return PowerPolynomial(std::vector<double>(dq.c.begin(), dq.c.begin() + (kPolynomialCoefficients - order)));
+      return PowerPolynomial(q.derivative(order), static_cast<std::size_t>(kPolynomialCoefficients - order));
     };
     for (int k = 0; k < 3; ++k) {
       const Polynomial& q = seg.axes[static_cast<std::size_t>(k)];
@@ -350,9 +349,10 @@ const char* verdictName(Verdict v) {
   return "?";
 }
 
-std::vector<std::string> checkNames() {
-  return {"velocity", "acceleration", "thrust_min", "tilt", "roll_pitch_rate", "yaw_rate", "motor_thrust_max",
+const std::vector<std::string>& checkNames() {
+  static const std::vector<std::string> names = {"velocity", "acceleration", "thrust_min", "tilt", "roll_pitch_rate", "yaw_rate", "motor_thrust_max",
           "motor_thrust_min", "workspace", "continuity"};
+  return names;
 }
 
 bool FeasibilityReport::feasible() const { return overall() == Verdict::kSatisfied; }

@@ -72,7 +72,7 @@ struct FeasibilityReport {
 };
 
 /// The names of the limits checked, in report order.
-std::vector<std::string> checkNames();
+const std::vector<std::string>& checkNames();
 
 /// Checks `trajectory` as flown at timescale 1; for another timescale, check
 /// `trajectory.stretched(scale)`.

@@ -2,12 +2,26 @@
 
 #include <algorithm>
 #include <array>
+#include <string>
+
+#include "core/error.hpp"
 
 namespace cfplan {
 
+void CoefficientList::assign(std::size_t n, double value) {
+  if (n > kCapacity) throw LogicError("PowerPolynomial: degree " + std::to_string(n - 1) + " is beyond the supported " + std::to_string(kCapacity - 1));
+  n_ = n;
+  std::fill(d_.begin(), d_.begin() + static_cast<std::ptrdiff_t>(n), value);
+}
+
+void CoefficientList::push_back(double value) {
+  if (n_ == kCapacity) throw LogicError("PowerPolynomial: degree beyond the supported " + std::to_string(kCapacity - 1));
+  d_[n_++] = value;
+}
+
 double PowerPolynomial::evaluate(double t) const {
   double r = 0.0;
-  for (auto it = c.rbegin(); it != c.rend(); ++it) r = r * t + *it;
+  for (std::size_t k = c.size(); k-- > 0;) r = r * t + c[k];
   return r;
 }
 
@@ -41,12 +55,33 @@ PowerPolynomial operator*(double s, const PowerPolynomial& a) {
 namespace {
 
 // Range of the Bernstein coefficients of q(u) = sum_k q[k] u^k on [0, 1]; q is overwritten.
+// 1 / C(n, k) for every degree the coefficient lists hold, computed once.
+const std::vector<std::vector<double>>& reciprocalBinomials() {
+  static const std::vector<std::vector<double>> table = [] {
+    std::vector<std::vector<double>> t(CoefficientList::kCapacity);
+    for (std::size_t n = 0; n < t.size(); ++n) {
+      double binom = 1.0;  // C(n, k)
+      for (std::size_t k = 0; k <= n; ++k) {
+        t[n].push_back(1.0 / binom);
+        binom = binom * static_cast<double>(n - k) / static_cast<double>(k + 1);
+      }
+    }
+    return t;
+  }();
+  return table;
+}
+
 Interval bernsteinOfUnitPolynomial(double* q, std::size_t n1) {
   const std::size_t n = n1 - 1;
-  double binom = 1.0;  // C(n, k)
-  for (std::size_t k = 0; k <= n; ++k) {
-    q[k] /= binom;
-    binom = binom * static_cast<double>(n - k) / static_cast<double>(k + 1);
+  const std::vector<double>* inverse = n < CoefficientList::kCapacity ? &reciprocalBinomials()[n] : nullptr;
+  if (inverse == nullptr) {
+    double binom = 1.0;  // C(n, k)
+    for (std::size_t k = 0; k <= n; ++k) {
+      q[k] /= binom;
+      binom = binom * static_cast<double>(n - k) / static_cast<double>(k + 1);
+    }
+  } else {
+    for (std::size_t k = 0; k <= n; ++k) q[k] *= (*inverse)[k];
   }
   // b_i = sum_{k<=i} C(i,k) q_k / C(n,k): n passes of running sums.
   for (std::size_t level = 1; level <= n; ++level) {

@@ -2,6 +2,8 @@
 // Polynomials of any degree in power form (ascending), used to build the squared
 // magnitudes whose maxima the feasibility checker certifies (speed^2 has degree 12, the
 // roll/pitch-rate numerator degree 18), and their Bernstein range enclosures.
+#include <array>
+#include <cstddef>
 #include <initializer_list>
 #include <vector>
 
@@ -10,13 +12,46 @@
 
 namespace cfplan {
 
+/// Coefficients stored inline (no allocation: the checker builds some twenty of these per
+/// segment). Degree up to kCapacity - 1; more is a LogicError.
+class CoefficientList {
+ public:
+  static constexpr std::size_t kCapacity = 48;
+  CoefficientList() = default;
+  CoefficientList(std::initializer_list<double> values) { assign(values.begin(), values.end()); }
+  template <class It>
+  CoefficientList(It first, It last) { assign(first, last); }
+
+  template <class It>
+  void assign(It first, It last) {
+    n_ = 0;
+    for (; first != last; ++first) push_back(*first);
+  }
+  void assign(std::size_t n, double value);
+  void push_back(double value);
+  std::size_t size() const { return n_; }
+  bool empty() const { return n_ == 0; }
+  double& operator[](std::size_t i) { return d_[i]; }
+  double operator[](std::size_t i) const { return d_[i]; }
+  double* begin() { return d_.data(); }
+  double* end() { return d_.data() + n_; }
+  const double* begin() const { return d_.data(); }
+  const double* end() const { return d_.data() + n_; }
+
+ private:
+  std::array<double, kCapacity> d_;
+  std::size_t n_ = 0;
+};
+
 struct PowerPolynomial {
-  std::vector<double> c;  ///< ascending coefficients
+  CoefficientList c;  ///< ascending coefficients
 
   PowerPolynomial() = default;
-  explicit PowerPolynomial(std::vector<double> ascending) : c(std::move(ascending)) {}
+  explicit PowerPolynomial(const std::vector<double>& ascending) : c(ascending.begin(), ascending.end()) {}
   PowerPolynomial(std::initializer_list<double> ascending) : c(ascending) {}
   explicit PowerPolynomial(const Polynomial& p) : c(p.c.begin(), p.c.end()) {}
+  /// The first `count` coefficients of p (drops a zero tail known in advance).
+  PowerPolynomial(const Polynomial& p, std::size_t count) : c(p.c.begin(), p.c.begin() + static_cast<std::ptrdiff_t>(count)) {}
 
   double evaluate(double t) const;
   int degree() const { return c.empty() ? 0 : static_cast<int>(c.size()) - 1; }
