@@ -13,6 +13,7 @@
 
 #include "solvers/minsnap.hpp"
 #include "solvers/time_allocation.hpp"
+#include "support/dense_minsnap.hpp"
 
 namespace {
 
@@ -32,66 +33,13 @@ std::vector<Knot> randomWaypoints(int count) {
 
 std::vector<double> speedHeuristic(const std::vector<Knot>& knots) { return heuristicDurations(knots, 2.0, 2.0); }
 
-double falling(int k, int d) {
-  double f = 1.0;
-  for (int i = 0; i < d; ++i) f *= static_cast<double>(k - i);
-  return d > k ? 0.0 : f;
-}
-
-// Dense reference for one position axis: normalised coefficients of every piece, C3
-// continuity, positions at every knot, rest at both ends; null space by Householder QR.
+// The dense reference of the tests for one position axis: positions at every knot, rest
+// (v = a = j = 0) at both ends, everything else free.
 double denseAxisCost(const std::vector<Knot>& knots, const std::vector<double>& durations, int axis) {
-  const int m = static_cast<int>(durations.size()), n = 8 * m;
-  auto row = [](double s, int d) {
-    Eigen::RowVectorXd r = Eigen::RowVectorXd::Zero(8);
-    for (int k = d; k < 8; ++k) r(k) = falling(k, d) * std::pow(s, k - d);
-    return r;
-  };
-  std::vector<Eigen::RowVectorXd> rows;
-  std::vector<double> rhs;
-  auto add = [&](int piece, const Eigen::RowVectorXd& r8, double value) {
-    Eigen::RowVectorXd r = Eigen::RowVectorXd::Zero(n);
-    r.segment(8 * piece, 8) = r8;
-    rows.push_back(r);
-    rhs.push_back(value);
-  };
-  for (int d = 0; d < 4; ++d) add(0, row(0.0, d), d == 0 ? knots.front().position_W(axis) : 0.0);
-  for (int d = 0; d < 4; ++d) add(m - 1, row(1.0, d), d == 0 ? knots.back().position_W(axis) : 0.0);
-  for (int k = 1; k < m; ++k) {
-    add(k, row(0.0, 0), knots[static_cast<std::size_t>(k)].position_W(axis));
-    const double tl = durations[static_cast<std::size_t>(k - 1)], tr = durations[static_cast<std::size_t>(k)];
-    for (int d = 0; d < 4; ++d) {
-      const double scale = std::pow(tl * tr, 0.5 * d);
-      Eigen::RowVectorXd r = Eigen::RowVectorXd::Zero(n);
-      r.segment(8 * (k - 1), 8) = scale * std::pow(tl, -d) * row(1.0, d);
-      r.segment(8 * k, 8) = -scale * std::pow(tr, -d) * row(0.0, d);
-      rows.push_back(r);
-      rhs.push_back(0.0);
-    }
-  }
-  const int c = static_cast<int>(rows.size());
-  Eigen::MatrixXd a(c, n);
-  Eigen::VectorXd b(c);
-  for (int r = 0; r < c; ++r) {
-    a.row(r) = rows[static_cast<std::size_t>(r)];
-    b(r) = rhs[static_cast<std::size_t>(r)];
-  }
-  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(n, n);
-  for (int i = 0; i < m; ++i) {
-    for (int k = 4; k < 8; ++k) {
-      for (int l = 4; l < 8; ++l) {
-        g(8 * i + k, 8 * i + l) = falling(k, 4) * falling(l, 4) / (k + l - 7) * std::pow(durations[static_cast<std::size_t>(i)], -7);
-      }
-    }
-  }
-  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(a.transpose());
-  const Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(n, n);
-  const Eigen::MatrixXd r = qr.matrixQR().topLeftCorner(c, c).triangularView<Eigen::Upper>();
-  const Eigen::VectorXd particular = q.leftCols(c) * r.transpose().triangularView<Eigen::Lower>().solve(b);
-  const Eigen::MatrixXd z = q.rightCols(n - c);
-  const Eigen::VectorXd y = (z.transpose() * g * z).ldlt().solve(-z.transpose() * g * particular);
-  const Eigen::VectorXd coef = particular + z * y;
-  return coef.dot(g * coef);
+  std::vector<Eigen::Vector4d> fixed(knots.size(), Eigen::Vector4d::Zero()), is_fixed(knots.size(), Eigen::Vector4d(1, 0, 0, 0));
+  for (std::size_t k = 0; k < knots.size(); ++k) fixed[k](0) = knots[k].position_W(axis);
+  is_fixed.front() = is_fixed.back() = Eigen::Vector4d::Ones();
+  return cfplan::testing::denseReference(durations, fixed, is_fixed).cost;
 }
 
 void reportDenseAgreement(benchmark::State& state, const std::vector<Knot>& knots, const std::vector<double>& durations,
