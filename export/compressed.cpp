@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "core/error.hpp"
 #include "export/detail/bytes.hpp"
@@ -70,19 +71,101 @@ std::int16_t quantise(double value, int axis, std::size_t piece, const std::stri
   return static_cast<std::int16_t>(units);
 }
 
-struct GridChoice {
-  std::int16_t value = 0;
-  bool on_target = false;  ///< the target's nearest grid value was inside the window
+/// P4..P6 of a degree-7 piece, each the floor or ceiling of its exact value, for end
+/// differences (P7 - P6, P7 - 2P6 + P5, P7 - 3P6 + 3P5 - P4) nearest the exact ones in the
+/// velocity, acceleration and jerk they make over `duration_s`. P7 is already stored.
+void chooseEndPoints(const std::array<double, 8>& exact, std::array<std::int16_t, 8>& stored, int axis, std::size_t piece,
+                     double duration_s) {
+  const double scale = unitsPerValue(axis);
+  const double t = std::max(duration_s, 1e-3);
+  // Derivative per unit of each difference, over the tolerance it is compared with.
+  const std::array<double, 3> weight{7.0 / t / 1e-2, 42.0 / (t * t) / 0.2, 210.0 / (t * t * t) / 2.0};
+  std::array<double, 8> e{};
+  for (int j = 4; j < 8; ++j) e[static_cast<std::size_t>(j)] = exact[static_cast<std::size_t>(j)] * scale;
+  const double p7 = stored[7];
+  auto differences = [&](double p4, double p5, double p6) {
+    return std::array<double, 3>{p7 - p6, p7 - 2.0 * p6 + p5, p7 - 3.0 * p6 + 3.0 * p5 - p4};
+  };
+  const std::array<double, 3> want = differences(e[4], e[5], e[6]);
+  double best = std::numeric_limits<double>::infinity();
+  std::array<double, 3> chosen{std::round(e[4]), std::round(e[5]), std::round(e[6])};
+  for (int mask = 0; mask < 8; ++mask) {
+    std::array<double, 3> p{};
+    for (int b = 0; b < 3; ++b) p[static_cast<std::size_t>(b)] = (mask >> b & 1) ? std::ceil(e[static_cast<std::size_t>(4 + b)]) : std::floor(e[static_cast<std::size_t>(4 + b)]);
+    const std::array<double, 3> got = differences(p[0], p[1], p[2]);
+    double cost = 0.0;
+    for (int k = 0; k < 3; ++k) cost += std::pow(weight[static_cast<std::size_t>(k)] * (got[static_cast<std::size_t>(k)] - want[static_cast<std::size_t>(k)]), 2);
+    if (cost < best) {
+      best = cost;
+      chosen = p;
+    }
+  }
+  for (int b = 0; b < 3; ++b) {
+    stored[static_cast<std::size_t>(4 + b)] = quantise(chosen[static_cast<std::size_t>(b)] / scale, axis, piece, "control point P" + std::to_string(4 + b));
+  }
+}
+
+struct StartChoice {
+  std::array<std::int16_t, 3> points{};
+  std::array<bool, 3> matched{};
 };
 
-/// The grid value nearest to `target` among those within one unit of `exact`.
-GridChoice nearestWithinOneUnit(double target, double exact, int axis, std::size_t piece, const std::string& what) {
+/// P1..P`order` of a degree-n piece starting at the decoded p0, each within one grid unit
+/// of its exact control point, for start derivatives (n/T (P1 - P0), n(n-1)/T^2 (P2 - 2P1 + P0),
+/// n(n-1)(n-2)/T^3 (P3 - 3P2 + 3P1 - P0)) nearest `target`, weighted by the continuity
+/// tolerances as in chooseEndPoints.
+StartChoice chooseStartPoints(const std::array<double, 8>& exact, double p0, const std::array<double, 3>& target, int order, int n,
+                              double duration_s, int axis, std::size_t piece) {
   const double scale = unitsPerValue(axis);
-  const double lo = std::ceil(exact * scale - 1.0);
-  const double hi = std::floor(exact * scale + 1.0);
-  const double aim = std::round(target * scale);
-  const double chosen = std::clamp(aim, lo, hi);
-  return {quantise(chosen / scale, axis, piece, what), aim == chosen};
+  const double t = std::max(duration_s, 1e-3);
+  const double dn = n;
+  const std::array<double, 3> factor{dn / t, dn * (dn - 1.0) / (t * t), dn * (dn - 1.0) * (dn - 2.0) / (t * t * t)};
+  const std::array<double, 3> tolerance{1e-2, 0.2, 2.0};
+  const double q0 = p0 * scale;
+  auto derivatives = [&](const std::array<double, 3>& q) {  // in units of the grid
+    return std::array<double, 3>{q[0] - q0, q[1] - 2.0 * q[0] + q0, q[2] - 3.0 * q[1] + 3.0 * q[0] - q0};
+  };
+  // Candidate grid values: within one unit of the exact point.
+  std::array<std::array<double, 3>, 3> candidates{};
+  std::array<int, 3> counts{1, 1, 1};
+  for (int j = 0; j < order; ++j) {
+    const double e = exact[static_cast<std::size_t>(j + 1)] * scale;
+    int c = 0;
+    for (double v = std::ceil(e - 1.0); v <= std::floor(e + 1.0) && c < 3; v += 1.0) candidates[static_cast<std::size_t>(j)][static_cast<std::size_t>(c++)] = v;
+    counts[static_cast<std::size_t>(j)] = c;
+  }
+  StartChoice out;
+  double best = std::numeric_limits<double>::infinity();
+  std::array<double, 3> chosen{};
+  for (int c0 = 0; c0 < counts[0]; ++c0) {
+    for (int c1 = 0; c1 < (order >= 2 ? counts[1] : 1); ++c1) {
+      for (int c2 = 0; c2 < (order >= 3 ? counts[2] : 1); ++c2) {
+        const std::array<double, 3> q{candidates[0][static_cast<std::size_t>(c0)], candidates[1][static_cast<std::size_t>(c1)],
+                                      candidates[2][static_cast<std::size_t>(c2)]};
+        const std::array<double, 3> d = derivatives(q);
+        double cost = 0.0;
+        for (int k = 0; k < order; ++k) {
+          const auto uk = static_cast<std::size_t>(k);
+          cost += std::pow((factor[uk] * d[uk] / scale - target[uk]) / tolerance[uk], 2);
+        }
+        if (cost < best) {
+          best = cost;
+          chosen = q;
+        }
+      }
+    }
+  }
+  // The aim of each point given the ones before it, as the sequential rule would place it.
+  std::array<double, 3> aim{};
+  aim[0] = q0 + target[0] * scale / factor[0];
+  aim[1] = target[1] * scale / factor[1] + 2.0 * chosen[0] - q0;
+  aim[2] = target[2] * scale / factor[2] + 3.0 * chosen[1] - 3.0 * chosen[0] + q0;
+  for (int j = 0; j < order; ++j) {
+    const auto uj = static_cast<std::size_t>(j);
+    out.points[uj] = quantise(chosen[uj] / scale, axis, piece, "control point P" + std::to_string(j + 1));
+    out.matched[uj] = std::round(aim[uj]) == chosen[uj];
+  }
+  return out;
 }
 
 /// Bernstein control points of degree n (>= degree of a) of sum_k a[k] u^k on [0, 1].
@@ -250,33 +333,31 @@ CompressedEncoding planCompressed(const Trajectory& trajectory, std::size_t firs
         stored[uj] = quantise(exact[uj], a, i, "control point P" + std::to_string(j));
         decoded[uj] = decodeStored(stored[uj], a);
       }
-      // C1/C2 at the start join: aim P1 (then P2) at the previous decoded piece's end
-      // velocity (acceleration), but stay within one grid unit of the exact control point,
-      // so the bound grows by at most half a unit; "matched" means the aim was reached.
+      // At a smooth end join, the end derivatives of this piece are what the next piece
+      // matches, and a short piece amplifies rounding (jerk = n(n-1)(n-2)/T^3 times the third
+      // difference of P4..P7): round P4..P6 up or down together, for the end differences
+      // nearest the exact ones, weighted by the continuity tolerances (1 cm/s, 0.2 m/s^2,
+      // 2 m/s^3 here), instead of each to its nearest unit.
+      if (options.keep_join_continuity && n == 7 && i + 1 < count && smoothUpTo(trajectory, i + 1, a, 3)) {
+        chooseEndPoints(exact, stored, a, i, duration_f);
+        for (std::size_t j = 4; j < 7; ++j) decoded[j] = decodeStored(stored[j], a);
+      }
+      // C1..C3 at the start join: P1..P3 (P1, P2 for a cubic) aim at the previous decoded
+      // piece's end velocity, acceleration and jerk, each within one grid unit of its exact
+      // control point so the bound grows by at most one unit, chosen together for the least
+      // weighted error; "matched" means the aim's nearest grid value was in the window.
       if (options.keep_join_continuity && has_previous && n >= 3 && smoothUpTo(trajectory, i, a, 1)) {
-        const double dn = n;
-        const double velocity = derivativeAtEnd(previous.axes[ua], previous.duration_s, 1);
-        const auto p1 = nearestWithinOneUnit(decoded[0] + velocity * duration_f / dn, exact[1], a, i, "control point P1");
-        stored[1] = p1.value;
-        decoded[1] = decodeStored(p1.value, a);
-        report.velocity_matched[ua] = p1.on_target;
-        if (smoothUpTo(trajectory, i, a, 2)) {
-          const double acceleration = derivativeAtEnd(previous.axes[ua], previous.duration_s, 2);
-          const double target = acceleration * duration_f * duration_f / (dn * (dn - 1.0)) + 2.0 * decoded[1] - decoded[0];
-          const auto p2 = nearestWithinOneUnit(target, exact[2], a, i, "control point P2");
-          stored[2] = p2.value;
-          decoded[2] = decodeStored(p2.value, a);
-          report.acceleration_matched[ua] = p2.on_target;
-          // And jerk through P3 where the piece is 7th degree (a cubic's P3 is its end).
-          if (n >= 7 && smoothUpTo(trajectory, i, a, 3)) {
-            const double jerk = derivativeAtEnd(previous.axes[ua], previous.duration_s, 3);
-            const double t3 = duration_f * duration_f * duration_f / (dn * (dn - 1.0) * (dn - 2.0));
-            const double target3 = jerk * t3 + 3.0 * decoded[2] - 3.0 * decoded[1] + decoded[0];
-            const auto p3 = nearestWithinOneUnit(target3, exact[3], a, i, "control point P3");
-            stored[3] = p3.value;
-            decoded[3] = decodeStored(p3.value, a);
-          }
+        int order = 1;
+        if (smoothUpTo(trajectory, i, a, 2)) order = (n >= 7 && smoothUpTo(trajectory, i, a, 3)) ? 3 : 2;
+        std::array<double, 3> target{};
+        for (int k = 1; k <= order; ++k) target[static_cast<std::size_t>(k - 1)] = derivativeAtEnd(previous.axes[ua], previous.duration_s, k);
+        const StartChoice c = chooseStartPoints(exact, decoded[0], target, order, n, duration_f, a, i);
+        for (int j = 1; j <= order; ++j) {
+          stored[static_cast<std::size_t>(j)] = c.points[static_cast<std::size_t>(j - 1)];
+          decoded[static_cast<std::size_t>(j)] = decodeStored(c.points[static_cast<std::size_t>(j - 1)], a);
         }
+        report.velocity_matched[ua] = c.matched[0];
+        report.acceleration_matched[ua] = order >= 2 && c.matched[1];
       }
       for (int j = 1; j <= n; ++j) points.push_back(stored[static_cast<std::size_t>(j)]);
       type = static_cast<std::uint8_t>(type | (codeForDegree(n) << (2 * a)));

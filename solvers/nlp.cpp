@@ -13,6 +13,12 @@ std::string NlpProblem::problem() const {
   if (x_initial.size() != n) return "x_initial has " + std::to_string(x_initial.size()) + " entries, expected " + std::to_string(n);
   if (x_lower.size() != n || x_upper.size() != n) return "variable bounds must have one entry per variable";
   if (g_lower.size() != m || g_upper.size() != m) return "constraint bounds must have one entry per constraint";
+  if (!x_scale.empty()) {
+    if (x_scale.size() != n) return "x_scale must be empty or have one entry per variable";
+    for (double v : x_scale) {
+      if (!(v > 0.0) || !std::isfinite(v)) return "x_scale entries must be positive and finite";
+    }
+  }
   if (!objective) return "no objective";
   if (m > 0 && (!constraint_values || !jacobian_values)) return "constraints need values and a Jacobian";
   for (const auto& [r, c] : jacobian_structure) {

@@ -16,6 +16,9 @@ struct NlpProblem {
   int constraints = 0;
   std::vector<double> x_initial;
   std::vector<double> x_lower, x_upper;  ///< size `variables`; use +-kNlpInfinity for none
+  /// Typical magnitude of each variable (empty: all 1). The augmented Lagrangian works in
+  /// x / x_scale, so that L-BFGS sees variables of similar size.
+  std::vector<double> x_scale;
   std::vector<double> g_lower, g_upper;  ///< size `constraints`
   /// Objective value; writes its gradient into `gradient` (size `variables`) when non-null.
   std::function<double(const double* x, double* gradient)> objective;
@@ -40,8 +43,11 @@ enum class NlpTermination {
 const char* terminationName(NlpTermination t);
 
 struct NlpOptions {
-  int max_iterations = 500;
+  int max_iterations = 500;  ///< Ipopt iterations; NLopt objective evaluations (all rounds)
   double tolerance = 1e-8;
+  /// Largest constraint violation the augmented Lagrangian accepts as converged, in the
+  /// constraint's own units.
+  double constraint_tolerance = 1e-6;
   double time_limit_s = 10.0;
   bool verbose = false;
 };
@@ -58,7 +64,10 @@ struct NlpResult {
 
 /// Ipopt (interior point, limited-memory Hessian): constrained problems with exact Jacobians.
 NlpResult solveWithIpopt(const NlpProblem& problem, const NlpOptions& options);
-/// NLopt: L-BFGS for unconstrained problems, SLSQP when there are constraints.
+/// NLopt: L-BFGS for unconstrained problems; with constraints, an augmented Lagrangian
+/// (Powell-Hestenes-Rockafellar, as in ALGENCAN) whose bound-constrained subproblems NLopt's
+/// L-BFGS solves. The Jacobian stays sparse, so an evaluation costs what the callbacks
+/// cost; NLopt's own SLSQP and AUGLAG fill a dense m x n Jacobian at every evaluation.
 NlpResult solveWithNlopt(const NlpProblem& problem, const NlpOptions& options);
 NlpResult solve(const NlpProblem& problem, NlpBackend backend, const NlpOptions& options);
 

@@ -88,8 +88,8 @@ struct FastestOptions {
   double snap_share = 1e-3;
   double min_duration_s = 0.02;
   NlpBackend backend = NlpBackend::kIpopt;
-  int max_iterations = 300;         ///< Ipopt iterations, or NLopt (SLSQP) evaluations
-  double tolerance = 1e-6;          ///< Ipopt's tol; NLopt uses min(tolerance, 1e-12)
+  int max_iterations = 300;         ///< Ipopt iterations, or NLopt evaluations (augmented Lagrangian)
+  double tolerance = 1e-6;          ///< Ipopt's tol; NLopt's relative tolerance of the subproblems
   double time_limit_s = 10.0;
 };
 

@@ -40,16 +40,15 @@ class FastestNlp {
       for (int d = 0; d < 4; ++d) w[static_cast<std::size_t>(d)] = hermite::sampleWeights(theta, d);
       weights_.push_back(w);
     }
-    std::vector<Kind> kinds;
-    if (std::isfinite(limits_.speed_mps)) kinds.push_back(Kind::kSpeed);
-    if (std::isfinite(limits_.acceleration_mps2)) kinds.push_back(Kind::kAcceleration);
-    if (std::isfinite(limits_.thrust_max_mps2)) kinds.push_back(Kind::kThrustMax);
-    if (limits_.thrust_min_mps2 > 0.0) kinds.push_back(Kind::kThrustMin);
-    if (limits_.tilt_rad < 0.5 * std::numbers::pi) kinds.push_back(Kind::kTilt);
-    if (std::isfinite(limits_.roll_pitch_rate_radps)) kinds.push_back(Kind::kRollPitchRate);
+    if (std::isfinite(limits_.speed_mps)) kinds_.push_back(Kind::kSpeed);
+    if (std::isfinite(limits_.acceleration_mps2)) kinds_.push_back(Kind::kAcceleration);
+    if (std::isfinite(limits_.thrust_max_mps2)) kinds_.push_back(Kind::kThrustMax);
+    if (limits_.thrust_min_mps2 > 0.0) kinds_.push_back(Kind::kThrustMin);
+    if (limits_.tilt_rad < 0.5 * std::numbers::pi) kinds_.push_back(Kind::kTilt);
+    if (std::isfinite(limits_.roll_pitch_rate_radps)) kinds_.push_back(Kind::kRollPitchRate);
     for (std::size_t i = 0; i < m_; ++i) {
       for (int j = 0; j < samples; ++j) {
-        for (Kind kind : kinds) rows_.push_back({kind, i, j});
+        for (Kind kind : kinds_) rows_.push_back({kind, i, j});
       }
     }
   }
@@ -123,14 +122,28 @@ class FastestNlp {
     nlp.x_lower.assign(static_cast<std::size_t>(variables_), -kNlpInfinity);
     nlp.x_upper.assign(static_cast<std::size_t>(variables_), kNlpInfinity);
     for (std::size_t i = 0; i < m_; ++i) nlp.x_lower[i] = options_.min_duration_s;
+    // Typical sizes: the start's durations, the limits for velocity and acceleration, and
+    // a^2 / v for jerk (the jerk of reaching the acceleration limit at the speed limit).
+    nlp.x_scale.assign(static_cast<std::size_t>(variables_), 1.0);
+    const double v_typ = std::isfinite(limits_.speed_mps) ? limits_.speed_mps : 1.0;
+    const double a_typ = std::isfinite(limits_.acceleration_mps2) ? limits_.acceleration_mps2 : kGravity_mps2;
+    const std::array<double, 4> typical{1.0, v_typ, a_typ, a_typ * a_typ / v_typ};
+    for (std::size_t i = 0; i < m_; ++i) nlp.x_scale[i] = std::max(x0[i], options_.min_duration_s);
+    for (const auto& vars : var_of_) {
+      for (int a = 0; a < 3; ++a) {
+        for (int d = 0; d < 4; ++d) {
+          if (vars(a, d) >= 0) nlp.x_scale[static_cast<std::size_t>(vars(a, d))] = typical[static_cast<std::size_t>(d)];
+        }
+      }
+    }
     for (const Row& row : rows_) {
       double lower = -kNlpInfinity, upper = kNlpInfinity;
       switch (row.kind) {
-        case Kind::kSpeed: upper = limits_.speed_mps * limits_.speed_mps; break;
-        case Kind::kAcceleration: upper = limits_.acceleration_mps2 * limits_.acceleration_mps2; break;
-        case Kind::kThrustMax: upper = limits_.thrust_max_mps2 * limits_.thrust_max_mps2; break;
-        case Kind::kThrustMin: lower = limits_.thrust_min_mps2 * limits_.thrust_min_mps2; break;
-        case Kind::kTilt: upper = 0.0; break;
+        case Kind::kSpeed:
+        case Kind::kAcceleration:
+        case Kind::kThrustMax: upper = 1.0; break;
+        case Kind::kThrustMin: lower = 1.0; break;
+        case Kind::kTilt:
         case Kind::kRollPitchRate: upper = 0.0; break;
       }
       nlp.g_lower.push_back(lower);
@@ -165,85 +178,114 @@ class FastestNlp {
     return var_of_[piece + (entry >= 4 ? 1 : 0)](axis, hermite::orderOf(entry));
   }
 
-  // Constraint values into g and/or Jacobian values (in jacobian_structure's order).
+  // Constraint values into g and/or Jacobian values (in jacobian_structure's order). Rows
+  // come grouped by piece, then sample, then kind, so the kinematics of a sample are
+  // computed once for all its kinds; every row is divided by a typical value of its limit,
+  // so that all rows are of order one (bounds 1 or 0).
   void evaluate(const double* x, double* g, double* jac) const {
     std::vector<double> durations;
     std::vector<KnotState> states;
     unpack(x, durations, states);
     const Eigen::Vector3d e3(0, 0, 1);
-    std::size_t next = 0;
-    for (std::size_t r = 0; r < rows_.size(); ++r) {
-      const Row& row = rows_[r];
-      const double t = durations[row.piece];
-      const auto& w = weights_[static_cast<std::size_t>(row.sample)];
-      // p^(d) = Σ_m w_d,m T^(d_m - d) x_m: value rows P[d] and their T derivatives.
-      std::array<hermite::Row8, 4> p, dp;
-      for (int d = 1; d < 4; ++d) {
-        for (int mi = 0; mi < 8; ++mi) {
-          const int e = hermite::orderOf(mi) - d;
-          p[static_cast<std::size_t>(d)](mi) = w[static_cast<std::size_t>(d)](mi) * std::pow(t, e);
-          dp[static_cast<std::size_t>(d)](mi) = w[static_cast<std::size_t>(d)](mi) * e * std::pow(t, e - 1);
-        }
-      }
-      std::array<Eigen::Vector3d, 4> value, d_dt;  // index 1 = v, 2 = a, 3 = j
+    const auto samples = static_cast<std::size_t>(options_.samples_per_piece);
+    std::size_t r = 0, next = 0;
+    for (std::size_t i = 0; i < m_; ++i) {
+      const double t = durations[i];
+      // T^e for e = -4 .. 3 at power[e + 4]: the exponents d_m - d and d_m - d - 1 below.
+      std::array<double, 8> power;
+      power[4] = 1.0;
+      for (int e = 5; e < 8; ++e) power[static_cast<std::size_t>(e)] = power[static_cast<std::size_t>(e - 1)] * t;
+      for (int e = 3; e >= 0; --e) power[static_cast<std::size_t>(e)] = power[static_cast<std::size_t>(e + 1)] / t;
       std::array<hermite::EndStates, 3> ends;
-      for (int a = 0; a < 3; ++a) {
-        ends[static_cast<std::size_t>(a)] = endStates(states, row.piece, a);
-        for (int d = 1; d < 4; ++d) {
-          value[static_cast<std::size_t>(d)](a) = p[static_cast<std::size_t>(d)].dot(ends[static_cast<std::size_t>(a)]);
-          d_dt[static_cast<std::size_t>(d)](a) = dp[static_cast<std::size_t>(d)].dot(ends[static_cast<std::size_t>(a)]);
+      for (int a = 0; a < 3; ++a) ends[static_cast<std::size_t>(a)] = endStates(states, i, a);
+      for (std::size_t j = 0; j < samples; ++j) {
+        const auto& w = weights_[j];
+        // p^(d) = Σ_m w_d,m T^(d_m - d) x_m: value rows P[d] and their T derivatives.
+        std::array<hermite::Row8, 4> p, dp;
+        for (std::size_t d = 1; d < 4; ++d) {
+          for (int mi = 0; mi < 8; ++mi) {
+            const int e = hermite::orderOf(mi) - static_cast<int>(d);
+            p[d](mi) = w[d](mi) * power[static_cast<std::size_t>(e + 4)];
+            dp[d](mi) = w[d](mi) * e * power[static_cast<std::size_t>(e + 3)];
+          }
         }
-      }
-      const Eigen::Vector3d& v = value[1];
-      const Eigen::Vector3d& acc = value[2];
-      const Eigen::Vector3d& jerk = value[3];
-      const Eigen::Vector3d f = acc + kGravity_mps2 * e3;
-      double c = 0.0;
-      std::array<Eigen::Vector3d, 4> grad{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
-                                          Eigen::Vector3d::Zero()};  // ∂c/∂v, ∂c/∂a, ∂c/∂j
-      switch (row.kind) {
-        case Kind::kSpeed:
-          c = v.squaredNorm();
-          grad[1] = 2.0 * v;
-          break;
-        case Kind::kAcceleration:
-          c = acc.squaredNorm();
-          grad[2] = 2.0 * acc;
-          break;
-        case Kind::kThrustMax:
-        case Kind::kThrustMin:
-          c = f.squaredNorm();
-          grad[2] = 2.0 * f;
-          break;
-        case Kind::kTilt: {
-          // cos²(tilt)|f|² - f_z² <= 0 is "angle of f from e3 <= tilt" for f_z > 0.
-          const double c2 = std::pow(std::cos(limits_.tilt_rad), 2);
-          c = c2 * f.squaredNorm() - f.z() * f.z();
-          grad[2] = 2.0 * c2 * f - 2.0 * f.z() * e3;
-          break;
+        std::array<Eigen::Vector3d, 4> value, d_dt;  // index 1 = v, 2 = a, 3 = j
+        for (std::size_t a = 0; a < 3; ++a) {
+          for (std::size_t d = 1; d < 4; ++d) {
+            value[d](static_cast<Eigen::Index>(a)) = p[d].dot(ends[a]);
+            d_dt[d](static_cast<Eigen::Index>(a)) = dp[d].dot(ends[a]);
+          }
         }
-        case Kind::kRollPitchRate: {
-          const double w2 = limits_.roll_pitch_rate_radps * limits_.roll_pitch_rate_radps;
-          c = jerk.squaredNorm() - w2 * f.squaredNorm();
-          grad[3] = 2.0 * jerk;
-          grad[2] = -2.0 * w2 * f;
-          break;
-        }
-      }
-      if (g) g[r] = c;
-      if (!jac) continue;
-      double dt = 0.0;
-      for (int d = 1; d < 4; ++d) dt += grad[static_cast<std::size_t>(d)].dot(d_dt[static_cast<std::size_t>(d)]);
-      jac[next++] = dt;
-      for (int a = 0; a < 3; ++a) {
-        for (int mi = 0; mi < 8; ++mi) {
-          if (varOf(row.piece, a, mi) < 0) continue;
-          double s = 0.0;
-          for (int d = 1; d < 4; ++d) s += grad[static_cast<std::size_t>(d)](a) * p[static_cast<std::size_t>(d)](mi);
-          jac[next++] = s;
+        const Eigen::Vector3d& v = value[1];
+        const Eigen::Vector3d& acc = value[2];
+        const Eigen::Vector3d& jerk = value[3];
+        const Eigen::Vector3d f = acc + kGravity_mps2 * e3;
+        for (Kind kind : kinds_) {
+          double c = 0.0;
+          std::array<Eigen::Vector3d, 4> grad{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                              Eigen::Vector3d::Zero()};  // ∂c/∂v, ∂c/∂a, ∂c/∂j
+          switch (kind) {
+            case Kind::kSpeed:
+              c = v.squaredNorm();
+              grad[1] = 2.0 * v;
+              break;
+            case Kind::kAcceleration:
+              c = acc.squaredNorm();
+              grad[2] = 2.0 * acc;
+              break;
+            case Kind::kThrustMax:
+            case Kind::kThrustMin:
+              c = f.squaredNorm();
+              grad[2] = 2.0 * f;
+              break;
+            case Kind::kTilt: {
+              // cos²(tilt)|f|² - f_z² <= 0 is "angle of f from e3 <= tilt" for f_z > 0.
+              const double c2 = std::pow(std::cos(limits_.tilt_rad), 2);
+              c = c2 * f.squaredNorm() - f.z() * f.z();
+              grad[2] = 2.0 * c2 * f - 2.0 * f.z() * e3;
+              break;
+            }
+            case Kind::kRollPitchRate: {
+              const double w2 = limits_.roll_pitch_rate_radps * limits_.roll_pitch_rate_radps;
+              c = jerk.squaredNorm() - w2 * f.squaredNorm();
+              grad[3] = 2.0 * jerk;
+              grad[2] = -2.0 * w2 * f;
+              break;
+            }
+          }
+          const double inv = 1.0 / scaleOf(kind);
+          if (g) g[r] = c * inv;
+          ++r;
+          if (!jac) continue;
+          double dt = 0.0;
+          for (std::size_t d = 1; d < 4; ++d) dt += grad[d].dot(d_dt[d]);
+          jac[next++] = dt * inv;
+          for (std::size_t a = 0; a < 3; ++a) {
+            for (int mi = 0; mi < 8; ++mi) {
+              if (varOf(i, static_cast<int>(a), mi) < 0) continue;
+              double s = 0.0;
+              for (std::size_t d = 1; d < 4; ++d) s += grad[d](static_cast<Eigen::Index>(a)) * p[d](mi);
+              jac[next++] = s * inv;
+            }
+          }
         }
       }
     }
+  }
+
+  // The typical size of a row: its bound, or for the forms bounded by 0, the bound's
+  // factor times the hover thrust squared.
+  double scaleOf(Kind kind) const {
+    const double g2 = kGravity_mps2 * kGravity_mps2;
+    switch (kind) {
+      case Kind::kSpeed: return limits_.speed_mps * limits_.speed_mps;
+      case Kind::kAcceleration: return limits_.acceleration_mps2 * limits_.acceleration_mps2;
+      case Kind::kThrustMax: return limits_.thrust_max_mps2 * limits_.thrust_max_mps2;
+      case Kind::kThrustMin: return limits_.thrust_min_mps2 * limits_.thrust_min_mps2;
+      case Kind::kTilt: return g2;
+      case Kind::kRollPitchRate: return limits_.roll_pitch_rate_radps * limits_.roll_pitch_rate_radps * g2;
+    }
+    return 1.0;
   }
 
   const MinSnapProblem& problem_;
@@ -253,6 +295,7 @@ class FastestNlp {
   int variables_ = 0;
   std::vector<Eigen::Matrix<int, 3, 4>> var_of_;  // per knot: variable of (axis, order), -1 when fixed
   std::vector<std::array<hermite::Row8, 4>> weights_;  // per sample θ = j / K, derivative 0..3
+  std::vector<Kind> kinds_;
   std::vector<Row> rows_;
 };
 
@@ -307,9 +350,8 @@ TimeAllocationResult allocateTimeFastest(const MinSnapProblem& problem, std::spa
 
   NlpOptions nlp_options;
   nlp_options.max_iterations = options.max_iterations;
-  // SLSQP stops on its first non-improving step at ftol_rel 1e-6 (measured on the tests'
-  // square: no progress at 1e-6, Ipopt's optimum at 1e-12), so NLopt gets a tight one.
-  nlp_options.tolerance = options.backend == NlpBackend::kNlopt ? std::min(options.tolerance, 1e-12) : options.tolerance;
+  nlp_options.tolerance = options.tolerance;
+  nlp_options.constraint_tolerance = 1e-4;  // rows are of order one; the certified stretch absorbs the rest
   nlp_options.time_limit_s = options.time_limit_s;
   const NlpResult r = solve(nlp, options.backend, nlp_options);
 

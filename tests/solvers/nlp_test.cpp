@@ -54,9 +54,9 @@ TEST(Ipopt, SolvesHockSchittkowski71ToItsKnownOptimum) {
   EXPECT_LT(r.max_constraint_violation, 1e-6);
 }
 
-TEST(Nlopt, SolvesHockSchittkowski71WithSlsqp) {
+TEST(Nlopt, SolvesHockSchittkowski71WithAnAugmentedLagrangian) {
   NlpResult r = solveWithNlopt(hs071(), {});
-  EXPECT_NE(r.termination, NlpTermination::kFailed) << r.message;
+  EXPECT_EQ(r.termination, NlpTermination::kConverged) << r.message << " after " << r.iterations << " evaluations, violation " << r.max_constraint_violation;
   EXPECT_NEAR(r.objective, kHs071Optimum, 1e-5);
   EXPECT_LT(r.max_constraint_violation, 1e-6);
 }
