@@ -290,7 +290,7 @@ Plan planMission(const Mission& mission, const PlanOptions& options) {
         solvers::FastestOptions fo;
         fo.limits = solvers::DynamicLimits::from(L, mission.vehicle);
         fo.backend = ts.backend == TrajectoryBackend::kIpopt ? solvers::NlpBackend::kIpopt : solvers::NlpBackend::kNlopt;
-        fo.max_iterations = ts.max_iterations;
+        fo.max_iterations = ts.maxIterations();
         // The iteration count bounds the NLP, so that the same mission gives the same bytes
         // on any machine; the time limit is only a safety net (a run cut by it may differ).
         fo.time_limit_s = ts.time_limit_s;

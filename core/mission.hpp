@@ -109,16 +109,24 @@ enum class TrajectoryBackend { kIpopt, kNlopt };
 /// Optimiser settings (`solver.trajectory`).
 struct TrajectorySettings {
   TrajectoryObjective objective = TrajectoryObjective::kFastest;
-  TrajectoryBackend backend = TrajectoryBackend::kIpopt;
+  /// NLopt (augmented Lagrangian over L-BFGS) by default: on the bundled missions it reaches
+  /// the same or shorter flights as Ipopt in a tenth of the time (README, "Solver settings").
+  TrajectoryBackend backend = TrajectoryBackend::kNlopt;
   double time_weight = 500.0;          ///< weighted objective: J = snap + time_weight * T
   /// Safety net only: the NLP stops at max_iterations, which keeps outputs byte-identical
   /// across machines; a run cut by this clock may differ from run to run.
   double time_limit_s = 30.0;
-  int max_iterations = 60;                ///< NLP iterations (Ipopt) or evaluations (NLopt)
+  /// NLP iterations (Ipopt) or objective evaluations (NLopt); absent: the backend's default.
+  std::optional<int> max_iterations;
+  static constexpr int kIpoptIterations = 60;
+  static constexpr int kNloptEvaluations = 3000;
+  int maxIterations() const {
+    return max_iterations.value_or(backend == TrajectoryBackend::kIpopt ? kIpoptIterations : kNloptEvaluations);
+  }
   /// The fastest objective also runs the constrained NLP (times and knot derivatives, limits
   /// at collocation points) when the trajectory has at most this many knots; above it the
-  /// segment-wise time refinement alone is used (the NLP grows cubically). 0 = never.
-  int nlp_max_knots = 30;
+  /// segment-wise time refinement alone is used (an evaluation costs O(knots)). 0 = never.
+  int nlp_max_knots = 200;
   /// The optimiser aims this fraction inside every limit, so that the firmware formats'
   /// rounding (float32, compressed millimetres) cannot push a peak over it.
   double limit_margin = 0.01;

@@ -58,7 +58,59 @@ TEST(Nlopt, SolvesHockSchittkowski71WithAnAugmentedLagrangian) {
   NlpResult r = solveWithNlopt(hs071(), {});
   EXPECT_EQ(r.termination, NlpTermination::kConverged) << r.message << " after " << r.iterations << " evaluations, violation " << r.max_constraint_violation;
   EXPECT_NEAR(r.objective, kHs071Optimum, 1e-5);
+  EXPECT_NEAR(r.x[0], 1.0, 1e-4);
+  EXPECT_NEAR(r.x[1], 4.74299964, 1e-3);
   EXPECT_LT(r.max_constraint_violation, 1e-6);
+}
+
+// min (a - 1)^2 + (b - 2)^2  s.t.  a + b <= 2, with a = x0 / 1000: the optimum a = 0.5,
+// b = 1.5 lies on the constraint (multiplier 1). x_scale makes the two variables alike.
+NlpProblem badlyScaled() {
+  NlpProblem p;
+  p.variables = 2;
+  p.constraints = 1;
+  p.x_initial = {3000.0, -1.0};
+  p.x_lower.assign(2, -kNlpInfinity);
+  p.x_upper.assign(2, kNlpInfinity);
+  p.g_lower = {-kNlpInfinity};
+  p.g_upper = {2.0};
+  p.objective = [](const double* x, double* g) {
+    const double a = x[0] / 1000.0 - 1.0, b = x[1] - 2.0;
+    if (g) {
+      g[0] = 2.0 * a / 1000.0;
+      g[1] = 2.0 * b;
+    }
+    return a * a + b * b;
+  };
+  p.constraint_values = [](const double* x, double* g) { g[0] = x[0] / 1000.0 + x[1]; };
+  p.jacobian_structure = {{0, 0}, {0, 1}};
+  p.jacobian_values = [](const double*, double* v) {
+    v[0] = 1e-3;
+    v[1] = 1.0;
+  };
+  return p;
+}
+
+TEST(Nlopt, AugmentedLagrangianFindsAnActiveInequalityWithScaledVariables) {
+  NlpProblem p = badlyScaled();
+  p.x_scale = {1000.0, 1.0};
+  const NlpResult r = solveWithNlopt(p, {});
+  EXPECT_EQ(r.termination, NlpTermination::kConverged) << r.message;
+  EXPECT_NEAR(r.x[0], 500.0, 1e-2);
+  EXPECT_NEAR(r.x[1], 1.5, 1e-5);
+  EXPECT_NEAR(r.objective, 0.5, 1e-6);
+  EXPECT_LT(r.max_constraint_violation, 1e-6);
+  // Ipopt agrees.
+  const NlpResult i = solveWithIpopt(p, {});
+  EXPECT_NEAR(i.x[0], r.x[0], 1e-2);
+  EXPECT_NEAR(i.x[1], r.x[1], 1e-5);
+}
+
+TEST(Nlp, RejectsANonPositiveScale) {
+  NlpProblem p = badlyScaled();
+  p.x_scale = {1000.0, 0.0};
+  EXPECT_NE(p.problem().find("x_scale"), std::string::npos);
+  EXPECT_EQ(solveWithNlopt(p, {}).termination, NlpTermination::kFailed);
 }
 
 TEST(Nlopt, MinimisesTheRosenbrockFunctionWithLbfgs) {
