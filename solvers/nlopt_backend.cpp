@@ -96,7 +96,9 @@ class AugmentedLagrangian {
         }
         weight_[static_cast<std::size_t>(side.index)] += side.sign * w;
       }
-      if (grad_y) {
+      if (grad_y && p_.jacobian_transpose_product) {
+        p_.jacobian_transpose_product(x_.data(), weight_.data(), grad_x_.data());
+      } else if (grad_y) {
         p_.jacobian_values(x_.data(), jac_.data());
         for (std::size_t k = 0; k < jac_.size(); ++k) {
           const auto [row, col] = p_.jacobian_structure[k];

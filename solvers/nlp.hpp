@@ -27,6 +27,9 @@ struct NlpProblem {
   /// Sparsity of the constraint Jacobian as (row, column) pairs, and its values in that order.
   std::vector<std::pair<int, int>> jacobian_structure;
   std::function<void(const double* x, double* values)> jacobian_values;
+  /// Optional: adds Jᵀ w to `out` (size `variables`) for weights w (size `constraints`). The
+  /// augmented Lagrangian uses it when given, so a formulation can skip inactive rows.
+  std::function<void(const double* x, const double* weights, double* out)> jacobian_transpose_product;
 
   /// Empty when consistent; otherwise what is wrong (sizes, missing callbacks).
   std::string problem() const;

@@ -40,6 +40,7 @@ class FastestNlp {
       for (int d = 0; d < 4; ++d) w[static_cast<std::size_t>(d)] = hermite::sampleWeights(theta, d);
       weights_.push_back(w);
     }
+    cos2_tilt_ = std::pow(std::cos(limits_.tilt_rad), 2);
     if (std::isfinite(limits_.speed_mps)) kinds_.push_back(Kind::kSpeed);
     if (std::isfinite(limits_.acceleration_mps2)) kinds_.push_back(Kind::kAcceleration);
     if (std::isfinite(limits_.thrust_max_mps2)) kinds_.push_back(Kind::kThrustMax);
@@ -163,6 +164,9 @@ class FastestNlp {
     nlp.objective = [self, snap_weight](const double* x, double* g) { return self->objective(x, g, snap_weight); };
     nlp.constraint_values = [self](const double* x, double* g) { self->evaluate(x, g, nullptr); };
     nlp.jacobian_values = [self](const double* x, double* values) { self->evaluate(x, nullptr, values); };
+    nlp.jacobian_transpose_product = [self](const double* x, const double* weights, double* out) {
+      self->evaluate(x, nullptr, nullptr, weights, out);
+    };
     return nlp;
   }
 
@@ -182,7 +186,9 @@ class FastestNlp {
   // come grouped by piece, then sample, then kind, so the kinematics of a sample are
   // computed once for all its kinds; every row is divided by a typical value of its limit,
   // so that all rows are of order one (bounds 1 or 0).
-  void evaluate(const double* x, double* g, double* jac) const {
+  // With `weights`, adds Jᵀ weights to `out` instead, skipping the samples whose rows all
+  // have weight zero (most of them: the inactive limits of an augmented Lagrangian).
+  void evaluate(const double* x, double* g, double* jac, const double* weights = nullptr, double* out = nullptr) const {
     std::vector<double> durations;
     std::vector<KnotState> states;
     unpack(x, durations, states);
@@ -199,6 +205,11 @@ class FastestNlp {
       std::array<hermite::EndStates, 3> ends;
       for (int a = 0; a < 3; ++a) ends[static_cast<std::size_t>(a)] = endStates(states, i, a);
       for (std::size_t j = 0; j < samples; ++j) {
+        if (weights && !g && !jac &&
+            std::all_of(weights + r, weights + r + kinds_.size(), [](double v) { return v == 0.0; })) {
+          r += kinds_.size();
+          continue;
+        }
         const auto& w = weights_[j];
         // p^(d) = Σ_m w_d,m T^(d_m - d) x_m: value rows P[d] and their T derivatives.
         std::array<hermite::Row8, 4> p, dp;
@@ -240,9 +251,8 @@ class FastestNlp {
               break;
             case Kind::kTilt: {
               // cos²(tilt)|f|² - f_z² <= 0 is "angle of f from e3 <= tilt" for f_z > 0.
-              const double c2 = std::pow(std::cos(limits_.tilt_rad), 2);
-              c = c2 * f.squaredNorm() - f.z() * f.z();
-              grad[2] = 2.0 * c2 * f - 2.0 * f.z() * e3;
+              c = cos2_tilt_ * f.squaredNorm() - f.z() * f.z();
+              grad[2] = 2.0 * cos2_tilt_ * f - 2.0 * f.z() * e3;
               break;
             }
             case Kind::kRollPitchRate: {
@@ -255,7 +265,21 @@ class FastestNlp {
           }
           const double inv = 1.0 / scaleOf(kind);
           if (g) g[r] = c * inv;
+          const double weight = weights ? weights[r] : 0.0;
           ++r;
+          if (out && weight != 0.0) {
+            const double wi = weight * inv;
+            for (std::size_t d = 1; d < 4; ++d) out[i] += wi * grad[d].dot(d_dt[d]);
+            for (std::size_t a = 0; a < 3; ++a) {
+              for (int mi = 0; mi < 8; ++mi) {
+                const int var = varOf(i, static_cast<int>(a), mi);
+                if (var < 0) continue;
+                double sum = 0.0;
+                for (std::size_t d = 1; d < 4; ++d) sum += grad[d](static_cast<Eigen::Index>(a)) * p[d](mi);
+                out[var] += wi * sum;
+              }
+            }
+          }
           if (!jac) continue;
           double dt = 0.0;
           for (std::size_t d = 1; d < 4; ++d) dt += grad[d].dot(d_dt[d]);
@@ -297,6 +321,7 @@ class FastestNlp {
   std::vector<std::array<hermite::Row8, 4>> weights_;  // per sample θ = j / K, derivative 0..3
   std::vector<Kind> kinds_;
   std::vector<Row> rows_;
+  double cos2_tilt_ = 0.0;
 };
 
 DynamicLimits tightened(const DynamicLimits& l, double margin) {

@@ -178,6 +178,26 @@ TEST(FastestTimeNlp, ConstraintJacobianAndObjectiveGradientMatchCentralDifferenc
   }
 }
 
+TEST(FastestTimeNlp, TransposedJacobianProductEqualsTheSparseJacobianAndSkipsZeroWeights) {
+  const MinSnapProblem problem(squareWithHold());
+  const std::vector<double> durations{1.7, 2.1, 1.9, 2.4};
+  const NlpProblem nlp = fastestTimeNlp(problem, durations, problem.knotStates(durations), demoLimits(), 0.3);
+  ASSERT_TRUE(nlp.jacobian_transpose_product);
+  const std::size_t n = static_cast<std::size_t>(nlp.variables), m = static_cast<std::size_t>(nlp.constraints);
+  std::vector<double> values(nlp.jacobian_structure.size());
+  nlp.jacobian_values(nlp.x_initial.data(), values.data());
+  // Weights on every third row only, the others zero (as inactive rows of an AL are).
+  std::vector<double> w(m, 0.0);
+  for (std::size_t r = 0; r < m; r += 3) w[r] = 0.5 + static_cast<double>(r % 7);
+  std::vector<double> expected(n, 0.0), got(n, 1.0);  // got starts at 1: the product adds
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    const auto [r, c] = nlp.jacobian_structure[k];
+    expected[static_cast<std::size_t>(c)] += w[static_cast<std::size_t>(r)] * values[k];
+  }
+  nlp.jacobian_transpose_product(nlp.x_initial.data(), w.data(), got.data());
+  for (std::size_t j = 0; j < n; ++j) EXPECT_NEAR(got[j] - 1.0, expected[j], 1e-9 * std::max(1.0, std::abs(expected[j]))) << j;
+}
+
 class FastestTimeAllocation : public ::testing::TestWithParam<NlpBackend> {};
 
 TEST_P(FastestTimeAllocation, BeatsStretchedMinSnapAndStaysNearTheLimitsAtTheSamples) {
