@@ -94,11 +94,9 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
   Json exported_checks = Json::array();
   for (OutputFormat f : mission.output.formats) {
     if (f != OutputFormat::kPoly4d && f != OutputFormat::kCompressed) continue;
-    const std::string bytes = firmware::serialiseTrajectory(plan.trajectory, f, w);
-    const firmware::LoadedTrajectory decoded = firmware::parseTrajectory(bytes, f, formatName(f));
     // (Clearance is a property of the path, which the rounding moves by the certified
     // quantisation bound at most; the dynamic limits are re-certified here.)
-    const FeasibilityReport r = checkFeasibility(decoded.trajectory, mission.vehicle, mission.limits, mission.workspace);
+    const FeasibilityReport r = checkFeasibility(asFlown(plan.trajectory, f, mission), mission.vehicle, mission.limits, mission.workspace);
     exported_checks.push_back({{"format", formatName(f)}, {"feasible", r.feasible()}});
     if (!r.feasible()) {
       const std::string failed = r.failedNames();

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "export/trajectory_io.hpp"
 #include "geometry/clearance.hpp"
 #include "geometry/mission_check.hpp"
 #include "geometry/routes.hpp"
@@ -28,6 +29,21 @@ constexpr std::size_t kMaxRepairRounds = 8;
 
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
+// The peak-to-limit ratio of one check as the stretch search reads it; `stretchable`
+// checks improve when the trajectory is played slower.
+double checkRatio(const LimitCheck& c, bool continuity_stretchable) {
+  double ratio = 0.0;
+  if (c.name == "workspace" || (c.name == "continuity" && !continuity_stretchable)) {
+    ratio = c.ok() ? 0.0 : 1e6;  // the path itself, not its timing: stretching cannot help
+  } else if (c.lowerBound()) {
+    ratio = c.peak > 0 ? c.limit / c.peak : 1e6;
+  } else {
+    ratio = c.limit > 0 ? c.peak / c.limit : 1e6;
+  }
+  if (c.verdict == Verdict::kSatisfied) return std::min(ratio, 1.0);
+  return std::max(ratio, 1.0 + 1e-6);
+}
+
 // The certified checker as the stretch search's oracle: the worst peak-to-limit ratio,
 // above 1 for anything not proven. Uses verdict-only checking (fast); peaks are refined
 // once at the end.
@@ -48,18 +64,28 @@ solvers::FeasibilityOracle certifiedOracle(const Mission& m) {
     o.refine_peaks = false;
     const FeasibilityReport r = checkFeasibility(t, vehicle, limits, m.workspace, o);
     double worst = 0.0;
-    for (const auto& c : r.checks) {
-      double ratio = 0.0;
-      if (c.name == "workspace" || c.name == "continuity") {
-        ratio = c.ok() ? 0.0 : 1e6;  // the path itself, not its timing: stretching cannot help
-      } else if (c.lowerBound()) {
-        ratio = c.peak > 0 ? c.limit / c.peak : 1e6;
-      } else {
-        ratio = c.limit > 0 ? c.peak / c.limit : 1e6;
+    for (const auto& c : r.checks) worst = std::max(worst, checkRatio(c, false));
+    return worst;
+  };
+}
+
+// The firmware tables the mission writes, decoded and certified against the mission's own
+// limits. Rounding (float32, compressed millimetres and milliseconds) moves derivatives by
+// amounts that grow as 1/T^k on short pieces, so slower playing helps, continuity included.
+solvers::FeasibilityOracle firmwareOracle(const Mission& m) {
+  return [&m](const Trajectory& t) {
+    double worst = 0.0;
+    for (OutputFormat f : m.output.formats) {
+      if (f != OutputFormat::kPoly4d && f != OutputFormat::kCompressed) continue;
+      Trajectory flown;
+      try {
+        flown = asFlown(t, f, m);
+      } catch (const InputError&) {
+        return 1e6;  // the format cannot hold it (range, piece length): the export will say why
       }
-      if (c.verdict == Verdict::kSatisfied) ratio = std::min(ratio, 1.0);
-      else ratio = std::max(ratio, 1.0 + 1e-6);
-      worst = std::max(worst, ratio);
+      FeasibilityOptions o;
+      o.refine_peaks = false;
+      for (const auto& c : checkFeasibility(flown, m.vehicle, m.limits, m.workspace, o).checks) worst = std::max(worst, checkRatio(c, true));
     }
     return worst;
   };
@@ -148,6 +174,13 @@ std::string failedChecks(const FeasibilityReport& r) {
 }
 
 }  // namespace
+
+Trajectory asFlown(const Trajectory& trajectory, OutputFormat format, const Mission& mission) {
+  firmware::WriteOptions w;
+  w.memory.memory_bytes = mission.output.memory_bytes;
+  const std::string bytes = firmware::serialiseTrajectory(trajectory, format, w);
+  return firmware::parseTrajectory(bytes, format, formatName(format)).trajectory;
+}
 
 MissionWorld prepareWorld(const Mission& mission, std::uint64_t seed) {
   MissionWorld mw;
@@ -344,7 +377,24 @@ Plan planMission(const Mission& mission, const PlanOptions& options) {
       }
       if (colliding_pieces.empty()) colliding_pieces = bad;  // repair from the fastest candidate
     }
-    if (found) break;
+    if (found) {
+      // The firmware tables are what flies: where their rounding breaks a limit (short
+      // pieces), play the chosen trajectory slower until the decoded tables certify too.
+      const solvers::FeasibilityOracle flown = firmwareOracle(mission);
+      if (flown(chosen.trajectory) > 1.0) {
+        say("stretching until the firmware tables certify");
+        solvers::StretchOptions so;
+        so.allow_shrink = false;
+        const solvers::FeasibilityOracle both = [&](const Trajectory& t) { return std::max(oracle(t), flown(t)); };
+        solvers::StretchResult slower = solvers::stretchUntilFeasible(snap, chosen.durations_s, chosen.knot_states, both, so);
+        if (slower.feasible) {
+          slower.scale *= chosen.scale;
+          chosen = std::move(slower);
+          plan.optimiser += ", slowed for the firmware tables' rounding";
+        }
+      }
+      break;
+    }
     if (colliding_pieces.empty() || round == kMaxRepairRounds) {
       chosen = std::move(candidates.front().second);
       plan.optimiser = candidates.front().first;

@@ -63,6 +63,11 @@ MissionWorld prepareWorld(const Mission& mission, std::uint64_t seed);
 /// straight lines otherwise.
 solvers::TspProblem orderingProblem(const Mission& mission, const MissionWorld& world);
 
+/// The poly4d or compressed table of `trajectory` as the firmware decodes it (with the
+/// mission's memory size), so that what the Crazyflie flies is what gets certified. Throws
+/// InputError when the format cannot hold the trajectory.
+Trajectory asFlown(const Trajectory& trajectory, OutputFormat format, const Mission& mission);
+
 /// Orders, optimises and certifies. Throws PlanningError (exit 3) when no certified
 /// feasible trajectory is found within the budget, naming the limits that failed.
 Plan planMission(const Mission& mission, const PlanOptions& options);
