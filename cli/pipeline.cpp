@@ -322,6 +322,10 @@ Plan planMission(const Mission& mission, const PlanOptions& options) {
         // the refined times.
         solvers::FastestOptions fo;
         fo.limits = solvers::DynamicLimits::from(L, mission.vehicle);
+        if (mission.workspace) {
+          fo.limits.workspace_min_W = mission.workspace->min_W;
+          fo.limits.workspace_max_W = mission.workspace->max_W;
+        }
         fo.backend = ts.backend == TrajectoryBackend::kIpopt ? solvers::NlpBackend::kIpopt : solvers::NlpBackend::kNlopt;
         fo.max_iterations = ts.maxIterations();
         // The iteration count bounds the NLP, so that the same mission gives the same bytes

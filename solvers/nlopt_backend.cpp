@@ -210,7 +210,8 @@ NlpResult solveWithNlopt(const NlpProblem& problem, const NlpOptions& options) {
     double value = 0.0;
     status = nlopt_optimize(opt, y.data(), &value);
     nlopt_destroy(opt);
-    if (status > 0 || status == NLOPT_ROUNDOFF_LIMITED) xk = al.fromScaled(y.data());
+    // NLopt leaves the best point it found in y, also when its line search gives up.
+    if (std::all_of(y.begin(), y.end(), [](double v) { return std::isfinite(v); })) xk = al.fromScaled(y.data());
     for (unsigned i = 0; i < n; ++i) xk[i] = std::clamp(xk[i], problem.x_lower[i], problem.x_upper[i]);
   };
 
@@ -228,15 +229,16 @@ NlpResult solveWithNlopt(const NlpProblem& problem, const NlpOptions& options) {
     double f_previous = std::numeric_limits<double>::infinity();
     result.termination = NlpTermination::kBudgetExhausted;
     constexpr int kMaxRounds = 40;
+    int failures = 0;
     constexpr double kMaxPenalty = 1e12;
     for (int round = 0; round < kMaxRounds; ++round) {
       // Loose subproblems first, tighter as the multipliers settle.
       const double ftol = std::max(options.tolerance, 1e-3 * std::pow(0.1, round));
       inner(x, ftol);
-      if (status < 0 && status != NLOPT_ROUNDOFF_LIMITED && status != NLOPT_MAXTIME_REACHED) {
-        result.termination = NlpTermination::kFailed;
-        break;
-      }
+      // A subproblem whose line search failed still moved towards the optimum; only
+      // repeated failures end the search (x is then the last point reached).
+      failures = (status < 0 && status != NLOPT_ROUNDOFF_LIMITED && status != NLOPT_MAXTIME_REACHED) ? failures + 1 : 0;
+      if (failures >= 3) break;
       const auto [worst, progress] = al.violation(x);
       const double f = problem.objective(x.data(), nullptr);
       const bool still = std::abs(f - f_previous) <= 10.0 * options.tolerance * std::max(1.0, std::abs(f));

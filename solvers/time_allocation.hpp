@@ -72,6 +72,11 @@ struct DynamicLimits {
   /// Roll/pitch rate through the bound ω_xy <= |j| / |a + g e3| (conservative: the exact
   /// rate uses only the part of j normal to the thrust axis).
   double roll_pitch_rate_radps = std::numeric_limits<double>::infinity();
+  /// The box the position must stay in (the mission's workspace); infinite = none. The
+  /// fastest NLP keeps its samples a little inside it; stretching cannot change the path, so
+  /// sampledOracle does not look at it.
+  Eigen::Vector3d workspace_min_W = Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity());
+  Eigen::Vector3d workspace_max_W = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
 
   /// Speed, acceleration, tilt and roll/pitch rate from the mission's limits; thrust from
   /// the vehicle's per-motor range (4 motors, the fraction of the maximum allowed).

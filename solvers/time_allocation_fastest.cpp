@@ -11,7 +11,11 @@
 namespace cfplan::solvers {
 namespace {
 
-enum class Kind { kSpeed, kAcceleration, kThrustMax, kThrustMin, kTilt, kRollPitchRate };
+enum class Kind { kSpeed, kAcceleration, kThrustMax, kThrustMin, kTilt, kRollPitchRate, kWorkspaceX, kWorkspaceY, kWorkspaceZ };
+
+// Samples keep this far inside the workspace (or half the distance of the piece's ends to
+// the wall, when a knot is closer): room for the curve between samples.
+constexpr double kWorkspaceMargin_m = 0.01;
 
 struct Row {
   Kind kind;
@@ -47,6 +51,12 @@ class FastestNlp {
     if (limits_.thrust_min_mps2 > 0.0) kinds_.push_back(Kind::kThrustMin);
     if (limits_.tilt_rad < 0.5 * std::numbers::pi) kinds_.push_back(Kind::kTilt);
     if (std::isfinite(limits_.roll_pitch_rate_radps)) kinds_.push_back(Kind::kRollPitchRate);
+    const std::array<Kind, 3> walls{Kind::kWorkspaceX, Kind::kWorkspaceY, Kind::kWorkspaceZ};
+    for (int a = 0; a < 3; ++a) {
+      if (std::isfinite(limits_.workspace_min_W[a]) || std::isfinite(limits_.workspace_max_W[a])) {
+        kinds_.push_back(walls[static_cast<std::size_t>(a)]);
+      }
+    }
     for (std::size_t i = 0; i < m_; ++i) {
       for (int j = 0; j < samples; ++j) {
         for (Kind kind : kinds_) rows_.push_back({kind, i, j});
@@ -146,6 +156,18 @@ class FastestNlp {
         case Kind::kThrustMin: lower = 1.0; break;
         case Kind::kTilt:
         case Kind::kRollPitchRate: upper = 0.0; break;
+        case Kind::kWorkspaceX:
+        case Kind::kWorkspaceY:
+        case Kind::kWorkspaceZ: {
+          // The last sample is the knot itself, fixed and inside: no row there.
+          if (row.sample + 1 == options_.samples_per_piece) break;
+          const int a = static_cast<int>(row.kind) - static_cast<int>(Kind::kWorkspaceX);
+          const double p0 = problem_.fixedStates()[row.piece](a, 0), p1 = problem_.fixedStates()[row.piece + 1](a, 0);
+          const double lo = limits_.workspace_min_W[a], hi = limits_.workspace_max_W[a];
+          if (std::isfinite(lo)) lower = lo + std::min(kWorkspaceMargin_m, 0.5 * (std::min(p0, p1) - lo));
+          if (std::isfinite(hi)) upper = hi - std::min(kWorkspaceMargin_m, 0.5 * (hi - std::max(p0, p1)));
+          break;
+        }
       }
       nlp.g_lower.push_back(lower);
       nlp.g_upper.push_back(upper);
@@ -213,16 +235,16 @@ class FastestNlp {
         const auto& w = weights_[j];
         // p^(d) = Σ_m w_d,m T^(d_m - d) x_m: value rows P[d] and their T derivatives.
         std::array<hermite::Row8, 4> p, dp;
-        for (std::size_t d = 1; d < 4; ++d) {
+        for (std::size_t d = 0; d < 4; ++d) {
           for (int mi = 0; mi < 8; ++mi) {
             const int e = hermite::orderOf(mi) - static_cast<int>(d);
             p[d](mi) = w[d](mi) * power[static_cast<std::size_t>(e + 4)];
-            dp[d](mi) = w[d](mi) * e * power[static_cast<std::size_t>(e + 3)];
+            dp[d](mi) = e == 0 ? 0.0 : w[d](mi) * e * power[static_cast<std::size_t>(e + 3)];
           }
         }
-        std::array<Eigen::Vector3d, 4> value, d_dt;  // index 1 = v, 2 = a, 3 = j
+        std::array<Eigen::Vector3d, 4> value, d_dt;  // index 0 = position, 1 = v, 2 = a, 3 = j
         for (std::size_t a = 0; a < 3; ++a) {
-          for (std::size_t d = 1; d < 4; ++d) {
+          for (std::size_t d = 0; d < 4; ++d) {
             value[d](static_cast<Eigen::Index>(a)) = p[d].dot(ends[a]);
             d_dt[d](static_cast<Eigen::Index>(a)) = dp[d].dot(ends[a]);
           }
@@ -234,7 +256,7 @@ class FastestNlp {
         for (Kind kind : kinds_) {
           double c = 0.0;
           std::array<Eigen::Vector3d, 4> grad{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
-                                              Eigen::Vector3d::Zero()};  // ∂c/∂v, ∂c/∂a, ∂c/∂j
+                                              Eigen::Vector3d::Zero()};  // ∂c/∂p, ∂c/∂v, ∂c/∂a, ∂c/∂j
           switch (kind) {
             case Kind::kSpeed:
               c = v.squaredNorm();
@@ -262,6 +284,14 @@ class FastestNlp {
               grad[2] = -2.0 * w2 * f;
               break;
             }
+            case Kind::kWorkspaceX:
+            case Kind::kWorkspaceY:
+            case Kind::kWorkspaceZ: {
+              const int axis = static_cast<int>(kind) - static_cast<int>(Kind::kWorkspaceX);
+              c = value[0](axis);
+              grad[0](axis) = 1.0;
+              break;
+            }
           }
           const double inv = 1.0 / scaleOf(kind);
           if (g) g[r] = c * inv;
@@ -269,26 +299,26 @@ class FastestNlp {
           ++r;
           if (out && weight != 0.0) {
             const double wi = weight * inv;
-            for (std::size_t d = 1; d < 4; ++d) out[i] += wi * grad[d].dot(d_dt[d]);
+            for (std::size_t d = 0; d < 4; ++d) out[i] += wi * grad[d].dot(d_dt[d]);
             for (std::size_t a = 0; a < 3; ++a) {
               for (int mi = 0; mi < 8; ++mi) {
                 const int var = varOf(i, static_cast<int>(a), mi);
                 if (var < 0) continue;
                 double sum = 0.0;
-                for (std::size_t d = 1; d < 4; ++d) sum += grad[d](static_cast<Eigen::Index>(a)) * p[d](mi);
+                for (std::size_t d = 0; d < 4; ++d) sum += grad[d](static_cast<Eigen::Index>(a)) * p[d](mi);
                 out[var] += wi * sum;
               }
             }
           }
           if (!jac) continue;
           double dt = 0.0;
-          for (std::size_t d = 1; d < 4; ++d) dt += grad[d].dot(d_dt[d]);
+          for (std::size_t d = 0; d < 4; ++d) dt += grad[d].dot(d_dt[d]);
           jac[next++] = dt * inv;
           for (std::size_t a = 0; a < 3; ++a) {
             for (int mi = 0; mi < 8; ++mi) {
               if (varOf(i, static_cast<int>(a), mi) < 0) continue;
               double s = 0.0;
-              for (std::size_t d = 1; d < 4; ++d) s += grad[d](static_cast<Eigen::Index>(a)) * p[d](mi);
+              for (std::size_t d = 0; d < 4; ++d) s += grad[d](static_cast<Eigen::Index>(a)) * p[d](mi);
               jac[next++] = s * inv;
             }
           }
@@ -308,6 +338,9 @@ class FastestNlp {
       case Kind::kThrustMin: return limits_.thrust_min_mps2 * limits_.thrust_min_mps2;
       case Kind::kTilt: return g2;
       case Kind::kRollPitchRate: return limits_.roll_pitch_rate_radps * limits_.roll_pitch_rate_radps * g2;
+      case Kind::kWorkspaceX:
+      case Kind::kWorkspaceY:
+      case Kind::kWorkspaceZ: return 1.0;  // metres
     }
     return 1.0;
   }

@@ -144,7 +144,9 @@ FastestOptions demoLimits() {
 TEST(FastestTimeNlp, ConstraintJacobianAndObjectiveGradientMatchCentralDifferences) {
   const MinSnapProblem problem(squareWithHold());
   const std::vector<double> durations{1.7, 2.1, 1.9, 2.4};
-  const FastestOptions options = demoLimits();
+  FastestOptions options = demoLimits();
+  options.limits.workspace_min_W = Eigen::Vector3d(-3.0, -3.0, 0.0);  // position rows too
+  options.limits.workspace_max_W = Eigen::Vector3d(3.0, 3.0, 3.0);
   const NlpProblem nlp = fastestTimeNlp(problem, durations, problem.knotStates(durations), options, 0.3);
   ASSERT_EQ(nlp.problem(), "");
   const std::size_t n = static_cast<std::size_t>(nlp.variables), m = static_cast<std::size_t>(nlp.constraints);
