@@ -13,9 +13,10 @@ namespace {
 
 enum class Kind { kSpeed, kAcceleration, kThrustMax, kThrustMin, kTilt, kRollPitchRate, kWorkspaceX, kWorkspaceY, kWorkspaceZ };
 
-// Samples keep this far inside the workspace (or half the distance of the piece's ends to
-// the wall, when a knot is closer): room for the curve between samples.
+// Samples keep at least this far inside the workspace, more where samples are far apart
+// (see buildProblem), less when a knot of the piece is closer to the wall.
 constexpr double kWorkspaceMargin_m = 0.01;
+constexpr double kWorkspaceMarginMax_m = 0.25;
 
 struct Row {
   Kind kind;
@@ -164,8 +165,13 @@ class FastestNlp {
           const int a = static_cast<int>(row.kind) - static_cast<int>(Kind::kWorkspaceX);
           const double p0 = problem_.fixedStates()[row.piece](a, 0), p1 = problem_.fixedStates()[row.piece + 1](a, 0);
           const double lo = limits_.workspace_min_W[a], hi = limits_.workspace_max_W[a];
-          if (std::isfinite(lo)) lower = lo + std::min(kWorkspaceMargin_m, 0.5 * (std::min(p0, p1) - lo));
-          if (std::isfinite(hi)) upper = hi - std::min(kWorkspaceMargin_m, 0.5 * (hi - std::max(p0, p1)));
+          // Between samples h = T/K apart a curve with acceleration a bulges at most a h^2 / 8
+          // beyond the line through them; twice that, from the start's durations.
+          const double h = x0[row.piece] / options_.samples_per_piece;
+          const double a_max = std::isfinite(limits_.acceleration_mps2) ? limits_.acceleration_mps2 : kGravity_mps2;
+          const double margin = std::clamp(a_max * h * h / 4.0, kWorkspaceMargin_m, kWorkspaceMarginMax_m);
+          if (std::isfinite(lo)) lower = lo + std::min(margin, 0.5 * (std::min(p0, p1) - lo));
+          if (std::isfinite(hi)) upper = hi - std::min(margin, 0.5 * (hi - std::max(p0, p1)));
           break;
         }
       }
