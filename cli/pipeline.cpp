@@ -26,6 +26,10 @@ using Clock = std::chrono::steady_clock;
 constexpr double kRouteMargin_m = 0.05;
 // Rounds of knot insertion where a curve comes too close to an obstacle.
 constexpr std::size_t kMaxRepairRounds = 8;
+// Candidates by name: the segment-wise refined min-snap, and the floor that stops at
+// every knot.
+constexpr const char* kRefinedMinSnap = "min-snap with segment-wise time refinement";
+constexpr const char* kStopAtEveryKnot = "stop at every knot";
 
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -316,10 +320,15 @@ Plan planMission(const Mission& mission, const PlanOptions& options) {
       // Segment-wise refinement of min-snap times: milliseconds, a good start for the NLP.
       say("refining segment times");
       const solvers::RefineResult refined = solvers::refineTimesPerSegment(snap, initial, L, mission.vehicle);
-      certify("min-snap with segment-wise time refinement", refined.durations_s, refined.solution.knot_states);
+      certify(kRefinedMinSnap, refined.durations_s, refined.solution.knot_states);
+      // The floor: stop at every knot, each piece on its chord. Slow, but inside the
+      // workspace and on the routes' collision-free edges whatever min-snap does between
+      // very unequal pieces.
+      certify(kStopAtEveryKnot, initial, solvers::stopAtEveryKnot(snap, initial));
       if (knots.size() <= static_cast<std::size_t>(ts.nlp_max_knots)) {
         // The constrained NLP (limits at collocation points, exact Jacobians), started from
-        // the refined times.
+        // the shortest certified candidate so far (the refined min-snap, unless that left
+        // the workspace).
         solvers::FastestOptions fo;
         fo.limits = solvers::DynamicLimits::from(L, mission.vehicle);
         if (mission.workspace) {
@@ -332,10 +341,24 @@ Plan planMission(const Mission& mission, const PlanOptions& options) {
         // on any machine; the time limit is only a safety net (a run cut by it may differ).
         fo.time_limit_s = ts.time_limit_s;
         say(std::string("optimising times and derivatives (") + (ts.backend == TrajectoryBackend::kIpopt ? "Ipopt" : "NLopt") + ")");
-        const solvers::TimeAllocationResult nlp = solvers::allocateTimeFastest(snap, refined.durations_s, fo);
-        certify(std::string("fastest NLP, ") + (ts.backend == TrajectoryBackend::kIpopt ? "Ipopt" : "NLopt") + " (" +
-                    solvers::terminationName(nlp.summary.termination) + ")",
-                nlp.durations_s, nlp.knot_states);
+        // From two starts, the refined min-snap (certified and stretched, or as it is) and
+        // stopping at every knot (when certified): the NLP is local and each start wins on
+        // some missions (the first where min-snap is good, the second where it bulges out
+        // of the workspace between very unequal pieces).
+        std::vector<std::pair<std::string, solvers::StretchResult>> starts;
+        for (const auto& c : candidates) starts.push_back(c);
+        if (starts.empty() || starts.front().first != kRefinedMinSnap) {
+          solvers::StretchResult r;
+          r.durations_s = refined.durations_s;
+          r.knot_states = refined.solution.knot_states;
+          starts.insert(starts.begin(), {kRefinedMinSnap, std::move(r)});
+        }
+        for (const auto& [start_name, start] : starts) {
+          const solvers::TimeAllocationResult nlp = solvers::allocateTimeFastest(snap, start.durations_s, fo, &start.knot_states);
+          certify(std::string("fastest NLP, ") + (ts.backend == TrajectoryBackend::kIpopt ? "Ipopt" : "NLopt") + " (" +
+                      solvers::terminationName(nlp.summary.termination) + ") from " + start_name,
+                  nlp.durations_s, nlp.knot_states);
+        }
       }
     } else {
       solvers::WeightedTimeOptions wo;
@@ -363,6 +386,9 @@ Plan planMission(const Mission& mission, const PlanOptions& options) {
         found = true;
         break;
       }
+      // Stopping at every knot is collision-free by construction but slow: while repair
+      // rounds remain, faster candidates that came too close get their knots first.
+      if (name == kStopAtEveryKnot && !colliding_pieces.empty() && round < kMaxRepairRounds) continue;
       say("certifying clearance");
       std::vector<std::size_t> segment_of_piece;
       snap.buildTrajectory(candidate.durations_s, candidate.knot_states, &segment_of_piece);

@@ -109,8 +109,17 @@ struct FastestOptions {
 /// the min-snap time split, which is poor for minimum time. Yaw is not a variable: it is
 /// the min-snap yaw for the final durations (yaw rate is left to the certified check).
 /// Starts from the initial durations stretched until the samples are feasible.
+/// `initial_states` (optional) replace the min-snap knot derivatives of the start, e.g. a
+/// certified candidate, so that a start far from feasible (min-snap bulging out of the
+/// workspace between very unequal pieces) does not have to be repaired by the NLP.
 TimeAllocationResult allocateTimeFastest(const MinSnapProblem& problem, std::span<const double> initial_durations_s,
-                                         const FastestOptions& options = {});
+                                         const FastestOptions& options = {},
+                                         const std::vector<KnotState>* initial_states = nullptr);
+
+/// Knot states that stop at every knot: x, y, z velocity, acceleration and jerk zero, so
+/// that every piece runs along its chord (inside a convex workspace, on a collision-free
+/// route edge); yaw is min-snap for `durations_s`. A slow but always-safe start.
+std::vector<KnotState> stopAtEveryKnot(const MinSnapProblem& problem, std::span<const double> durations_s);
 
 /// The NLP allocateTimeFastest solves, from the given start, with the given snap weight
 /// (for gradient checks and experiments). x = [durations, then the free x/y/z knot

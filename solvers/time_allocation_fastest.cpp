@@ -382,8 +382,14 @@ NlpProblem fastestTimeNlp(const MinSnapProblem& problem, std::span<const double>
   return FastestNlp::build(formulation, formulation->pack(durations_s, knot_states), snap_weight);
 }
 
+std::vector<KnotState> stopAtEveryKnot(const MinSnapProblem& problem, std::span<const double> durations_s) {
+  std::vector<KnotState> states = problem.knotStates(durations_s);
+  for (KnotState& k : states) k.block<3, 3>(0, 1).setZero();
+  return states;
+}
+
 TimeAllocationResult allocateTimeFastest(const MinSnapProblem& problem, std::span<const double> initial_durations_s,
-                                         const FastestOptions& options) {
+                                         const FastestOptions& options, const std::vector<KnotState>* initial_states) {
   if (options.samples_per_piece < 1) throw InputError("fastest time allocation: samples_per_piece must be >= 1");
   if (!(options.limit_margin > 0.0 && options.limit_margin <= 1.0)) {
     throw InputError("fastest time allocation: limit_margin must be in (0, 1]");
@@ -401,7 +407,11 @@ TimeAllocationResult allocateTimeFastest(const MinSnapProblem& problem, std::spa
   StretchOptions stretch;
   stretch.allow_shrink = false;
   stretch.scale_tolerance = 1e-2;
-  const StretchResult s0 = stretchUntilFeasible(problem, start, problem.knotStates(start),
+  if (initial_states && initial_states->size() != problem.knotCount()) {
+    throw InputError("fastest time allocation: " + std::to_string(initial_states->size()) + " initial knot states for " +
+                     std::to_string(problem.knotCount()) + " knots");
+  }
+  const StretchResult s0 = stretchUntilFeasible(problem, start, initial_states ? *initial_states : problem.knotStates(start),
                                                 sampledOracle(enforced, options.samples_per_piece), stretch);
 
   const auto formulation = std::make_shared<const FastestNlp>(problem, options, enforced);

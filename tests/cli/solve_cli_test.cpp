@@ -232,6 +232,36 @@ waypoints:
   EXPECT_NEAR(nlohmann::json::parse(h.out)["duration_s"].get<double>(), 2.0, 1e-12);
 }
 
+// Waypoints a few centimetres from the workspace's walls, close pairs next to long legs,
+// slow limits: min-snap bulges metres out of the box between such unequal pieces, and
+// stretching cannot move a path. Found by a random sweep (it exited 3 before the NLP kept its
+// samples inside the workspace and could start from stopping at every knot).
+TEST_F(SolveCli, WaypointsNearTheWallsAndClosePairsStayInsideTheWorkspace) {
+  write("m.yaml", R"(cfplan: 1
+name: walls
+limits: {velocity: 0.3, acceleration: 1.0}
+workspace: {min: [-4, -4, 0], max: [4, 4, 3]}
+start: {position: [0, 0, 0.3]}
+waypoints:
+  - {id: w0, position: [3.154, -2.814, 0.891], hold: 0.5}
+  - {id: w1, position: [3.205, -3.058, 1.089], yaw: -1.397, priority: 2}
+  - {id: w2, position: [-2.038, 3.921, 0.215], priority: 2}
+  - {id: w3, position: [-2.004, 3.699, 0.248]}
+  - {id: w4, position: [2.000, 2.228, 1.950], priority: 2}
+  - {id: w5, position: [2.214, 2.422, 2.126], priority: 3}
+  - {id: w8, position: [2.439, 3.642, 1.803], priority: 3}
+  - {id: w9, position: [2.436, 3.658, 1.924], priority: 2}
+  - {id: w13, position: [-3.294, -2.070, 0.775], priority: 2}
+output: {formats: [csv, poly4d]}
+)");
+  auto r = runCfplan("solve --json '" + path("m.yaml") + "' -o '" + path("out") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto doc = nlohmann::json::parse(r.out);
+  for (const auto& c : doc["checks"]) EXPECT_TRUE(c["ok"].get<bool>()) << c.dump();
+  auto c = runCfplan("check --quiet --mission '" + path("m.yaml") + "' '" + path("out") + "/walls.poly4d'");
+  EXPECT_EQ(c.exit_code, 0) << c.err;
+}
+
 TEST_F(SolveCli, BadFormatsFlagIsAUsageError) {
   EXPECT_EQ(runCfplan("solve --formats csv,bezier missions/figure8.yaml -o '" + path("out") + "'").exit_code, 2);
 }
