@@ -56,6 +56,20 @@ Segment Segment::stretched(double scale) const {
   return out;
 }
 
+Segment Segment::part(double from_s, double part_duration_s) const {
+  Segment out;
+  out.duration_s = part_duration_s;
+  for (std::size_t a = 0; a < axes.size(); ++a) {
+    // q(u) = p(from + u) = sum_k p^(k)(from) / k! u^k
+    double factorial = 1.0;
+    for (int k = 0; k < kPolynomialCoefficients; ++k) {
+      if (k > 0) factorial *= k;
+      out.axes[a].c[static_cast<std::size_t>(k)] = axes[a].evaluate(from_s, k) / factorial;
+    }
+  }
+  return out;
+}
+
 bool Segment::isFinite() const {
   if (!std::isfinite(duration_s)) return false;
   for (const auto& p : axes) {

@@ -27,6 +27,9 @@ struct Segment {
   FlatState state(double t) const;
   /// The same curve played slower by `scale` (> 1 is slower), as the firmware's timescale.
   Segment stretched(double scale) const;
+  /// The part from local time `from_s`, lasting `duration_s`: the same curve, by a Taylor
+  /// shift of each axis (exact up to rounding).
+  Segment part(double from_s, double duration_s) const;
   bool isFinite() const;
 
   friend bool operator==(const Segment&, const Segment&) = default;

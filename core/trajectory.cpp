@@ -82,6 +82,22 @@ double Trajectory::maxContinuityError(int order) const {
   return worst;
 }
 
+Trajectory Trajectory::withPiecesAtMost(double max_piece_s) const {
+  if (!(max_piece_s > 0.0)) throw InputError("withPiecesAtMost: the longest piece must be positive");
+  std::vector<Segment> out;
+  out.reserve(segments_.size());
+  for (const auto& s : segments_) {
+    if (s.duration_s <= max_piece_s) {
+      out.push_back(s);
+      continue;
+    }
+    const double parts = std::ceil(s.duration_s / max_piece_s);
+    const double h = s.duration_s / parts;
+    for (int k = 0; k < static_cast<int>(parts); ++k) out.push_back(s.part(k * h, h));
+  }
+  return Trajectory(std::move(out));
+}
+
 Trajectory Trajectory::stretched(double scale) const {
   std::vector<Segment> out;
   out.reserve(segments_.size());

@@ -46,6 +46,9 @@ class Trajectory {
 
   /// Every segment stretched by `scale` (> 1 slower), as the firmware's timescale.
   Trajectory stretched(double scale) const;
+  /// The same curve with every piece longer than `max_piece_s` cut into equal parts no
+  /// longer than it (formats with a bounded duration field, e.g. compressed: 65.535 s).
+  Trajectory withPiecesAtMost(double max_piece_s) const;
 
  private:
   std::vector<Segment> segments_;

@@ -422,7 +422,8 @@ void requireWithinTolerance(const CompressedEncoding& encoding, const Compressed
 
 CompressedEncoding encodeCompressed(const Trajectory& trajectory, const CompressedOptions& options) {
   if (trajectory.empty()) throw InputError("compressed: the trajectory has no pieces");
-  CompressedEncoding enc = planCompressed(trajectory, 0, trajectory.size(), options);
+  const Trajectory pieces = compressedPieces(trajectory);
+  CompressedEncoding enc = planCompressed(pieces, 0, pieces.size(), options);
   requireWithinTolerance(enc, options, "compressed");
   return enc;
 }

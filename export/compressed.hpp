@@ -67,6 +67,14 @@ struct CompressedEncoding {
   }
 };
 
+/// The longest piece the encoders write: the duration field holds 65535 ms, and pieces
+/// are placed on the mission's millisecond grid, so a little below it.
+inline constexpr double kCompressedMaxPiece_s = 65.0;
+
+/// `trajectory` with its longer pieces cut into equal parts that the format can hold (the
+/// same curve); encodeCompressed, the memory plan and `info` encode this.
+inline Trajectory compressedPieces(const Trajectory& trajectory) { return trajectory.withPiecesAtMost(kCompressedMaxPiece_s); }
+
 /// Encodes pieces [first, last) of `trajectory` as one self-contained blob (its own start
 /// point) on the millisecond grid of the whole trajectory, so that blobs played back to
 /// back stay aligned with mission time. Never refuses on tolerance; throws InputError
@@ -74,8 +82,8 @@ struct CompressedEncoding {
 CompressedEncoding planCompressed(const Trajectory& trajectory, std::size_t first, std::size_t last,
                                   const CompressedOptions& options = {});
 
-/// The whole trajectory as one blob; throws InputError with the figures when the certified
-/// deviation exceeds the tolerance.
+/// The whole trajectory (long pieces cut, see compressedPieces) as one blob; throws
+/// InputError with the figures when the certified deviation exceeds the tolerance.
 CompressedEncoding encodeCompressed(const Trajectory& trajectory, const CompressedOptions& options = {});
 
 /// Throws InputError ("... exceeds the tolerance ...") with both figures when `encoding`

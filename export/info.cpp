@@ -77,7 +77,8 @@ TrajectoryInfo computeInfo(const Trajectory& trajectory, const MemoryPlanOptions
         }
       } else if (f == OutputFormat::kCompressed) {
         fp.firmware = true;
-        const CompressedEncoding whole = planCompressed(trajectory, 0, trajectory.size(), compressed);
+        const Trajectory pieces = compressedPieces(trajectory);
+        const CompressedEncoding whole = planCompressed(pieces, 0, pieces.size(), compressed);
         fp.bytes = whole.bytes.size();
         fp.fits = *fp.bytes <= memory.memory_bytes;
         info.compressed_position_bound_m = whole.position_deviation_bound_m;

@@ -94,12 +94,14 @@ MemoryPlan planMemory(const Trajectory& trajectory, OutputFormat format, const M
   } else if (format == OutputFormat::kCompressed) {
     // Piece sizes depend only on the Bezier degrees, which come from the original, so one
     // encoding of the whole trajectory tells where to cut.
-    const CompressedEncoding whole = planCompressed(trajectory, 0, trajectory.size(), compressed);
+    // Blobs count the pieces of compressedPieces (long pieces cut for the format).
+    const Trajectory pieces = compressedPieces(trajectory);
+    const CompressedEncoding whole = planCompressed(pieces, 0, pieces.size(), compressed);
     for (const auto& [first, last] : compressedBlobRanges(whole, budget)) {
       Blob b;
       b.first_piece = first;
       b.piece_count = last - first;
-      CompressedEncoding enc = planCompressed(trajectory, first, last, compressed);
+      CompressedEncoding enc = planCompressed(pieces, first, last, compressed);
       requireWithinTolerance(enc, compressed, "compressed blob " + std::to_string(plan.blobs.size()));
       if (enc.bytes.size() > budget) throw LogicError("compressed blob grew past the budget after re-encoding");
       b.bytes = enc.bytes;

@@ -226,12 +226,47 @@ TEST(Compressed, RefusesControlPointsOutsideInt16) {
   EXPECT_NE(m.find("int16"), std::string::npos) << m;
 }
 
-TEST(Compressed, RefusesPiecesTooLongOrTooShortForTheMillisecondField) {
+TEST(Compressed, CutsPiecesLongerThanTheMillisecondFieldAndRefusesTooShortOnes) {
   Segment s;
-  s.duration_s = 70.0;
-  EXPECT_NE(messageOf([&] { encodeCompressed(Trajectory({s})); }).find("1 to 65535 ms"), std::string::npos);
+  s.duration_s = 150.0;  // three pieces of 50 s on the 65535 ms field
+  s[Axis::kX] = Polynomial::fromCoefficients({0.5, 0.01, -1e-4});
+  s[Axis::kZ] = Polynomial::fromCoefficients({1.0, 0.0, 1e-5, -5e-8});
+  s[Axis::kYaw] = Polynomial::fromCoefficients({0.0, 0.01});
+  const Trajectory t({s});
+  const auto pieces = decodeCompressedBlob(encodeCompressed(t).bytes, "mem").pieces;
+  ASSERT_EQ(pieces.size(), 3u);
+  double clock = 0.0, worst = 0.0;
+  for (const auto& p : pieces) {
+    const Segment d = toSegment(p);
+    EXPECT_NEAR(d.duration_s, 50.0, 1e-3);
+    for (double u = 0.0; u <= d.duration_s; u += 0.5) {
+      worst = std::max(worst, (d.position(u) - s.position(clock + u)).norm());
+    }
+    clock += d.duration_s;
+  }
+  EXPECT_NEAR(clock, 150.0, 1e-3);
+  EXPECT_LT(worst, 2e-3);
+  // Encoding one piece as it is still refuses the duration; too short pieces always do.
+  EXPECT_NE(messageOf([&] { planCompressed(t, 0, 1); }).find("1 to 65535 ms"), std::string::npos);
   s.duration_s = 0.0004;
   EXPECT_NE(messageOf([&] { encodeCompressed(Trajectory({s})); }).find("0 ms"), std::string::npos);
+}
+
+TEST(Segment, PartIsTheSameCurveShifted) {
+  Segment s;
+  s.duration_s = 3.0;
+  s[Axis::kX] = Polynomial::fromCoefficients({1.0, -2.0, 0.5, 0.3, -0.1, 0.02, -0.003, 1e-4});
+  s[Axis::kYaw] = Polynomial::fromCoefficients({0.2, 0.1, -0.05});
+  const Segment p = s.part(1.25, 1.0);
+  for (double u = 0.0; u <= 1.0; u += 0.125) {
+    for (int order = 0; order < 4; ++order) {
+      EXPECT_NEAR(p[Axis::kX].evaluate(u, order), s[Axis::kX].evaluate(1.25 + u, order), 1e-12);
+      EXPECT_NEAR(p[Axis::kYaw].evaluate(u, order), s[Axis::kYaw].evaluate(1.25 + u, order), 1e-12);
+    }
+  }
+  const Trajectory cut = Trajectory({s}).withPiecesAtMost(1.0);
+  EXPECT_EQ(cut.size(), 3u);
+  EXPECT_NEAR(cut.duration_s(), 3.0, 1e-12);
 }
 
 TEST(Compressed, ReaderRefusesAFileShorterThanTheStartPoint) {

@@ -138,11 +138,22 @@ TEST(TrajectoryInfo, CountsBlobsForATrajectoryTooLongForTheMemory) {
 
 TEST(TrajectoryInfo, ExplainsWhyCompressedCannotHoldAPiece) {
   Segment s;
-  s.duration_s = 100.0;
+  s.duration_s = 10.0;
+  s[Axis::kX] = Polynomial::constant(40.0);  // beyond the int16 millimetres
   const TrajectoryInfo info = computeInfo(Trajectory({s}));
   EXPECT_FALSE(info.formats[1].bytes.has_value());
-  EXPECT_NE(info.formats[1].problem.find("65535 ms"), std::string::npos);
+  EXPECT_NE(info.formats[1].problem.find("int16"), std::string::npos) << info.formats[1].problem;
   EXPECT_TRUE(info.formats[0].fits);
+}
+
+TEST(TrajectoryInfo, CountsALongPieceAsTheCompressedPiecesItIsCutInto) {
+  Segment s;
+  s.duration_s = 100.0;  // cut into two pieces of 50 s
+  const TrajectoryInfo info = computeInfo(Trajectory({s}));
+  ASSERT_TRUE(info.formats[1].bytes.has_value()) << info.formats[1].problem;
+  Segment half;
+  half.duration_s = 50.0;
+  EXPECT_EQ(*info.formats[1].bytes, encodeCompressed(Trajectory({half, half})).bytes.size());
 }
 
 }  // namespace
