@@ -88,9 +88,20 @@ void solveChainBlocks(const std::vector<hermite::Matrix8>& q, const std::vector<
   ws.pivots.resize(m + 1);
   ws.couplings.resize(m);
   ws.rhs.resize(m + 1);
+  ws.scales.resize(m + 1);
   states.resize(m + 1);
+  // Symmetric diagonal scaling (unit diagonal): the entries of Q(T) go as T^(d_m + d_n - 7),
+  // so for long pieces (minutes, or a free yaw run spanning many) value and jerk differ by
+  // T^6 and an unscaled elimination loses every digit (yaw swung by tens of radians).
+  for (std::size_t k = 0; k <= m; ++k) {
+    Mask d = Mask::Zero();
+    if (k > 0) d += q[k - 1].template block<B, B>(4 + o, 4 + o).diagonal();
+    if (k < m) d += q[k].template block<B, B>(o, o).diagonal();
+    for (int i = 0; i < B; ++i) ws.scales[k](i) = (free[k](o + i) != 0.0 && d(i) > 0.0) ? 1.0 / std::sqrt(d(i)) : 1.0;
+  }
   for (std::size_t k = 0; k <= m; ++k) {
     const Mask f = free[k].template tail<B>();
+    const auto sk = ws.scales[k].asDiagonal();
     Block h = Block::Zero();
     Rhs r = Rhs::Zero();
     if (k > 0) {
@@ -103,8 +114,8 @@ void solveChainBlocks(const std::vector<hermite::Matrix8>& q, const std::vector<
       r.noalias() -= q[k].template block<B, 4>(o, 0) * fixed[k];
       r.noalias() -= q[k].template block<B, 4>(o, 4) * fixed[k + 1];
     }
-    r = f.asDiagonal() * r;
-    Block pivot = f.asDiagonal() * h * f.asDiagonal();
+    r = sk * (f.asDiagonal() * r);
+    Block pivot = sk * (f.asDiagonal() * h * f.asDiagonal()) * sk;
     pivot.diagonal() += Mask::Ones() - f;
     if (k > 0) {
       const Block w = choleskySolveSmall<B, B>(ws.pivots[k - 1], ws.couplings[k - 1]);
@@ -116,14 +127,15 @@ void solveChainBlocks(const std::vector<hermite::Matrix8>& q, const std::vector<
     }
     ws.rhs[k] = r;
     if (k < m) {
-      ws.couplings[k] = f.asDiagonal() * q[k].template block<B, B>(o, 4 + o) * free[k + 1].template tail<B>().asDiagonal();
+      ws.couplings[k] = sk * (f.asDiagonal() * q[k].template block<B, B>(o, 4 + o) * free[k + 1].template tail<B>().asDiagonal()) *
+                        ws.scales[k + 1].asDiagonal();
     }
   }
   Rhs z = choleskySolveSmall<B, 4>(ws.pivots[m], ws.rhs[m]);
   for (std::size_t k = m + 1; k-- > 0;) {
     if (k < m) z = choleskySolveSmall<B, 4>(ws.pivots[k], ws.rhs[k] - ws.couplings[k] * z);
     states[k] = fixed[k];
-    states[k].template bottomRows<B>() += z;
+    states[k].template bottomRows<B>() += ws.scales[k].asDiagonal() * z;
   }
 }
 
@@ -181,6 +193,7 @@ MinSnapProblem::MinSnapProblem(std::vector<Knot> knots, MinSnapOptions options)
     const double derivatives_free = at_rest ? 0.0 : 1.0;
     for (int a = 0; a < 4; ++a) free_[k].block<1, 3>(a, 1).setConstant(derivatives_free);
     free_[k](kYaw, 0) = (yaws[k] || k == 0) ? 0.0 : 1.0;
+    if (yaws[k] && options_.yaw_rests_at_given) free_[k].block<1, 3>(kYaw, 1).setZero();
     if (free_[k].row(kYaw) != free_[k].row(0)) yaw_shares_pattern_ = false;
     if (free_[k].row(kYaw).sum() < 4.0) yaw_nodes_.push_back(k);
   }

@@ -30,6 +30,7 @@ struct ChainWorkspace {
   std::vector<Eigen::Matrix<double, B, B>> pivots;     ///< Cholesky factors L, reciprocal diagonal
   std::vector<Eigen::Matrix<double, B, B>> couplings;  ///< masked off-diagonal blocks
   std::vector<Eigen::Matrix<double, B, 4>> rhs;        ///< eliminated right-hand sides, column = axis
+  std::vector<Eigen::Matrix<double, B, 1>> scales;     ///< symmetric diagonal scaling per knot
 };
 
 /// One point the trajectory passes through.
@@ -56,6 +57,11 @@ struct MinSnapOptions {
   /// derivative (m²/s⁷ and rad²/s⁷): 1 rad of yaw costs as much as 1 m of position.
   /// The weight changes J and its gradients, not the trajectory (the axes are separate).
   double yaw_weight = 1.0;
+  /// Yaw comes to rest (rate, acceleration, jerk zero) at every knot with a given yaw, so
+  /// that it moves monotonically from one given yaw to the next. With free derivatives
+  /// there, a short piece between long ones sets the yaw rate and the long piece, where snap
+  /// is cheap, carries it on: measured swings of 9 turns between two given yaws 1 rad apart.
+  bool yaw_rests_at_given = true;
 };
 
 /// Derivatives 0..3 of every axis at every knot: row = axis (x, y, z, yaw), column = order.

@@ -92,7 +92,8 @@ TEST(MinSnap, EqualsADenseKktReferenceInCostAndCoefficients) {
         std::vector<Eigen::Vector4d> fixed, is_fixed;
         for (std::size_t k = 0; k < rc.knots.size(); ++k) {
           const Knot& knot = rc.knots[k];
-          const bool stop = k == 0 || k + 1 == rc.knots.size() || knot.stops();
+          // Yaw also rests where it is given (MinSnapOptions::yaw_rests_at_given).
+          const bool stop = k == 0 || k + 1 == rc.knots.size() || knot.stops() || (a == 3 && knot.yaw_rad.has_value());
           const double value = a < 3 ? knot.position_W(a) : knot.yaw_rad.value_or(0.0);
           const bool value_fixed = a < 3 || knot.yaw_rad.has_value() || k == 0;
           fixed.emplace_back(value, 0.0, 0.0, 0.0);
@@ -159,15 +160,45 @@ TEST(MinSnap, IsC6AtFreeJoinsAndOnePolynomialWhereYawIsFree) {
     const Segment& r = s.trajectory.segment(j + 1);
     for (int a = 0; a < 4; ++a) {
       const bool yaw_free = a == 3 && !knots[j + 1].yaw_rad;
-      const int top = yaw_free ? 7 : 6;
+      const bool yaw_given = a == 3 && knots[j + 1].yaw_rad;
+      const int top = yaw_free ? 7 : (yaw_given ? 3 : 6);  // a given yaw is a rest of the yaw
       for (int d = 0; d <= top; ++d) {
         const double left = derivativeAt(l, a, l.duration_s, d), right = derivativeAt(r, a, 0.0, d);
         EXPECT_NEAR(left, right, 1e-9 * std::max(1.0, std::abs(left))) << "join " << j << " axis " << a << " order " << d;
+        if (yaw_given && d > 0) {
+          EXPECT_NEAR(left, 0.0, 1e-9) << "join " << j << " yaw order " << d;
+        }
       }
     }
     // Derivative 7 is what the waypoint constraint lets jump: it does here.
     EXPECT_GT(std::abs(derivativeAt(l, 0, l.duration_s, 7) - derivativeAt(r, 0, 0.0, 7)), 1e-6) << "join " << j;
   }
+}
+
+// From a random sweep: a short piece into a given yaw, then long pieces with free yaw and
+// holds. With free yaw derivatives at the given yaw, the short piece set a yaw rate that the
+// long pieces (where snap is cheap) carried to 58 rad; resting at given yaws keeps the yaw
+// between its neighbours' values.
+TEST(MinSnap, YawStaysBetweenGivenYawsAcrossLongPiecesAndHolds) {
+  std::vector<Knot> knots = knotsThrough({{0, 0, 0.3}, {2, 1, 1}, {2.2, 1.1, 1}, {0, 3, 2}, {-2, 2, 1}, {-1, -2, 1},
+                                          {1, -2, 2}, {2, -1, 1}, {2.5, 0, 1}, {0, 0, 1}});
+  knots[0].yaw_rad = 0.79;
+  knots[1].yaw_rad = -0.358;
+  knots[1].hold_s = 1.0;
+  knots[2].yaw_rad = 0.55;
+  knots[4].hold_s = 0.2;  // yaw free at the holds
+  knots[6].hold_s = 1.0;
+  knots[9].yaw_rad = 1.618;
+  const std::vector<double> durations{60.2, 14.7, 32.6, 80.2, 5.6, 64.7, 65.0, 37.9, 15.5};
+  const MinSnapSolution s = solveMinSnap(knots, durations);
+  double lo = 1e9, hi = -1e9;
+  for (double t = 0.0; t <= s.trajectory.duration_s(); t += 0.05) {
+    const double yaw = s.trajectory.state(t).yaw_rad;
+    lo = std::min(lo, yaw);
+    hi = std::max(hi, yaw);
+  }
+  EXPECT_GE(lo, -0.358 - 1e-6);
+  EXPECT_LE(hi, 1.618 + 1e-6);
 }
 
 TEST(MinSnap, PassesThroughEveryWaypointAndGivenYaw) {
