@@ -193,8 +193,8 @@ NlpResult solveWithNlopt(const NlpProblem& problem, const NlpOptions& options) {
 
   // One bound-constrained L-BFGS solve of the current augmented Lagrangian from x.
   nlopt_result status = NLOPT_FAILURE;
-  auto inner = [&](std::vector<double>& xk, double ftol) {
-    nlopt_opt opt = nlopt_create(NLOPT_LD_LBFGS, n);
+  auto inner = [&](std::vector<double>& xk, double ftol, nlopt_algorithm algorithm = NLOPT_LD_LBFGS) {
+    nlopt_opt opt = nlopt_create(algorithm, n);
     nlopt_set_min_objective(opt, alThunk, &al);
     // NLopt's default L-BFGS memory grows as 1 MB / n (thousands of pairs for small
     // problems), which made each iteration cost far more than an evaluation.
@@ -235,6 +235,10 @@ NlpResult solveWithNlopt(const NlpProblem& problem, const NlpOptions& options) {
       // Loose subproblems first, tighter as the multipliers settle.
       const double ftol = std::max(options.tolerance, 1e-3 * std::pow(0.1, round));
       inner(x, ftol);
+      // L-BFGS's line search sometimes gives up at once on a subproblem whose penalty just
+      // grew (measured on the 157-piece stress mission: every later round failed within 12
+      // evaluations); MMA, globally convergent with its own step control, goes on from there.
+      if (status == NLOPT_FAILURE) inner(x, ftol, NLOPT_LD_MMA);
       // A subproblem whose line search failed still moved towards the optimum; only
       // repeated failures end the search (x is then the last point reached).
       failures = (status < 0 && status != NLOPT_ROUNDOFF_LIMITED && status != NLOPT_MAXTIME_REACHED) ? failures + 1 : 0;

@@ -72,6 +72,9 @@ struct DynamicLimits {
   /// Roll/pitch rate through the bound ω_xy <= |j| / |a + g e3| (conservative: the exact
   /// rate uses only the part of j normal to the thrust axis).
   double roll_pitch_rate_radps = std::numeric_limits<double>::infinity();
+  /// Yaw rate through |dψ/dt| (the body rate equals it when level; the certified check
+  /// uses the exact body rate).
+  double yaw_rate_radps = std::numeric_limits<double>::infinity();
   /// The box the position must stay in (the mission's workspace); infinite = none. The
   /// fastest NLP keeps its samples a little inside it; stretching cannot change the path, so
   /// sampledOracle does not look at it.
@@ -100,14 +103,15 @@ struct FastestOptions {
 
 /// The fastest trajectory through the knots within `limits`, plus a small snap term:
 ///   minimise ΣT + w J_snap(T, z)  over durations T and the free knot derivatives z of
-///   x, y, z, subject to the limits at samples θ = j / K of every piece.
+///   x, y, z and yaw, subject to the limits at samples θ = j / K of every piece.
 /// Choice (documented for the issue): the knot derivatives are variables instead of being
 /// tied to the min-snap optimum. Every sampled constraint then depends only on its own
 /// piece (T_i and the 2 x 12 end derivatives), so the Jacobian is exact, sparse and
 /// O(M K) to evaluate, where differentiating through the banded solve would make it dense
 /// (every sample depends on every duration); it also gives the optimiser more freedom than
-/// the min-snap time split, which is poor for minimum time. Yaw is not a variable: it is
-/// the min-snap yaw for the final durations (yaw rate is left to the certified check).
+/// the min-snap time split, which is poor for minimum time. Yaw is an axis like the others
+/// (its free knot values and derivatives are variables, |dψ/dt| is limited at the samples,
+/// its snap is weighted by MinSnapOptions::yaw_weight).
 /// Starts from the initial durations stretched until the samples are feasible.
 /// `initial_states` (optional) replace the min-snap knot derivatives of the start, e.g. a
 /// certified candidate, so that a start far from feasible (min-snap bulging out of the
@@ -123,7 +127,8 @@ std::vector<KnotState> stopAtEveryKnot(const MinSnapProblem& problem, std::span<
 
 /// The NLP allocateTimeFastest solves, from the given start, with the given snap weight
 /// (for gradient checks and experiments). x = [durations, then the free x/y/z knot
-/// derivatives ordered by knot, axis, order]; constraints are grouped by piece, then sample.
+/// derivatives ordered by knot, axis (x, y, z, yaw), order]; constraints are grouped by
+/// piece, then sample.
 NlpProblem fastestTimeNlp(const MinSnapProblem& problem, std::span<const double> durations_s,
                           const std::vector<KnotState>& knot_states, const FastestOptions& options, double snap_weight);
 

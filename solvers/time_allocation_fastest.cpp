@@ -11,7 +11,10 @@
 namespace cfplan::solvers {
 namespace {
 
-enum class Kind { kSpeed, kAcceleration, kThrustMax, kThrustMin, kTilt, kRollPitchRate, kWorkspaceX, kWorkspaceY, kWorkspaceZ };
+enum class Kind { kSpeed, kAcceleration, kThrustMax, kThrustMin, kTilt, kRollPitchRate, kYawRate, kWorkspaceX, kWorkspaceY, kWorkspaceZ };
+
+// The axes a row depends on: yaw rate on yaw alone, the others on x, y, z.
+std::pair<int, int> axesOf(Kind kind) { return kind == Kind::kYawRate ? std::pair{3, 4} : std::pair{0, 3}; }
 
 // Samples keep at least this far inside the workspace, more where samples are far apart
 // (see buildProblem), less when a knot of the piece is closer to the wall.
@@ -24,15 +27,15 @@ struct Row {
   int sample;
 };
 
-// x = [T_0 .. T_{M-1}, free x/y/z knot derivatives]; see allocateTimeFastest.
+// x = [T_0 .. T_{M-1}, free x/y/z/yaw knot values and derivatives]; see allocateTimeFastest.
 class FastestNlp {
  public:
   FastestNlp(const MinSnapProblem& problem, const FastestOptions& options, const DynamicLimits& enforced)
       : problem_(problem), options_(options), limits_(enforced), m_(problem.pieceCount()) {
     variables_ = static_cast<int>(m_);
-    var_of_.assign(problem.knotCount(), Eigen::Matrix<int, 3, 4>::Constant(-1));
+    var_of_.assign(problem.knotCount(), Eigen::Matrix4i::Constant(-1));
     for (std::size_t k = 0; k < problem.knotCount(); ++k) {
-      for (int a = 0; a < 3; ++a) {
+      for (int a = 0; a < 4; ++a) {
         for (int d = 0; d < 4; ++d) {
           if (problem.freeMasks()[k](a, d) != 0.0) var_of_[k](a, d) = variables_++;
         }
@@ -52,6 +55,7 @@ class FastestNlp {
     if (limits_.thrust_min_mps2 > 0.0) kinds_.push_back(Kind::kThrustMin);
     if (limits_.tilt_rad < 0.5 * std::numbers::pi) kinds_.push_back(Kind::kTilt);
     if (std::isfinite(limits_.roll_pitch_rate_radps)) kinds_.push_back(Kind::kRollPitchRate);
+    if (std::isfinite(limits_.yaw_rate_radps)) kinds_.push_back(Kind::kYawRate);
     const std::array<Kind, 3> walls{Kind::kWorkspaceX, Kind::kWorkspaceY, Kind::kWorkspaceZ};
     for (int a = 0; a < 3; ++a) {
       if (std::isfinite(limits_.workspace_min_W[a]) || std::isfinite(limits_.workspace_max_W[a])) {
@@ -71,7 +75,7 @@ class FastestNlp {
     std::vector<double> x(static_cast<std::size_t>(variables_));
     for (std::size_t i = 0; i < m_; ++i) x[i] = durations[i];
     for (std::size_t k = 0; k < var_of_.size(); ++k) {
-      for (int a = 0; a < 3; ++a) {
+      for (int a = 0; a < 4; ++a) {
         for (int d = 0; d < 4; ++d) {
           if (var_of_[k](a, d) >= 0) x[static_cast<std::size_t>(var_of_[k](a, d))] = states[k](a, d);
         }
@@ -84,7 +88,7 @@ class FastestNlp {
     durations.assign(x, x + m_);
     states = problem_.fixedStates();
     for (std::size_t k = 0; k < var_of_.size(); ++k) {
-      for (int a = 0; a < 3; ++a) {
+      for (int a = 0; a < 4; ++a) {
         for (int d = 0; d < 4; ++d) {
           if (var_of_[k](a, d) >= 0) states[k](a, d) = x[var_of_[k](a, d)];
         }
@@ -92,7 +96,8 @@ class FastestNlp {
     }
   }
 
-  // Objective ΣT + w Σ_i Σ_xyz x_iᵀ Q(T_i) x_i with its gradient.
+  // Objective ΣT + w Σ_i Σ_axes weight_a x_iᵀ Q(T_i) x_i with its gradient (yaw weighted
+  // as in MinSnapOptions).
   double objective(const double* x, double* gradient, double snap_weight) const {
     std::vector<double> durations;
     std::vector<KnotState> states;
@@ -105,15 +110,16 @@ class FastestNlp {
       const hermite::Matrix8 dq = hermite::costMatrixDerivative(t);
       value += t;
       if (gradient) gradient[i] += 1.0;
-      for (int a = 0; a < 3; ++a) {
+      for (int a = 0; a < 4; ++a) {
+        const double w = snap_weight * (a == 3 ? problem_.options().yaw_weight : 1.0);
         const hermite::EndStates e = endStates(states, i, a);
         const hermite::EndStates qe = q * e;
-        value += snap_weight * e.dot(qe);
+        value += w * e.dot(qe);
         if (!gradient) continue;
-        gradient[i] += snap_weight * e.dot(dq * e);
+        gradient[i] += w * e.dot(dq * e);
         for (int mi = 0; mi < 8; ++mi) {
           const int v = varOf(i, a, mi);
-          if (v >= 0) gradient[v] += 2.0 * snap_weight * qe(mi);
+          if (v >= 0) gradient[v] += 2.0 * w * qe(mi);
         }
       }
     }
@@ -140,11 +146,15 @@ class FastestNlp {
     const double v_typ = std::isfinite(limits_.speed_mps) ? limits_.speed_mps : 1.0;
     const double a_typ = std::isfinite(limits_.acceleration_mps2) ? limits_.acceleration_mps2 : kGravity_mps2;
     const std::array<double, 4> typical{1.0, v_typ, a_typ, a_typ * a_typ / v_typ};
+    // Yaw: 1 rad, and the yaw rate limit's powers (capped: a loose limit is no scale).
+    const double w_typ = std::isfinite(limits_.yaw_rate_radps) ? std::min(limits_.yaw_rate_radps, 3.0) : 1.0;
+    const std::array<double, 4> typical_yaw{1.0, w_typ, w_typ * w_typ, w_typ * w_typ * w_typ};
     for (std::size_t i = 0; i < m_; ++i) nlp.x_scale[i] = std::max(x0[i], options_.min_duration_s);
     for (const auto& vars : var_of_) {
-      for (int a = 0; a < 3; ++a) {
+      for (int a = 0; a < 4; ++a) {
         for (int d = 0; d < 4; ++d) {
-          if (vars(a, d) >= 0) nlp.x_scale[static_cast<std::size_t>(vars(a, d))] = typical[static_cast<std::size_t>(d)];
+          const auto ud = static_cast<std::size_t>(d);
+          if (vars(a, d) >= 0) nlp.x_scale[static_cast<std::size_t>(vars(a, d))] = a == 3 ? typical_yaw[ud] : typical[ud];
         }
       }
     }
@@ -153,7 +163,8 @@ class FastestNlp {
       switch (row.kind) {
         case Kind::kSpeed:
         case Kind::kAcceleration:
-        case Kind::kThrustMax: upper = 1.0; break;
+        case Kind::kThrustMax:
+        case Kind::kYawRate: upper = 1.0; break;
         case Kind::kThrustMin: lower = 1.0; break;
         case Kind::kTilt:
         case Kind::kRollPitchRate: upper = 0.0; break;
@@ -181,7 +192,8 @@ class FastestNlp {
     for (std::size_t r = 0; r < rows_.size(); ++r) {
       const std::size_t i = rows_[r].piece;
       nlp.jacobian_structure.emplace_back(static_cast<int>(r), static_cast<int>(i));
-      for (int a = 0; a < 3; ++a) {
+      const auto [first_axis, end_axis] = axesOf(rows_[r].kind);
+      for (int a = first_axis; a < end_axis; ++a) {
         for (int mi = 0; mi < 8; ++mi) {
           const int v = varOf(i, a, mi);
           if (v >= 0) nlp.jacobian_structure.emplace_back(static_cast<int>(r), v);
@@ -230,8 +242,8 @@ class FastestNlp {
       power[4] = 1.0;
       for (int e = 5; e < 8; ++e) power[static_cast<std::size_t>(e)] = power[static_cast<std::size_t>(e - 1)] * t;
       for (int e = 3; e >= 0; --e) power[static_cast<std::size_t>(e)] = power[static_cast<std::size_t>(e + 1)] / t;
-      std::array<hermite::EndStates, 3> ends;
-      for (int a = 0; a < 3; ++a) ends[static_cast<std::size_t>(a)] = endStates(states, i, a);
+      std::array<hermite::EndStates, 4> ends;
+      for (int a = 0; a < 4; ++a) ends[static_cast<std::size_t>(a)] = endStates(states, i, a);
       for (std::size_t j = 0; j < samples; ++j) {
         if (weights && !g && !jac &&
             std::all_of(weights + r, weights + r + kinds_.size(), [](double v) { return v == 0.0; })) {
@@ -248,48 +260,54 @@ class FastestNlp {
             dp[d](mi) = e == 0 ? 0.0 : w[d](mi) * e * power[static_cast<std::size_t>(e + 3)];
           }
         }
-        std::array<Eigen::Vector3d, 4> value, d_dt;  // index 0 = position, 1 = v, 2 = a, 3 = j
-        for (std::size_t a = 0; a < 3; ++a) {
+        // Index = derivative order; entries x, y, z, yaw.
+        std::array<Eigen::Vector4d, 4> value, d_dt;
+        for (std::size_t a = 0; a < 4; ++a) {
           for (std::size_t d = 0; d < 4; ++d) {
             value[d](static_cast<Eigen::Index>(a)) = p[d].dot(ends[a]);
             d_dt[d](static_cast<Eigen::Index>(a)) = dp[d].dot(ends[a]);
           }
         }
-        const Eigen::Vector3d& v = value[1];
-        const Eigen::Vector3d& acc = value[2];
-        const Eigen::Vector3d& jerk = value[3];
+        const Eigen::Vector3d v = value[1].head<3>();
+        const Eigen::Vector3d acc = value[2].head<3>();
+        const Eigen::Vector3d jerk = value[3].head<3>();
         const Eigen::Vector3d f = acc + kGravity_mps2 * e3;
         for (Kind kind : kinds_) {
           double c = 0.0;
-          std::array<Eigen::Vector3d, 4> grad{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
-                                              Eigen::Vector3d::Zero()};  // ∂c/∂p, ∂c/∂v, ∂c/∂a, ∂c/∂j
+          // ∂c/∂(derivative d of each axis)
+          std::array<Eigen::Vector4d, 4> grad{Eigen::Vector4d::Zero(), Eigen::Vector4d::Zero(), Eigen::Vector4d::Zero(),
+                                              Eigen::Vector4d::Zero()};
           switch (kind) {
             case Kind::kSpeed:
               c = v.squaredNorm();
-              grad[1] = 2.0 * v;
+              grad[1].head<3>() = 2.0 * v;
               break;
             case Kind::kAcceleration:
               c = acc.squaredNorm();
-              grad[2] = 2.0 * acc;
+              grad[2].head<3>() = 2.0 * acc;
               break;
             case Kind::kThrustMax:
             case Kind::kThrustMin:
               c = f.squaredNorm();
-              grad[2] = 2.0 * f;
+              grad[2].head<3>() = 2.0 * f;
               break;
             case Kind::kTilt: {
               // cos²(tilt)|f|² - f_z² <= 0 is "angle of f from e3 <= tilt" for f_z > 0.
               c = cos2_tilt_ * f.squaredNorm() - f.z() * f.z();
-              grad[2] = 2.0 * cos2_tilt_ * f - 2.0 * f.z() * e3;
+              grad[2].head<3>() = 2.0 * cos2_tilt_ * f - 2.0 * f.z() * e3;
               break;
             }
             case Kind::kRollPitchRate: {
               const double w2 = limits_.roll_pitch_rate_radps * limits_.roll_pitch_rate_radps;
               c = jerk.squaredNorm() - w2 * f.squaredNorm();
-              grad[3] = 2.0 * jerk;
-              grad[2] = -2.0 * w2 * f;
+              grad[3].head<3>() = 2.0 * jerk;
+              grad[2].head<3>() = -2.0 * w2 * f;
               break;
             }
+            case Kind::kYawRate:
+              c = value[1](3) * value[1](3);
+              grad[1](3) = 2.0 * value[1](3);
+              break;
             case Kind::kWorkspaceX:
             case Kind::kWorkspaceY:
             case Kind::kWorkspaceZ: {
@@ -303,10 +321,11 @@ class FastestNlp {
           if (g) g[r] = c * inv;
           const double weight = weights ? weights[r] : 0.0;
           ++r;
+          const auto [first_axis, end_axis] = axesOf(kind);
           if (out && weight != 0.0) {
             const double wi = weight * inv;
             for (std::size_t d = 0; d < 4; ++d) out[i] += wi * grad[d].dot(d_dt[d]);
-            for (std::size_t a = 0; a < 3; ++a) {
+            for (auto a = static_cast<std::size_t>(first_axis); a < static_cast<std::size_t>(end_axis); ++a) {
               for (int mi = 0; mi < 8; ++mi) {
                 const int var = varOf(i, static_cast<int>(a), mi);
                 if (var < 0) continue;
@@ -320,7 +339,7 @@ class FastestNlp {
           double dt = 0.0;
           for (std::size_t d = 0; d < 4; ++d) dt += grad[d].dot(d_dt[d]);
           jac[next++] = dt * inv;
-          for (std::size_t a = 0; a < 3; ++a) {
+          for (auto a = static_cast<std::size_t>(first_axis); a < static_cast<std::size_t>(end_axis); ++a) {
             for (int mi = 0; mi < 8; ++mi) {
               if (varOf(i, static_cast<int>(a), mi) < 0) continue;
               double s = 0.0;
@@ -344,6 +363,7 @@ class FastestNlp {
       case Kind::kThrustMin: return limits_.thrust_min_mps2 * limits_.thrust_min_mps2;
       case Kind::kTilt: return g2;
       case Kind::kRollPitchRate: return limits_.roll_pitch_rate_radps * limits_.roll_pitch_rate_radps * g2;
+      case Kind::kYawRate: return limits_.yaw_rate_radps * limits_.yaw_rate_radps;
       case Kind::kWorkspaceX:
       case Kind::kWorkspaceY:
       case Kind::kWorkspaceZ: return 1.0;  // metres
@@ -356,7 +376,7 @@ class FastestNlp {
   DynamicLimits limits_;
   std::size_t m_;
   int variables_ = 0;
-  std::vector<Eigen::Matrix<int, 3, 4>> var_of_;  // per knot: variable of (axis, order), -1 when fixed
+  std::vector<Eigen::Matrix4i> var_of_;  // per knot: variable of (axis, order), -1 when fixed
   std::vector<std::array<hermite::Row8, 4>> weights_;  // per sample θ = j / K, derivative 0..3
   std::vector<Kind> kinds_;
   std::vector<Row> rows_;
@@ -371,6 +391,7 @@ DynamicLimits tightened(const DynamicLimits& l, double margin) {
   t.thrust_min_mps2 /= margin;
   t.tilt_rad *= margin;
   t.roll_pitch_rate_radps *= margin;
+  t.yaw_rate_radps *= margin;
   return t;
 }
 
@@ -440,9 +461,6 @@ TimeAllocationResult allocateTimeFastest(const MinSnapProblem& problem, std::spa
   const std::vector<double>& x = usable ? r.x : x0;
   if (!usable) result.summary.message += "; kept the stretched min-snap start";
   fastest.unpack(x.data(), result.durations_s, result.knot_states);
-  // Yaw is not a variable: min-snap yaw for the final durations.
-  const std::vector<KnotState> yaw = problem.knotStates(result.durations_s);
-  for (std::size_t k = 0; k < yaw.size(); ++k) result.knot_states[k].row(3) = yaw[k].row(3);
   result.trajectory = problem.buildTrajectory(result.durations_s, result.knot_states);
   result.summary.final_objective = fastest.objective(x.data(), nullptr, snap_weight);
   result.summary.total_duration_s = result.trajectory.duration_s();

@@ -147,6 +147,7 @@ TEST(FastestTimeNlp, ConstraintJacobianAndObjectiveGradientMatchCentralDifferenc
   FastestOptions options = demoLimits();
   options.limits.workspace_min_W = Eigen::Vector3d(-3.0, -3.0, 0.0);  // position rows too
   options.limits.workspace_max_W = Eigen::Vector3d(3.0, 3.0, 3.0);
+  options.limits.yaw_rate_radps = 2.0;  // and yaw-rate rows on the yaw variables
   const NlpProblem nlp = fastestTimeNlp(problem, durations, problem.knotStates(durations), options, 0.3);
   ASSERT_EQ(nlp.problem(), "");
   const std::size_t n = static_cast<std::size_t>(nlp.variables), m = static_cast<std::size_t>(nlp.constraints);
