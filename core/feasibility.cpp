@@ -316,7 +316,7 @@ void checkSegment(std::vector<LimitCheck>& out, const Segment& seg, double t_sta
   }
   // workspace: the largest excursion outside the box (negative = inside with margin)
   if (workspace && wanted("workspace")) {
-    Spec spec{"workspace", "m", 0.0, false};
+    Spec spec{"workspace", "m", o.workspace_tolerance_m, false};
     auto enclose = [&](double a, double b) {
       Interval r(-std::numeric_limits<double>::infinity());
       for (int k = 0; k < 3; ++k) {

@@ -55,6 +55,10 @@ struct FeasibilityOptions {
   /// acceleration and 0.5 m/s^3 of jerk). A 0.5 m/s^2 step is a 3 degree tilt step and a
   /// 5 m/s^3 jerk step a body-rate feed-forward step of about 0.5 rad/s at hover thrust.
   std::array<double, 4> continuity_tolerance{1e-3, 2e-2, 0.5, 5.0};
+  /// The position may leave the workspace box by this much (m) before it is a violation:
+  /// the firmware tables' rounding (float32 sums, compressed millimetres) moves a flight
+  /// that starts or lands on the floor (z = 0 = the box's bottom) by up to a millimetre.
+  double workspace_tolerance_m = 1e-3;
   /// Collective thrust must stay above this fraction of g: below it the attitude is
   /// undefined (free fall) and the Crazyflie cannot follow.
   double min_thrust_fraction_of_g = 0.1;

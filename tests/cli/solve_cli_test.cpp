@@ -262,6 +262,31 @@ output: {formats: [csv, poly4d]}
   EXPECT_EQ(c.exit_code, 0) << c.err;
 }
 
+// Crazyflies take off from and land on the floor, the bottom of the workspace: the float32
+// and millimetre tables put the landing a hair below z = 0 (found by a random sweep: exit 3
+// "poly4d table not certified (workspace)").
+TEST_F(SolveCli, TakesOffFromAndLandsOnTheFloorOfTheWorkspace) {
+  write("m.yaml", R"(cfplan: 1
+name: floor
+vehicle: cf20
+limits: {velocity: 4.0, acceleration: 10.0, tilt: 0.7, roll_pitch_rate: 0.5, yaw_rate: 0.3, motor_thrust_fraction: 0.85}
+workspace: {min: [-5.0, -5.0, 0], max: [5.0, 5.0, 2.5]}
+start: {position: [0, 0, 0.0], yaw: -2.65}
+finish: start
+solver: {order: as_given}
+waypoints:
+  - {id: w0, position: [-4.958, 1.012, 0.948], yaw: -2.141, hold: 2.0}
+  - {id: w1, position: [-3.940, -3.108, 0.376]}
+  - {id: w2, position: [-3.867, -3.229, 0.396], yaw: -1.170}
+)");
+  auto r = runCfplan("solve --json '" + path("m.yaml") + "' -o '" + path("out") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* ext : {".poly4d", ".compressed", ".csv"}) {
+    auto c = runCfplan("check --quiet --mission '" + path("m.yaml") + "' '" + path("out") + "/floor" + ext + "'");
+    EXPECT_EQ(c.exit_code, 0) << ext << "\n" << c.err;
+  }
+}
+
 TEST_F(SolveCli, BadFormatsFlagIsAUsageError) {
   EXPECT_EQ(runCfplan("solve --formats csv,bezier missions/figure8.yaml -o '" + path("out") + "'").exit_code, 2);
 }

@@ -128,6 +128,16 @@ TEST(Feasibility, WorkspaceExcursionIsFoundBetweenWaypoints) {
   EXPECT_NEAR(w->attained, 0.5, 1e-6);
 }
 
+TEST(Feasibility, WorkspaceAllowsTheFirmwareRoundingOfAMillimetre) {
+  Segment s;
+  s.duration_s = 1.0;
+  s[Axis::kZ] = Polynomial::constant(-0.0005);  // half a millimetre below the floor
+  const Workspace box{{-1, -1, 0}, {1, 1, 2}};
+  EXPECT_EQ(checkFeasibility(Trajectory({s}), kCf21, Limits{}, box).find("workspace")->verdict, Verdict::kSatisfied);
+  s[Axis::kZ] = Polynomial::constant(-0.002);
+  EXPECT_EQ(checkFeasibility(Trajectory({s}), kCf21, Limits{}, box).find("workspace")->verdict, Verdict::kViolated);
+}
+
 TEST(Feasibility, JumpsAtJoinsAreContinuityViolations) {
   Segment a = restToRestLine(1.0, 2.0), b = restToRestLine(1.0, 2.0);
   b[Axis::kX].c[0] += 1.0;  // starts where a ends
