@@ -2,9 +2,11 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <set>
 #include <sstream>
 
+#include <Eigen/Core>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -284,6 +286,48 @@ waypoints:
   for (const char* ext : {".poly4d", ".compressed", ".csv"}) {
     auto c = runCfplan("check --quiet --mission '" + path("m.yaml") + "' '" + path("out") + "/floor" + ext + "'");
     EXPECT_EQ(c.exit_code, 0) << ext << "\n" << c.err;
+  }
+}
+
+// Random missions of the kind a sweep found failures in (close pairs, points near the walls
+// and the floor, random yaw, holds and priorities, limits from gentle to aggressive): every
+// one must solve, and its firmware table must pass the independent check.
+TEST_F(SolveCli, RandomMissionsSolveAndTheirTablesPassTheCheck) {
+  std::mt19937 rng(2026);
+  auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  auto pick = [&](std::initializer_list<double> values) {
+    return *(values.begin() + std::uniform_int_distribution<std::size_t>(0, values.size() - 1)(rng));
+  };
+  for (int k = 0; k < 8; ++k) {
+    const double w = pick({1.5, 2.5, 4.0}), h = pick({1.5, 2.5});
+    std::ostringstream m;
+    m << "cfplan: 1\nname: random" << k << "\nlimits: {velocity: " << pick({0.3, 1.0, 2.0, 4.0})
+      << ", acceleration: " << pick({0.5, 2.0, 5.0, 10.0}) << ", tilt: " << pick({0.3, 0.7, 1.2})
+      << ", yaw_rate: " << pick({0.5, 3.0}) << "}\nworkspace: {min: [" << -w << ", " << -w << ", 0], max: [" << w << ", " << w
+      << ", " << h << "]}\nstart: {position: [0, 0, 0], yaw: " << uniform(-3, 3) << "}\nfinish: " << (k % 2 ? "start" : "last")
+      << "\nwaypoints:\n";
+    Eigen::Vector3d p(0, 0, 0);
+    const int n = 3 + k;
+    for (int i = 0; i < n; ++i) {
+      if (i > 0 && uniform(0, 1) < 0.3) {
+        p += Eigen::Vector3d(uniform(-0.15, 0.15), uniform(-0.15, 0.15), uniform(-0.1, 0.1));
+        p = p.cwiseMax(Eigen::Vector3d(-w, -w, 0)).cwiseMin(Eigen::Vector3d(w, w, h));
+      } else {
+        p = Eigen::Vector3d(uniform(-w, w), uniform(-w, w), uniform(0, h));
+      }
+      m << "  - {id: w" << i << ", position: [" << p.x() << ", " << p.y() << ", " << p.z() << "], priority: " << 1 + i % 2;
+      if (uniform(0, 1) < 0.4) m << ", yaw: " << uniform(-3.1, 3.1);
+      if (uniform(0, 1) < 0.2) m << ", hold: 0.5";
+      m << "}\n";
+    }
+    const std::string name = "r" + std::to_string(k) + ".yaml";
+    write(name, m.str());
+    auto r = runCfplan("solve --quiet --formats poly4d,compressed '" + path(name) + "' -o '" + path("out") + "'");
+    ASSERT_EQ(r.exit_code, 0) << m.str() << r.err;
+    for (const char* ext : {".poly4d", ".compressed"}) {
+      auto c = runCfplan("check --quiet --mission '" + path(name) + "' '" + path("out") + "/random" + std::to_string(k) + ext + "'");
+      EXPECT_EQ(c.exit_code, 0) << m.str() << ext << "\n" << c.err;
+    }
   }
 }
 
