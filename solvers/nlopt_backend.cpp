@@ -85,7 +85,7 @@ class AugmentedLagrangian {
       std::fill(weight_.begin(), weight_.end(), 0.0);
       for (std::size_t s = 0; s < sides_.size(); ++s) {
         const Side& side = sides_[s];
-        const double h = side.sign * (g_[static_cast<std::size_t>(side.index)] - side.bound);
+        const double h = residual(side);
         double w = 0.0;
         if (side.equality) {
           w = lambda_[s] + mu_ * h;
@@ -118,7 +118,7 @@ class AugmentedLagrangian {
     double worst = 0.0, progress = 0.0;
     for (std::size_t s = 0; s < sides_.size(); ++s) {
       const Side& side = sides_[s];
-      const double h = side.sign * (g_[static_cast<std::size_t>(side.index)] - side.bound);
+      const double h = residual(side);
       worst = std::max(worst, side.equality ? std::abs(h) : h);
       progress = std::max(progress, side.equality ? std::abs(h) : std::abs(std::max(h, -lambda_[s] / mu_)));
     }
@@ -130,7 +130,7 @@ class AugmentedLagrangian {
     p_.constraint_values(x.data(), g_.data());
     double sum = 0.0;
     for (const Side& side : sides_) {
-      const double h = side.sign * (g_[static_cast<std::size_t>(side.index)] - side.bound);
+      const double h = residual(side);
       sum += side.equality ? h * h : std::pow(std::max(0.0, h), 2);
     }
     return sum;
@@ -140,12 +140,15 @@ class AugmentedLagrangian {
     p_.constraint_values(x.data(), g_.data());
     for (std::size_t s = 0; s < sides_.size(); ++s) {
       const Side& side = sides_[s];
-      const double h = side.sign * (g_[static_cast<std::size_t>(side.index)] - side.bound);
+      const double h = residual(side);
       lambda_[s] = side.equality ? lambda_[s] + mu_ * h : std::max(0.0, lambda_[s] + mu_ * h);
     }
   }
 
  private:
+  // h of one side at the constraint values last written to g_.
+  double residual(const Side& side) const { return side.sign * (g_[static_cast<std::size_t>(side.index)] - side.bound); }
+
   const NlpProblem& p_;
   std::size_t n_;
   std::vector<double> scale_;
