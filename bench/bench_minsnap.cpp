@@ -13,6 +13,7 @@
 
 #include "solvers/minsnap.hpp"
 #include "solvers/time_allocation.hpp"
+#include "support/demo_limits.hpp"
 #include "support/dense_minsnap.hpp"
 
 namespace {
@@ -114,13 +115,7 @@ void BM_FastestWithinLimits(benchmark::State& state) {
   knots[2].hold_s = 1.0;
   const MinSnapProblem problem(knots);
   const std::vector<double> start = heuristicDurations(knots, 1.0, 2.0);
-  FastestOptions options;
-  options.limits.speed_mps = 1.0;
-  options.limits.acceleration_mps2 = 2.0;
-  options.limits.tilt_rad = 0.7;
-  options.limits.thrust_min_mps2 = 2.0;
-  options.limits.thrust_max_mps2 = 20.0;
-  options.limits.roll_pitch_rate_radps = 6.0;
+  FastestOptions options = cfplan::testing::demoLimits();
   options.backend = state.range(0) == 0 ? NlpBackend::kIpopt : NlpBackend::kNlopt;
   const FeasibilityOracle oracle = sampledOracle(options.limits, 400);
   double duration = 0.0, raw = 0.0;

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "core/error.hpp"
+#include "support/demo_limits.hpp"
 
 namespace cfplan::solvers {
 namespace {
@@ -130,16 +131,7 @@ TEST(StretchUntilFeasible, ReportsFailureWhenNoScaleIsAccepted) {
   EXPECT_LE(r.evaluations, options.max_evaluations + 1);
 }
 
-FastestOptions demoLimits() {
-  FastestOptions options;
-  options.limits.speed_mps = 1.0;
-  options.limits.acceleration_mps2 = 2.0;
-  options.limits.tilt_rad = 0.7;
-  options.limits.thrust_min_mps2 = 2.0;
-  options.limits.thrust_max_mps2 = 20.0;
-  options.limits.roll_pitch_rate_radps = 6.0;
-  return options;
-}
+using cfplan::testing::demoLimits;
 
 TEST(FastestTimeNlp, ConstraintJacobianAndObjectiveGradientMatchCentralDifferences) {
   const MinSnapProblem problem(squareWithHold());
