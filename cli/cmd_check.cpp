@@ -28,6 +28,7 @@ struct CheckOptions {
   std::vector<std::string> files;
   std::string mission;
   std::string vehicle;
+  std::string heading;
   std::vector<std::string> limits;  // KEY=VALUE
   std::string junit;
   std::string from;
@@ -56,14 +57,16 @@ struct FileResult {
   double duration_s = 0.0;
   double seconds = 0.0;  // wall time of the check, for JUnit
   std::string vehicle;
+  std::string heading;
 };
 
 // What every file is checked against; fixed before any file is read, except that a cfplan
 // JSON trajectory's own vehicle and limits apply when the command line names neither.
 struct Setting {
   std::optional<Vehicle> vehicle;
+  std::optional<HeadingConvention> heading;  ///< --heading, over any vehicle's own
   std::optional<Limits> limits;
-  std::optional<Workspace> workspace;
+  std::optional<FlightVolume> workspace;  ///< the mission's, faces kept at radius + clearance
   std::vector<std::pair<std::string, double>> limit_overrides;
   std::shared_ptr<const geometry::CollisionWorld> world;  ///< the mission's obstacles
   double required_clearance_m = 0.0;                       ///< vehicle radius + clearance
@@ -115,15 +118,19 @@ FileResult checkOne(const std::string& path, const Setting& setting, const Check
       throw InputError(path + ": --timescale: the firmware starts compressed trajectories only at timescale 1 (ENOEXEC otherwise)");
     }
     Vehicle vehicle = setting.vehicle ? *setting.vehicle : *Vehicle::fromPreset("cf21");
-    if (!setting.vehicle && loaded.metadata.vehicle_preset) {
+    if (!setting.vehicle && loaded.metadata.vehicle) {
+      vehicle = *loaded.metadata.vehicle;  // as planned: the mission's overrides and heading
+    } else if (!setting.vehicle && loaded.metadata.vehicle_preset) {
       if (auto v = Vehicle::fromPreset(*loaded.metadata.vehicle_preset)) vehicle = *v;
     }
+    if (setting.heading) vehicle.heading = *setting.heading;
     Limits limits = setting.limits ? *setting.limits : loaded.metadata.limits.value_or(Limits{});
     for (const auto& [k, v] : setting.limit_overrides) applyLimit(limits, k, v);
     const Trajectory flown = o.timescale == 1.0 ? loaded.trajectory : loaded.trajectory.stretched(o.timescale);
     r.pieces = flown.size();
     r.duration_s = flown.duration_s();
     r.vehicle = vehicle.preset;
+    r.heading = headingName(vehicle.heading);
     r.report = checkFeasibility(flown, vehicle, limits, setting.workspace);
     if (setting.world) r.report.checks.push_back(geometry::certifyClearance(flown, *setting.world, setting.required_clearance_m));
     switch (r.report.overall()) {
@@ -172,7 +179,7 @@ void printTable(std::ostream& out, const FileResult& r) {
     out << "\n  " << r.message << "\n";
     return;
   }
-  out << " (" << r.pieces << " pieces, " << fmt(r.duration_s) << " s, vehicle " << r.vehicle << ")\n";
+  out << " (" << r.pieces << " pieces, " << fmt(r.duration_s) << " s, vehicle " << r.vehicle << ", heading " << r.heading << ")\n";
   out << "  " << std::left << std::setw(18) << "check" << std::setw(15) << "verdict" << std::right << std::setw(11) << "peak"
       << std::setw(11) << "limit" << std::setw(7) << " " << std::setw(10) << "at t (s)" << "\n";
   for (const auto& c : r.report.checks) {
@@ -246,7 +253,7 @@ int runCheck(const CheckOptions& o, const GlobalOptions& g, std::ostream& out, s
     Mission m = loadMissionOrThrow(o.mission);
     setting.vehicle = m.vehicle;
     setting.limits = m.limits;
-    setting.workspace = m.workspace;
+    setting.workspace = m.flightVolume();
     if (!m.obstacles.empty()) {
       setting.world = std::make_shared<const geometry::CollisionWorld>(geometry::CollisionWorld::fromMission(m));
       setting.required_clearance_m = m.vehicle.radius_m + m.clearance_m;
@@ -256,6 +263,10 @@ int runCheck(const CheckOptions& o, const GlobalOptions& g, std::ostream& out, s
     auto v = Vehicle::fromPreset(o.vehicle);
     if (!v) throw InputError("--vehicle " + o.vehicle + ": unknown preset, expected cf20, cf21 or cf21bl");
     setting.vehicle = *v;
+  }
+  if (!o.heading.empty()) {
+    setting.heading = parseHeading(o.heading);
+    if (!setting.heading) throw InputError("--heading " + o.heading + ": expected firmware (x_C, the default) or seed (y_C)");
   }
   for (const auto& l : o.limits) setting.limit_overrides.push_back(parseLimit(l));
   if (!std::isfinite(o.timescale) || o.timescale <= 0) throw InputError("--timescale must be a positive number");
@@ -306,6 +317,7 @@ int runCheck(const CheckOptions& o, const GlobalOptions& g, std::ostream& out, s
         f["pieces"] = r.pieces;
         f["duration_s"] = r.duration_s;
         f["vehicle"] = r.vehicle;
+        f["heading"] = r.heading;
       }
       files.push_back(f);
     }
@@ -343,6 +355,8 @@ void setupCheck(CLI::App& app, RunState& state, std::ostream& out, std::ostream&
   cmd->add_option("TRAJ", o->files, "trajectory files: .csv (Crazyswarm), .bin/.poly4d, .cbin/.compressed, .json")->required();
   cmd->add_option("--mission", o->mission, "take vehicle, limits and workspace from this mission file");
   cmd->add_option("--vehicle", o->vehicle, "vehicle preset: cf20, cf21 (default) or cf21bl");
+  cmd->add_option("--heading", o->heading,
+                  "attitude convention: firmware (x_C, as pptraj.c and its controllers fly; default) or seed (y_C)");
   cmd->add_option("--limit", o->limits, "override a limit, KEY=VALUE with keys as in the mission's limits: (repeatable)");
   cmd->add_option("--junit", o->junit, "also write a JUnit XML report (one testcase per file) to this file");
   cmd->add_option("--from", o->from, "read every file in this format: poly4d, compressed, csv or json");

@@ -82,6 +82,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
   firmware::WriteOptions w;
   w.metadata.mission_name = mission.name;
   w.metadata.vehicle_preset = mission.vehicle.preset;
+  w.metadata.vehicle = mission.vehicle;
   w.metadata.limits = mission.limits;
   w.metadata.seed = o.seed.value_or(mission.solver.seed);
   w.memory.memory_bytes = mission.output.memory_bytes;
@@ -96,7 +97,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
     if (f != OutputFormat::kPoly4d && f != OutputFormat::kCompressed) continue;
     // (Clearance is a property of the path, which the rounding moves by the certified
     // quantisation bound at most; the dynamic limits are re-certified here.)
-    const FeasibilityReport r = checkFeasibility(asFlown(plan.trajectory, f, mission), mission.vehicle, mission.limits, mission.workspace);
+    const FeasibilityReport r = checkFeasibility(asFlown(plan.trajectory, f, mission), mission.vehicle, mission.limits, mission.flightVolume());
     exported_checks.push_back({{"format", formatName(f)}, {"feasible", r.feasible()}});
     if (!r.feasible()) {
       const std::string failed = r.failedNames();

@@ -61,7 +61,9 @@ void printSummary(std::ostream& out, const std::string& file, const Mission& m, 
   out << "  name        " << m.name << "\n";
   const Vehicle& v = m.vehicle;
   out << "  vehicle     " << v.preset << " (mass " << fmt(v.mass_kg) << " kg, radius " << fmt(v.radius_m) << " m, motor thrust "
-      << fmt(v.motor_thrust_min_N) << ".." << fmt(v.motor_thrust_max_N) << " N)\n";
+      << fmt(v.motor_thrust_min_N) << ".." << fmt(v.motor_thrust_max_N) << " N, heading " << headingName(v.heading)
+      << (v.heading == HeadingConvention::kFirmware ? ": x_C, as the firmware flies" : ": the seed's y_C, not what the firmware flies")
+      << ")\n";
   const Limits& l = m.limits;
   out << "  limits      velocity " << fmt(l.velocity_mps) << " m/s, acceleration " << fmt(l.acceleration_mps2)
       << " m/s^2, roll/pitch rate " << fmt(l.roll_pitch_rate_radps) << " rad/s, yaw rate " << fmt(l.yaw_rate_radps)

@@ -35,7 +35,8 @@ inline Json toJson(const Vehicle& v) {
           {"inertia", toJson(v.inertia_kgm2)},
           {"yaw_torque_coefficient", v.yaw_torque_coefficient_m},
           {"motor_thrust_min", v.motor_thrust_min_N},
-          {"motor_thrust_max", v.motor_thrust_max_N}};
+          {"motor_thrust_max", v.motor_thrust_max_N},
+          {"heading", headingName(v.heading)}};
 }
 
 inline Json toJson(const Limits& l) {

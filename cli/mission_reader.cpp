@@ -182,7 +182,7 @@ class Reader {
       return;
     }
     if (!checkMapping(n, path, {"preset", "mass", "radius", "arm_length", "inertia", "yaw_torque_coefficient",
-                                "motor_thrust_min", "motor_thrust_max"})) {
+                                "motor_thrust_min", "motor_thrust_max", "heading"})) {
       return;
     }
     if (!n["preset"]) {
@@ -209,6 +209,11 @@ class Reader {
         if ((j->array() > 0).all()) v->inertia_kgm2 = *j;
         else error(x, child(path, "inertia"), "expected three positive numbers [Jxx, Jyy, Jzz] in kg m^2");
       }
+    }
+    if (const YAML::Node x = n["heading"]) {
+      const std::optional<HeadingConvention> h = x.IsScalar() ? parseHeading(x.Scalar()) : std::nullopt;
+      if (h) v->heading = *h;
+      else error(x, child(path, "heading"), "expected firmware (x_C, as the Crazyflie flies: the default) or seed (the thesis' y_C)");
     }
     if (v->motor_thrust_min_N >= v->motor_thrust_max_N) {
       error(n, path, "motor_thrust_min (" + trim(v->motor_thrust_min_N) + " N) must be below motor_thrust_max (" +
@@ -262,6 +267,7 @@ class Reader {
       return;
     }
     m.workspace = Workspace{*lo, *hi};
+    workspace_node_ = n;
   }
 
   std::optional<Pose> pose(const YAML::Node& n, const std::string& path) {
@@ -625,6 +631,33 @@ class Reader {
     if (start_node_) outside(start_node_, "start.position", m.start.position_W, "the start");
     if (finish_node_ && m.finish.mode == FinishMode::kFixed) outside(finish_node_, "finish.position", m.finish.pose.position_W, "the finish");
     for (const auto& w : waypoint_nodes_) outside(w.node, w.path, w.position, w.what);
+
+    // The faces are surfaces: the vehicle keeps radius + clearance from them. Waypoints
+    // must have that room; the start and the finish may be nearer (a pad on the floor),
+    // the flight then leaves and reaches them along the face's normal.
+    const double margin = m.requiredClearance_m();
+    const Workspace interior = m.workspace->shrunk(margin);
+    const std::string need = "the vehicle keeps radius " + trim(m.vehicle.radius_m) + " m + clearance " + trim(m.clearance_m) +
+                             " m = " + trim(margin) + " m from every face";
+    for (int k = 0; k < 3; ++k) {
+      if (interior.min_W[k] > interior.max_W[k]) {
+        error(workspace_node_, "workspace", std::string("the workspace is ") + trim(m.workspace->max_W[k] - m.workspace->min_W[k]) +
+                                                " m along " + "xyz"[k] + ", too small for the vehicle: " + need);
+        return;
+      }
+    }
+    for (const auto& w : waypoint_nodes_) {
+      if (!m.workspace->contains(w.position)) continue;  // reported above
+      for (int k = 0; k < 3; ++k) {
+        for (bool max_side : {false, true}) {
+          const double gap = max_side ? m.workspace->max_W[k] - w.position[k] : w.position[k] - m.workspace->min_W[k];
+          if (gap >= margin) continue;
+          error(w.node, w.path, w.what + " is " + trim(gap) + " m from the workspace's " + faceName(k, max_side) + " at " +
+                                    trim(max_side ? m.workspace->max_W[k] : m.workspace->min_W[k]) + " m; " + need +
+                                    " (only the start and the finish may be nearer: take-off and landing)");
+        }
+      }
+    }
   }
 
   std::optional<Mission> read(const YAML::Node& root, std::size_t& triangles) {
@@ -681,6 +714,7 @@ class Reader {
   Diagnostics& diag_;
   YAML::Node start_node_;
   YAML::Node finish_node_;
+  YAML::Node workspace_node_;
   std::vector<PointNode> waypoint_nodes_;
 };
 

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "export/memory_plan.hpp"
 #include "export/trajectory_io.hpp"
 #include "geometry/clearance.hpp"
 #include "geometry/mission_check.hpp"
@@ -63,10 +64,10 @@ solvers::FeasibilityOracle certifiedOracle(const Mission& m) {
   limits.motor_thrust_fraction *= keep;
   Vehicle vehicle = m.vehicle;
   vehicle.motor_thrust_min_N += (1.0 - keep) * (vehicle.hoverMotorThrust_N() - vehicle.motor_thrust_min_N);
-  return [limits, vehicle, &m](const Trajectory& t) {
+  return [limits, vehicle, volume = m.flightVolume()](const Trajectory& t) {
     FeasibilityOptions o;
     o.refine_peaks = false;
-    const FeasibilityReport r = checkFeasibility(t, vehicle, limits, m.workspace, o);
+    const FeasibilityReport r = checkFeasibility(t, vehicle, limits, volume, o);
     double worst = 0.0;
     for (const auto& c : r.checks) worst = std::max(worst, checkRatio(c, false));
     return worst;
@@ -77,7 +78,7 @@ solvers::FeasibilityOracle certifiedOracle(const Mission& m) {
 // limits. Rounding (float32, compressed millimetres and milliseconds) moves derivatives by
 // amounts that grow as 1/T^k on short pieces, so slower playing helps, continuity included.
 solvers::FeasibilityOracle firmwareOracle(const Mission& m) {
-  return [&m](const Trajectory& t) {
+  return [&m, volume = m.flightVolume()](const Trajectory& t) {
     double worst = 0.0;
     for (OutputFormat f : m.output.formats) {
       if (f != OutputFormat::kPoly4d && f != OutputFormat::kCompressed) continue;
@@ -89,7 +90,7 @@ solvers::FeasibilityOracle firmwareOracle(const Mission& m) {
       }
       FeasibilityOptions o;
       o.refine_peaks = false;
-      for (const auto& c : checkFeasibility(flown, m.vehicle, m.limits, m.workspace, o).checks) worst = std::max(worst, checkRatio(c, true));
+      for (const auto& c : checkFeasibility(flown, m.vehicle, m.limits, volume, o).checks) worst = std::max(worst, checkRatio(c, true));
     }
     return worst;
   };
@@ -120,6 +121,45 @@ std::vector<solvers::Knot> mergeCoincident(const std::vector<solvers::Knot>& kno
   return out;
 }
 
+// One degree-7 piece from rest to rest has a peak speed 35/16 of its mean, so a long
+// straight leg between two stops (a turn-around, the way to a hold) flies at under half the
+// speed limit. Pass-through knots on the chord (collision-free: it is a route edge) give the
+// optimiser pieces to accelerate, cruise and brake in. Legs longer than the distance flown
+// at the speed limit in kLegSeconds are split evenly, the longest first, as long as the
+// flight still fits one poly4d table in the trajectory memory (more pieces would cost the
+// user a blob sequence).
+constexpr double kLegSeconds = 2.0;
+std::vector<solvers::Knot> splitLongLegs(const std::vector<solvers::Knot>& knots, const Mission& m) {
+  if (knots.size() < 2) return knots;
+  const double longest_m = std::max(0.25, m.limits.velocity_mps * kLegSeconds);
+  std::size_t pieces = knots.size() - 1;
+  for (const auto& k : knots) pieces += k.hold_s > 0.0 ? 1 : 0;
+  const std::size_t capacity = firmware::poly4dPiecesPerBlob(m.output.memory_bytes);
+  std::size_t spare = capacity > pieces ? capacity - pieces : 0;
+  std::vector<std::size_t> legs(knots.size() - 1);
+  for (std::size_t i = 0; i < legs.size(); ++i) legs[i] = i;
+  auto length = [&](std::size_t leg) { return (knots[leg + 1].position_W - knots[leg].position_W).norm(); };
+  std::stable_sort(legs.begin(), legs.end(), [&](std::size_t a, std::size_t b) { return length(a) > length(b); });
+  std::vector<std::size_t> extra(legs.size(), 0);
+  for (std::size_t leg : legs) {
+    const auto wanted = static_cast<std::size_t>(std::ceil(length(leg) / longest_m));
+    if (wanted < 2 || spare == 0) continue;
+    extra[leg] = std::min(wanted - 1, spare);
+    spare -= extra[leg];
+  }
+  std::vector<solvers::Knot> out{knots.front()};
+  for (std::size_t leg = 0; leg < extra.size(); ++leg) {
+    const Eigen::Vector3d a = knots[leg].position_W, b = knots[leg + 1].position_W;
+    for (std::size_t k = 1; k <= extra[leg]; ++k) {
+      solvers::Knot mid;
+      mid.position_W = a + (b - a) * (static_cast<double>(k) / static_cast<double>(extra[leg] + 1));
+      out.push_back(mid);
+    }
+    out.push_back(knots[leg + 1]);
+  }
+  return out;
+}
+
 // Knots through the mission points in flight order; with obstacles, the interior vertices
 // of each leg's collision-free route become pass-through knots.
 std::vector<solvers::Knot> knotsFor(const Mission& m, const std::vector<std::size_t>& order, const geometry::RouteMap* routes) {
@@ -128,6 +168,11 @@ std::vector<solvers::Knot> knotsFor(const Mission& m, const std::vector<std::siz
   start.position_W = m.start.position_W;
   start.yaw_rad = m.start.yaw_rad;
   start.rest = true;
+  knots.push_back(start);
+  // A start in the workspace's margin (a pad on the floor) is left along the face's
+  // normal: a rest at the first point with room makes that piece a straight line (rest to
+  // rest, so on its chord whatever the timing). Coincident when the start has room.
+  start.position_W = m.padExit(m.start.position_W);
   knots.push_back(start);
   std::size_t previous_node = 0;  // route nodes: 0 start, 1..N waypoints, N + 1 fixed finish
   auto via = [&](std::size_t node) {
@@ -154,15 +199,17 @@ std::vector<solvers::Knot> knotsFor(const Mission& m, const std::vector<std::siz
     via(fixed ? m.waypoints.size() + 1 : 0);
     const Pose end = fixed ? m.finish.pose : m.start;
     solvers::Knot k;
-    k.position_W = end.position_W;
+    k.position_W = m.padExit(end.position_W);  // the landing, along the face's normal
     k.yaw_rad = end.yaw_rad;
     k.rest = true;
+    knots.push_back(k);
+    k.position_W = end.position_W;
     knots.push_back(k);
   } else if (knots.back().hold_s > 0.0) {
     // Ends with a hold at the last waypoint: the hover piece is the end of the flight.
     knots.back().rest = true;
   }
-  return mergeCoincident(knots);
+  return splitLongLegs(mergeCoincident(knots), m);
 }
 
 std::string failedChecks(const FeasibilityReport& r) {
@@ -201,14 +248,20 @@ MissionWorld prepareWorld(const Mission& mission, std::uint64_t seed) {
   // Routes keep a little more than the required clearance, so that the smooth curve around
   // them has room before it touches the requirement; the margin shrinks when a mission point
   // is closer than that (it still meets the requirement, or the check above refused it).
-  const std::vector<Eigen::Vector3d> route_points = solvers::missionPoints(mission);
+  // Routes run between the points where the flight has room: a start or finish on a pad
+  // is joined to its pad exit by the straight take-off or landing (knotsFor).
+  std::vector<Eigen::Vector3d> route_points = solvers::missionPoints(mission);
+  route_points.front() = mission.padExit(route_points.front());
+  if (mission.finish.mode == FinishMode::kFixed) route_points.back() = mission.padExit(route_points.back());
+  std::optional<Workspace> interior;
+  if (mission.workspace) interior = mission.workspace->shrunk(required);
   double margin = kRouteMargin_m;
   for (const auto& p : route_points) {
     if (auto d = mw.world->nearest(p, 0.0)) margin = std::min(margin, 0.9 * (d->distance_m - required));
   }
   geometry::RouteOptions ro;
   ro.seed = seed;
-  mw.routes = geometry::buildRoutes(*mw.world, route_points, required + std::max(0.0, margin), mission.workspace, ro);
+  mw.routes = geometry::buildRoutes(*mw.world, route_points, required + std::max(0.0, margin), interior, ro);
   const std::vector<std::size_t> lost = mw.routes->unreachableFrom(0);
   if (!lost.empty()) {
     std::string names;
@@ -332,8 +385,11 @@ Plan planMission(const Mission& mission, const PlanOptions& options) {
         solvers::FastestOptions fo;
         fo.limits = solvers::DynamicLimits::from(L, mission.vehicle);
         if (mission.workspace) {
-          fo.limits.workspace_min_W = mission.workspace->min_W;
-          fo.limits.workspace_max_W = mission.workspace->max_W;
+          // The faces are surfaces: the centre keeps radius + clearance from them. Take-off
+          // and landing pieces (an end outside) are on their chords and get no rows.
+          const Workspace interior = mission.workspace->shrunk(required);
+          fo.limits.workspace_min_W = interior.min_W;
+          fo.limits.workspace_max_W = interior.max_W;
         }
         fo.backend = ts.backend == TrajectoryBackend::kIpopt ? solvers::NlpBackend::kIpopt : solvers::NlpBackend::kNlopt;
         fo.max_iterations = ts.maxIterations();
@@ -451,7 +507,7 @@ Plan planMission(const Mission& mission, const PlanOptions& options) {
   // 3. verify with refined peaks, and clearance over the whole curve
   t0 = Clock::now();
   say("verifying");
-  plan.report = checkFeasibility(plan.trajectory, mission.vehicle, mission.limits, mission.workspace);
+  plan.report = checkFeasibility(plan.trajectory, mission.vehicle, mission.limits, mission.flightVolume());
   if (world) {
     const LimitCheck clearance = geometry::certifyClearance(plan.trajectory, *world, required);
     plan.report.checks.push_back(clearance);

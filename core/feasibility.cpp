@@ -218,7 +218,7 @@ double severity(const LimitCheck& c) {
 // against `only`. Without `refine` each limit stops as soon as its verdict is decided, so
 // its peak is a looser upper bound; the report refines the worst segments afterwards.
 void checkSegment(std::vector<LimitCheck>& out, const Segment& seg, double t_start, std::size_t i, const Vehicle& vehicle,
-                  const Limits& limits, const std::optional<Workspace>& workspace, const FeasibilityOptions& o, bool refine,
+                  const Limits& limits, const std::optional<FlightVolume>& workspace, const FeasibilityOptions& o, bool refine,
                   const char* only) {
   const double T = seg.duration_s;
   const SegmentPolys P(seg);
@@ -314,25 +314,38 @@ void checkSegment(std::vector<LimitCheck>& out, const Segment& seg, double t_sta
     };
     add(spec, certifyMaximum(enclose, value, T, spec.limit, 1e-6, o, refine));
   }
-  // workspace: the largest excursion outside the box (negative = inside with margin)
+  // workspace: the excursion out of the flight volume (negative = inside with margin):
+  // the smallest over its boxes (interior and pads) of the largest excursion out of each.
   if (workspace && wanted("workspace")) {
     Spec spec{"workspace", "m", o.workspace_tolerance_m, false};
+    std::vector<const Workspace*> boxes{&workspace->interior};
+    for (const Workspace& pad : workspace->pads) boxes.push_back(&pad);
     auto enclose = [&](double a, double b) {
-      Interval r(-std::numeric_limits<double>::infinity());
-      for (int k = 0; k < 3; ++k) {
-        const Interval p = bernsteinRange(P.p[static_cast<std::size_t>(k)], a, b);
-        r = Interval(std::max({r.lo, p.lo - workspace->max_W[k], workspace->min_W[k] - p.hi}),
-                     std::max({r.hi, p.hi - workspace->max_W[k], workspace->min_W[k] - p.lo}));
+      std::array<Interval, 3> p;
+      for (std::size_t k = 0; k < 3; ++k) p[k] = bernsteinRange(P.p[k], a, b);
+      Interval best(std::numeric_limits<double>::infinity());
+      for (const Workspace* box : boxes) {
+        Interval r(-std::numeric_limits<double>::infinity());
+        for (int k = 0; k < 3; ++k) {
+          const Interval& q = p[static_cast<std::size_t>(k)];
+          r = Interval(std::max({r.lo, q.lo - box->max_W[k], box->min_W[k] - q.hi}),
+                       std::max({r.hi, q.hi - box->max_W[k], box->min_W[k] - q.lo}));
+        }
+        best = Interval(std::min(best.lo, r.lo), std::min(best.hi, r.hi));
       }
-      return r;
+      return best;
     };
     auto value = [&](double t) {
-      double worst = -std::numeric_limits<double>::infinity();
-      for (int k = 0; k < 3; ++k) {
-        const double p = P.p[static_cast<std::size_t>(k)].evaluate(t);
-        worst = std::max({worst, p - workspace->max_W[k], workspace->min_W[k] - p});
+      double best = std::numeric_limits<double>::infinity();
+      for (const Workspace* box : boxes) {
+        double worst = -std::numeric_limits<double>::infinity();
+        for (int k = 0; k < 3; ++k) {
+          const double p = P.p[static_cast<std::size_t>(k)].evaluate(t);
+          worst = std::max({worst, p - box->max_W[k], box->min_W[k] - p});
+        }
+        best = std::min(best, worst);
       }
-      return worst;
+      return best;
     };
     add(spec, certifyMaximum(enclose, value, T, spec.limit, 1e-3, o, refine));
   }
@@ -384,7 +397,7 @@ const LimitCheck* FeasibilityReport::find(const std::string& name) const {
 }
 
 FeasibilityReport checkFeasibility(const Trajectory& trajectory, const Vehicle& vehicle, const Limits& limits,
-                                   const std::optional<Workspace>& workspace, const FeasibilityOptions& o) {
+                                   const std::optional<FlightVolume>& workspace, const FeasibilityOptions& o) {
   FeasibilityReport report;
   for (std::size_t i = 0; i < trajectory.size(); ++i) {
     checkSegment(report.per_segment, trajectory.segment(i), trajectory.startTime(i), i, vehicle, limits, workspace, o, false,

@@ -80,7 +80,10 @@ const std::vector<std::string>& checkNames();
 
 /// Checks `trajectory` as flown at timescale 1; for another timescale, check
 /// `trajectory.stretched(scale)`.
+/// `volume` is where the vehicle's centre may be (Mission::flightVolume(): the workspace
+/// shrunk by radius + clearance, and the take-off and landing pads); "workspace" is the
+/// largest excursion out of it, within options.workspace_tolerance_m.
 FeasibilityReport checkFeasibility(const Trajectory& trajectory, const Vehicle& vehicle, const Limits& limits,
-                                   const std::optional<Workspace>& workspace, const FeasibilityOptions& options = {});
+                                   const std::optional<FlightVolume>& volume, const FeasibilityOptions& options = {});
 
 }  // namespace cfplan

@@ -27,8 +27,11 @@ FlatnessOutputs flatnessMap(const FlatState& s, const Vehicle& v) {
   if (out.normalised_thrust_mps2 < kMinNormalisedThrust_mps2) return out;  // free fall: attitude undefined
   const Eigen::Vector3d z_B = t / out.normalised_thrust_mps2;
   out.tilt_rad = std::acos(std::clamp(z_B.z(), -1.0, 1.0));
-  const Eigen::Vector3d y_C(-std::sin(s.yaw_rad), std::cos(s.yaw_rad), 0.0);
-  if (y_C.cross(z_B).norm() < 1e-9) return out;  // heading singularity: z_B parallel to y_C
+  // The heading singularity: z_B parallel to x_C (firmware) or to y_C (seed).
+  const Eigen::Vector3d heading = v.heading == HeadingConvention::kFirmware
+                                      ? Eigen::Vector3d(std::cos(s.yaw_rad), std::sin(s.yaw_rad), 0.0)
+                                      : Eigen::Vector3d(-std::sin(s.yaw_rad), std::cos(s.yaw_rad), 0.0);
+  if (heading.cross(z_B).norm() < kMinHeadingDenominator) return out;
 
   detail::FlatInputs<double> in{v3(s.acceleration_W), v3(s.jerk_W), v3(s.snap_W), s.yaw_rad, s.yaw_rate_radps,
                                 s.yaw_acceleration_radps2};

@@ -3,7 +3,8 @@
 // and its derivatives up to snap, and yaw with two derivatives, to thrust, attitude, body
 // rates, angular accelerations, torques and the four motor thrusts.
 // Equations: shared notes "vehicle-and-seed", sections 3 (mixer) and 6.1-6.3, in the
-// ZYX / y_C heading convention (Faessler et al.), with the exact yaw rate (not Mellinger's
+// vehicle's heading convention (Vehicle::heading: the firmware's x_C by default, the
+// seed's y_C on request), with the exact body yaw rate (not Mellinger's psi' z_B.z_W
 // approximation) and the corrected angular accelerations.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -15,6 +16,8 @@ namespace cfplan {
 
 /// Below this mass-normalised thrust (m/s^2) the attitude is undefined (free fall).
 inline constexpr double kMinNormalisedThrust_mps2 = 1e-6;
+/// Below this |z_B x heading vector| the heading is undefined (z_B along x_C or y_C).
+inline constexpr double kMinHeadingDenominator = 1e-9;
 
 struct FlatnessOutputs {
   bool defined = false;                ///< false in free fall or at the heading singularity

@@ -46,6 +46,30 @@ std::vector<int> Mission::priorityClasses() const {
   return classes;
 }
 
+std::string faceName(int axis, bool max_side) {
+  if (axis == 2) return max_side ? "ceiling (z max)" : "floor (z min)";
+  return std::string("wall ") + (axis == 0 ? "x" : "y") + (max_side ? " max" : " min");
+}
+
+std::optional<FlightVolume> Mission::flightVolume() const {
+  if (!workspace) return std::nullopt;
+  FlightVolume v(workspace->shrunk(requiredClearance_m()));
+  std::vector<Eigen::Vector3d> ends{start.position_W};
+  if (finish.mode == FinishMode::kFixed) ends.push_back(finish.pose.position_W);
+  for (const Eigen::Vector3d& p : ends) {
+    if (v.interior.empty() || v.interior.contains(p)) continue;
+    const Eigen::Vector3d exit = v.interior.clamp(p);
+    v.pads.push_back({p.cwiseMin(exit), p.cwiseMax(exit)});
+  }
+  return v;
+}
+
+Eigen::Vector3d Mission::padExit(const Eigen::Vector3d& p) const {
+  if (!workspace) return p;
+  const Workspace interior = workspace->shrunk(requiredClearance_m());
+  return interior.empty() ? p : interior.clamp(p);
+}
+
 Pose Mission::finishPose(std::size_t last_waypoint) const {
   switch (finish.mode) {
     case FinishMode::kStart: return start;

@@ -1,5 +1,6 @@
 #pragma once
 // The mission model: what a mission file (format v1) describes, in SI units.
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -57,12 +58,40 @@ struct Obstacle {
   SourceLocation where;
 };
 
-/// Axis-aligned box the whole flight must stay inside.
+/// Axis-aligned box: the room the whole flight stays in (its faces are the floor, the
+/// ceiling and the walls), or a part of it.
 struct Workspace {
   Eigen::Vector3d min_W = Eigen::Vector3d::Zero();
   Eigen::Vector3d max_W = Eigen::Vector3d::Zero();
   bool contains(const Eigen::Vector3d& p) const {
     return (p.array() >= min_W.array()).all() && (p.array() <= max_W.array()).all();
+  }
+  /// The box moved inwards by `margin_m` on every face (empty when max < min somewhere).
+  Workspace shrunk(double margin_m) const {
+    return {min_W.array() + margin_m, max_W.array() - margin_m};
+  }
+  bool empty() const { return (max_W.array() < min_W.array()).any(); }
+  /// The nearest point of the box.
+  Eigen::Vector3d clamp(const Eigen::Vector3d& p) const { return p.cwiseMax(min_W).cwiseMin(max_W); }
+};
+
+/// A face of a workspace box by axis and side: "floor (z min)", "wall x max", ...
+std::string faceName(int axis, bool max_side);
+
+/// Where the vehicle's centre may be: the interior (the workspace shrunk by the vehicle's
+/// radius plus the clearance, so the vehicle keeps that from every face, as from an
+/// obstacle) and the pads: a start or finish closer than that to a face (a take-off or
+/// landing pad on the floor) is left and reached along the face's normal, inside the box
+/// from the point to its nearest interior point.
+struct FlightVolume {
+  Workspace interior;
+  std::vector<Workspace> pads;
+  FlightVolume() = default;
+  /// A plain box without pads (the centre's bounds given directly).
+  explicit FlightVolume(const Workspace& box) : interior(box) {}
+  bool contains(const Eigen::Vector3d& p) const {
+    if (interior.contains(p)) return true;
+    return std::any_of(pads.begin(), pads.end(), [&](const Workspace& w) { return w.contains(p); });
   }
 };
 
@@ -166,6 +195,15 @@ struct Mission {
 
   /// Distinct priorities in ascending order.
   std::vector<int> priorityClasses() const;
+  /// Vehicle radius + clearance: what the vehicle keeps from obstacles and from the
+  /// workspace's faces.
+  double requiredClearance_m() const { return vehicle.radius_m + clearance_m; }
+  /// The workspace shrunk by requiredClearance_m(), with a pad at the start and at a fixed
+  /// finish when they lie in that margin; nothing without a workspace.
+  std::optional<FlightVolume> flightVolume() const;
+  /// Where the flight has room after leaving `p` (a start or finish) along the faces'
+  /// normals: the nearest interior point; `p` itself without a workspace.
+  Eigen::Vector3d padExit(const Eigen::Vector3d& p) const;
   /// Where the flight ends: the start, the last waypoint of `order`, or the fixed pose.
   /// `last_waypoint` is the index of the last waypoint visited (ignored unless kLast).
   Pose finishPose(std::size_t last_waypoint) const;

@@ -47,6 +47,14 @@ Vehicle makeCf21bl() {
 
 }  // namespace
 
+const char* headingName(HeadingConvention h) { return h == HeadingConvention::kSeed ? "seed" : "firmware"; }
+
+std::optional<HeadingConvention> parseHeading(std::string_view name) {
+  if (name == "firmware") return HeadingConvention::kFirmware;
+  if (name == "seed") return HeadingConvention::kSeed;
+  return std::nullopt;
+}
+
 std::optional<Vehicle> Vehicle::fromPreset(std::string_view name) {
   if (name == "cf20") return makeCf20();
   if (name == "cf21") return makeCf21();

@@ -12,6 +12,17 @@ namespace cfplan {
 
 inline constexpr double kGravity_mps2 = 9.81;
 
+/// How the attitude is built from the thrust direction and the yaw (vehicle notes 6.1).
+/// kFirmware is what the Crazyflie flies: pptraj.c and both its Mellinger and Lee
+/// controllers take x_C = (cos yaw, sin yaw, 0) and set y_B = normalise(z_B x x_C),
+/// x_B = y_B x z_B (ZXY). kSeed is the thesis' y_C construction (ZYX, Faessler et al.):
+/// x_B = normalise(y_C x z_B). Both give the same thrust and z_B; the body yaw rate, the
+/// angular accelerations and so the motor thrusts differ, by tens of percent when tilted.
+enum class HeadingConvention { kFirmware, kSeed };
+const char* headingName(HeadingConvention h);
+/// "firmware" or "seed"; nothing for any other text.
+std::optional<HeadingConvention> parseHeading(std::string_view name);
+
 /// Rigid-body and rotor parameters of one quadrotor in the X configuration.
 struct Vehicle {
   std::string preset;                    ///< the preset it started from ("cf21", ...)
@@ -22,6 +33,7 @@ struct Vehicle {
   double yaw_torque_coefficient_m = 0.0; ///< kappa: yaw torque per newton of motor thrust
   double motor_thrust_min_N = 0.0;
   double motor_thrust_max_N = 0.0;
+  HeadingConvention heading = HeadingConvention::kFirmware;
 
   /// The preset of this name, or nothing when the name is unknown.
   static std::optional<Vehicle> fromPreset(std::string_view name);

@@ -41,6 +41,45 @@ std::string optionalString(const ordered_json& doc, const char* key, const std::
   return v.get<std::string>();
 }
 
+// The vehicle a trajectory was planned for: its preset's values, overridden by every key
+// given. Each value is checked as the mission reader checks it.
+Vehicle readVehicle(const ordered_json& v, const std::optional<std::string>& preset_key, const std::string& source) {
+  const std::string where = source + ": vehicle_parameters";
+  if (!v.is_object()) throw InputError(where + ": expected an object, got " + v.dump());
+  std::string preset = preset_key.value_or("cf21");
+  if (v.contains("preset")) {
+    if (!v["preset"].is_string()) throw InputError(where + ".preset: expected a string, got " + v["preset"].dump());
+    preset = v["preset"].get<std::string>();
+  }
+  std::optional<Vehicle> base = Vehicle::fromPreset(preset);
+  if (!base) throw InputError(where + ".preset: unknown vehicle preset '" + preset + "', expected cf20, cf21 or cf21bl");
+  Vehicle out = *base;
+  const std::pair<const char*, double Vehicle::*> numbers[] = {
+      {"mass", &Vehicle::mass_kg},
+      {"radius", &Vehicle::radius_m},
+      {"arm_length", &Vehicle::arm_length_m},
+      {"yaw_torque_coefficient", &Vehicle::yaw_torque_coefficient_m},
+      {"motor_thrust_min", &Vehicle::motor_thrust_min_N},
+      {"motor_thrust_max", &Vehicle::motor_thrust_max_N}};
+  for (const auto& [key, field] : numbers) {
+    if (v.contains(key)) out.*field = finiteNumber(v[key], where + "." + key);
+  }
+  if (v.contains("inertia")) {
+    const auto& j = v["inertia"];
+    if (!j.is_array() || j.size() != 3) throw InputError(where + ".inertia: expected [Jxx, Jyy, Jzz], got " + j.dump());
+    for (std::size_t k = 0; k < 3; ++k) out.inertia_kgm2[static_cast<Eigen::Index>(k)] = finiteNumber(j[k], where + ".inertia");
+  }
+  if (v.contains("heading")) {
+    const auto& h = v["heading"];
+    std::optional<HeadingConvention> heading = h.is_string() ? parseHeading(h.get<std::string>()) : std::nullopt;
+    if (!heading) throw InputError(where + ".heading: expected \"firmware\" or \"seed\", got " + h.dump());
+    out.heading = *heading;
+  }
+  const std::vector<std::string> problems = out.problems();
+  if (!problems.empty()) throw InputError(where + ": " + problems.front());
+  return out;
+}
+
 }  // namespace
 
 std::string writeJsonTrajectory(const Trajectory& trajectory, const TrajectoryMetadata& metadata) {
@@ -50,6 +89,18 @@ std::string writeJsonTrajectory(const Trajectory& trajectory, const TrajectoryMe
   doc["cfplan_version"] = CFPLAN_VERSION;
   if (metadata.mission_name) doc["mission"] = *metadata.mission_name;
   if (metadata.vehicle_preset) doc["vehicle"] = *metadata.vehicle_preset;
+  if (metadata.vehicle) {
+    const Vehicle& v = *metadata.vehicle;
+    doc["vehicle_parameters"] = {{"preset", v.preset},
+                                 {"mass", v.mass_kg},
+                                 {"radius", v.radius_m},
+                                 {"arm_length", v.arm_length_m},
+                                 {"inertia", {v.inertia_kgm2.x(), v.inertia_kgm2.y(), v.inertia_kgm2.z()}},
+                                 {"yaw_torque_coefficient", v.yaw_torque_coefficient_m},
+                                 {"motor_thrust_min", v.motor_thrust_min_N},
+                                 {"motor_thrust_max", v.motor_thrust_max_N},
+                                 {"heading", headingName(v.heading)}};
+  }
   if (metadata.limits) {
     ordered_json limits;
     for (const auto& k : kLimitKeys) limits[k.key] = (*metadata.limits).*k.field;
@@ -94,6 +145,7 @@ JsonTrajectory readJsonTrajectory(std::string_view text, const std::string& sour
   TrajectoryMetadata& m = out.metadata;
   if (doc.contains("mission")) m.mission_name = optionalString(doc, "mission", source);
   if (doc.contains("vehicle")) m.vehicle_preset = optionalString(doc, "vehicle", source);
+  if (doc.contains("vehicle_parameters")) m.vehicle = readVehicle(doc["vehicle_parameters"], m.vehicle_preset, source);
   if (doc.contains("cfplan_version")) m.cfplan_version = optionalString(doc, "cfplan_version", source);
   if (doc.contains("seed")) {
     const auto& v = doc["seed"];

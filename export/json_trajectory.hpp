@@ -8,6 +8,7 @@
 
 #include "core/limits.hpp"
 #include "core/trajectory.hpp"
+#include "core/vehicle.hpp"
 
 namespace cfplan::firmware {
 
@@ -16,6 +17,8 @@ namespace cfplan::firmware {
 struct TrajectoryMetadata {
   std::optional<std::string> mission_name;
   std::optional<std::string> vehicle_preset;
+  /// The vehicle as planned, overrides and heading convention included ("vehicle_parameters").
+  std::optional<Vehicle> vehicle;
   std::optional<Limits> limits;
   std::optional<std::uint64_t> seed;
   std::optional<std::string> cfplan_version;  ///< of the program that wrote the file

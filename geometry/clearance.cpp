@@ -11,8 +11,6 @@ namespace cfplan::geometry {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-/// Room (m) below which the advancement probes ahead for a crossing.
-constexpr double kProbeRoom_m = 1e-4;
 
 /// |v|^2 of one segment in local time, for certified speed bounds over subintervals.
 class SpeedBound {
@@ -40,61 +38,110 @@ Sample distanceAt(const CollisionWorld& world, const Eigen::Vector3d& p) {
   return d ? Sample{d->distance_m, d->obstacle} : Sample{};
 }
 
-enum class Outcome { kSafe, kViolated, kBudget };
+// What a search is after: a verdict against the requirement only (the optimiser's repair
+// loop, per segment), or the minimum itself to a tolerance, with the verdict (reports).
+enum class Goal { kVerdict, kMinimum };
 
-struct SegmentResult {
-  Outcome outcome = Outcome::kSafe;
-  double min_distance_m = kInf;
-  double min_time_s = 0.0;  // local
+struct Search {
+  Goal goal = Goal::kMinimum;
+  double required_m = 0.0;
+  double verdict_tolerance_m = 1e-6;
+  double minimum_tolerance_m = 1e-4;
+  std::size_t max_queries = 200000;
 };
 
-/// Conservative advancement over one segment, spending from `queries`.
-SegmentResult advance(const Segment& seg, const CollisionWorld& world, double required, const ClearanceOptions& o,
-                      std::size_t& queries) {
-  SegmentResult r;
-  const SpeedBound speed(seg);
-  const double T = seg.duration_s;
-  double t = 0.0;
-  while (true) {
-    if (queries >= o.max_queries) {
-      r.outcome = Outcome::kBudget;
-      return r;
-    }
+struct Found {
+  Verdict verdict = Verdict::kSatisfied;
+  double lower_bound_m = kInf;  // certified: no point of the curve is nearer
+  double distance_m = kInf;     // the smallest distance evaluated, a value on the curve
+  std::size_t segment = 0;
+  double local_time_s = 0.0;
+  std::size_t obstacle = 0;
+  Eigen::Vector3d position_W = Eigen::Vector3d::Zero();
+  bool converged = false;       // distance_m - lower_bound_m <= minimum_tolerance_m
+};
+
+// Branch and bound over time on segments [first, last): the distance d(t) to the nearest
+// obstacle is 1-Lipschitz in position (a signed distance, or a minimum of them), so over
+// [t0, t1] it is at least d(mid) - v_max (t1 - t0) / 2 with v_max a certified speed bound
+// (Bernstein range of |v|^2). The interval with the lowest bound is split first, so the
+// search goes on past the first violation to the deepest point, and the bound it reports
+// is below every point of the curve, not a sample.
+Found searchClearance(const Trajectory& trajectory, std::size_t first, std::size_t last, const CollisionWorld& world,
+                      const Search& o, std::size_t& queries) {
+  struct Open {
+    double lower;
+    std::size_t segment;
+    double t0, t1;
+    bool operator>(const Open& b) const { return lower > b.lower; }
+  };
+  Found f;
+  std::vector<SpeedBound> speeds;
+  speeds.reserve(last - first);
+  for (std::size_t i = first; i < last; ++i) speeds.emplace_back(trajectory.segment(i));
+  auto evaluate = [&](std::size_t seg, double t) {
     ++queries;
-    const Sample s = distanceAt(world, seg.position(t));
-    if (s.distance_m < r.min_distance_m) {
-      r.min_distance_m = s.distance_m;
-      r.min_time_s = t;
+    const Eigen::Vector3d p = trajectory.segment(seg).position(t);
+    const Sample s = distanceAt(world, p);
+    if (s.distance_m < f.distance_m) {
+      f.distance_m = s.distance_m;
+      f.segment = seg;
+      f.local_time_s = t;
+      f.obstacle = s.obstacle;
+      f.position_W = p;
     }
-    if (s.distance_m < required - o.tolerance_m) {
-      r.outcome = Outcome::kViolated;
-      return r;
-    }
-    if (t >= T) return r;
-    const double room = s.distance_m - required + o.tolerance_m;  // > 0 here
-    // The whole rest at once if the speed bound allows, else the step the bound over the
-    // rest gives, then once more with the (smaller) bound over that step.
-    double v = speed.over(t, T);
-    if (v * (T - t) <= room) return r;
-    double h = room / v;
-    // Steps shrink geometrically as the curve runs into the requirement and never cross it
-    // (Zeno); near it, probes at doubling distances ahead find the crossing as a witness.
-    if (room < kProbeRoom_m) {
-      for (double ahead = std::max(h, 1e-4 * T); t + ahead <= T && queries < o.max_queries; ahead *= 2) {
-        ++queries;
-        const Sample probe = distanceAt(world, seg.position(t + ahead));
-        if (probe.distance_m < required - o.tolerance_m) {
-          r.outcome = Outcome::kViolated;
-          r.min_distance_m = probe.distance_m;
-          r.min_time_s = t + ahead;
-          return r;
-        }
-      }
-    }
-    const double h2 = room / speed.over(t, t + h);
-    if (h2 > h && t + h2 <= T && speed.over(t, t + h2) * h2 <= room) h = h2;
-    t = std::min(T, t + h);
+    return s.distance_m;
+  };
+  std::priority_queue<Open, std::vector<Open>, std::greater<>> open;
+  double pruned = kInf;  // the lowest bound of the intervals set aside
+  auto prune_level = [&] {
+    return o.goal == Goal::kVerdict ? o.required_m - o.verdict_tolerance_m : f.distance_m - o.minimum_tolerance_m;
+  };
+  auto push = [&](std::size_t seg, double t0, double t1) {
+    const double d = evaluate(seg, 0.5 * (t0 + t1));
+    const double lower = d - speeds[seg - first].over(t0, t1) * 0.5 * (t1 - t0) - kDistanceErrorBound_m;
+    if (lower >= prune_level()) pruned = std::min(pruned, lower);
+    else open.push({lower, seg, t0, t1});
+  };
+  for (std::size_t i = first; i < last; ++i) {
+    evaluate(i, 0.0);
+    evaluate(i, trajectory.segment(i).duration_s);
   }
+  for (std::size_t i = first; i < last; ++i) push(i, 0.0, trajectory.segment(i).duration_s);
+  auto certified = [&] {
+    return std::min({open.empty() ? kInf : open.top().lower, pruned, f.distance_m - kDistanceErrorBound_m});
+  };
+  auto violated = [&] { return f.distance_m < o.required_m - o.verdict_tolerance_m; };
+  auto satisfied = [&] { return certified() >= o.required_m - o.verdict_tolerance_m; };
+  auto converged = [&] { return certified() >= f.distance_m - o.minimum_tolerance_m; };
+  while (true) {
+    if (o.goal == Goal::kVerdict) {
+      if (violated() || satisfied()) break;
+    } else if (converged() && (violated() || satisfied())) {
+      break;
+    }
+    if (open.empty()) break;
+    if (queries >= o.max_queries) break;  // indeterminate unless decided already
+    const Open top = open.top();
+    open.pop();
+    if (top.lower >= prune_level()) {  // the minimum found since it was pushed beats it
+      pruned = std::min(pruned, top.lower);
+      continue;
+    }
+    const double mid = 0.5 * (top.t0 + top.t1);
+    if (!(mid > top.t0 && mid < top.t1)) {  // cannot split further in floating point
+      pruned = std::min(pruned, top.lower);
+      continue;
+    }
+    push(top.segment, top.t0, mid);
+    push(top.segment, mid, top.t1);
+  }
+  f.lower_bound_m = certified();
+  f.converged = converged();
+  if (violated()) f.verdict = Verdict::kViolated;
+  else if (satisfied()) f.verdict = Verdict::kSatisfied;
+  else f.verdict = Verdict::kIndeterminate;
+  return f;
 }
 
 LimitCheck makeCheck(double required) {
@@ -108,24 +155,32 @@ LimitCheck makeCheck(double required) {
   return c;
 }
 
+LimitCheck toCheck(const Trajectory& trajectory, const Found& f, double required) {
+  LimitCheck c = makeCheck(required);
+  c.verdict = f.verdict;
+  c.peak = f.lower_bound_m;
+  c.attained = f.distance_m;
+  c.segment = f.segment;
+  c.time_s = trajectory.startTime(f.segment) + f.local_time_s;
+  return c;
+}
+
 }  // namespace
 
 std::vector<LimitCheck> certifyClearanceBySegment(const Trajectory& trajectory, const CollisionWorld& world,
                                                   double required_clearance_m, const ClearanceOptions& options) {
   std::vector<LimitCheck> out;
   std::size_t queries = 0;
+  Search search;
+  search.goal = Goal::kVerdict;
+  search.required_m = required_clearance_m;
+  search.verdict_tolerance_m = options.tolerance_m;
+  search.max_queries = options.max_queries;
   for (std::size_t i = 0; i < trajectory.size(); ++i) {
     LimitCheck c = makeCheck(required_clearance_m);
     c.segment = i;
     c.time_s = trajectory.startTime(i);
-    if (!world.empty()) {
-      const SegmentResult r = advance(trajectory.segment(i), world, required_clearance_m, options, queries);
-      c.peak = c.attained = r.min_distance_m;
-      c.time_s = trajectory.startTime(i) + r.min_time_s;
-      c.verdict = r.outcome == Outcome::kSafe ? Verdict::kSatisfied
-                  : r.outcome == Outcome::kViolated ? Verdict::kViolated
-                                                    : Verdict::kIndeterminate;
-    }
+    if (!world.empty()) c = toCheck(trajectory, searchClearance(trajectory, i, i + 1, world, search, queries), required_clearance_m);
     out.push_back(c);
   }
   return out;
@@ -133,84 +188,34 @@ std::vector<LimitCheck> certifyClearanceBySegment(const Trajectory& trajectory, 
 
 LimitCheck certifyClearance(const Trajectory& trajectory, const CollisionWorld& world, double required_clearance_m,
                             const ClearanceOptions& options) {
-  LimitCheck worst = makeCheck(required_clearance_m);
-  if (world.empty()) return worst;
+  if (world.empty() || trajectory.empty()) return makeCheck(required_clearance_m);
   std::size_t queries = 0;
-  bool indeterminate = false;
-  for (std::size_t i = 0; i < trajectory.size(); ++i) {
-    const SegmentResult r = advance(trajectory.segment(i), world, required_clearance_m, options, queries);
-    if (r.min_distance_m < worst.peak) {
-      worst.peak = worst.attained = r.min_distance_m;
-      worst.time_s = trajectory.startTime(i) + r.min_time_s;
-      worst.segment = i;
-    }
-    if (r.outcome == Outcome::kViolated) {
-      worst.peak = worst.attained = r.min_distance_m;
-      worst.time_s = trajectory.startTime(i) + r.min_time_s;
-      worst.segment = i;
-      worst.verdict = Verdict::kViolated;
-      return worst;
-    }
-    if (r.outcome == Outcome::kBudget) {
-      indeterminate = true;
-      break;
-    }
-  }
-  if (indeterminate) worst.verdict = Verdict::kIndeterminate;
-  return worst;
+  Search search;
+  search.required_m = required_clearance_m;
+  search.verdict_tolerance_m = options.tolerance_m;
+  search.minimum_tolerance_m = options.minimum_tolerance_m;
+  search.max_queries = options.max_queries;
+  return toCheck(trajectory, searchClearance(trajectory, 0, trajectory.size(), world, search, queries), required_clearance_m);
 }
 
 std::optional<ClearanceMinimum> minimumClearance(const Trajectory& trajectory, const CollisionWorld& world,
                                                  double tolerance_m, std::size_t max_queries) {
   if (world.empty() || trajectory.empty()) return std::nullopt;
-  struct Piece {
-    double lower_bound = 0.0;
-    std::size_t segment = 0;
-    double t0 = 0.0, t1 = 0.0;
-    double mid_distance = 0.0;
-    bool operator>(const Piece& o) const { return lower_bound > o.lower_bound; }
-  };
-  std::vector<SpeedBound> speeds;
-  speeds.reserve(trajectory.size());
-  for (const auto& s : trajectory.segments()) speeds.emplace_back(s);
-  ClearanceMinimum best;
-  best.distance_m = kInf;
   std::size_t queries = 0;
-  auto evaluate = [&](std::size_t seg, double t) {
-    ++queries;
-    const Eigen::Vector3d p = trajectory.segment(seg).position(t);
-    const Sample s = distanceAt(world, p);
-    if (s.distance_m < best.distance_m) {
-      best.distance_m = s.distance_m;
-      best.time_s = trajectory.startTime(seg) + t;
-      best.segment = seg;
-      best.obstacle = s.obstacle;
-      best.position_W = p;
-    }
-    return s.distance_m;
-  };
-  std::priority_queue<Piece, std::vector<Piece>, std::greater<>> open;
-  auto push = [&](std::size_t seg, double t0, double t1) {
-    const double mid = 0.5 * (t0 + t1);
-    const double d = evaluate(seg, mid);
-    open.push({d - speeds[seg].over(t0, t1) * 0.5 * (t1 - t0), seg, t0, t1, d});
-  };
-  for (std::size_t i = 0; i < trajectory.size(); ++i) {
-    evaluate(i, 0.0);
-    push(i, 0.0, trajectory.segment(i).duration_s);
-  }
-  evaluate(trajectory.size() - 1, trajectory.segments().back().duration_s);
-  while (!open.empty()) {
-    const Piece top = open.top();
-    if (top.lower_bound >= best.distance_m - tolerance_m || queries >= max_queries) break;
-    open.pop();
-    const double mid = 0.5 * (top.t0 + top.t1);
-    push(top.segment, top.t0, mid);
-    push(top.segment, mid, top.t1);
-  }
-  best.lower_bound_m = open.empty() ? best.distance_m : std::min(best.distance_m, open.top().lower_bound);
-  best.converged = best.distance_m - best.lower_bound_m <= tolerance_m;
-  return best;
+  Search search;
+  search.required_m = -kInf;  // no requirement: the minimum alone
+  search.minimum_tolerance_m = tolerance_m;
+  search.max_queries = max_queries;
+  const Found f = searchClearance(trajectory, 0, trajectory.size(), world, search, queries);
+  ClearanceMinimum m;
+  m.distance_m = f.distance_m;
+  m.lower_bound_m = f.lower_bound_m;
+  m.time_s = trajectory.startTime(f.segment) + f.local_time_s;
+  m.segment = f.segment;
+  m.obstacle = f.obstacle;
+  m.position_W = f.position_W;
+  m.converged = f.converged;
+  return m;
 }
 
 }  // namespace cfplan::geometry

@@ -1,9 +1,8 @@
 #pragma once
 // Certified clearance of a trajectory from the obstacles, over the whole curve rather than
-// at samples, by conservative advancement: the distance d(t) to the nearest obstacle is
-// 1-Lipschitz in position, so while the vehicle moves less than d(t) - required the
-// requirement holds; a certified speed bound (Bernstein enclosure of |v|^2) turns that into
-// a safe time step.
+// at samples, by branch and bound over time: the distance d(t) to the nearest obstacle is
+// 1-Lipschitz in position, so a certified speed bound (Bernstein enclosure of |v|^2) turns
+// one distance query at an interval's middle into a lower bound over the interval.
 #include <cstddef>
 #include <optional>
 #include <vector>
@@ -16,25 +15,34 @@
 
 namespace cfplan::geometry {
 
+/// Bounds the error of one distance query: closed forms for boxes, spheres and cylinders,
+/// FCL's sphere-triangle distance for meshes, all in double precision (the tests compare
+/// both with independent exact formulas). Subtracted from every certified lower bound.
+inline constexpr double kDistanceErrorBound_m = 1e-7;
+
 struct ClearanceOptions {
-  /// Distances this far below the requirement still meet it; keeps the steps from shrinking
-  /// to zero where the curve touches the requirement exactly.
+  /// Distances this far below the requirement still meet it; keeps the search from
+  /// splitting forever where the curve touches the requirement exactly.
   double tolerance_m = 1e-6;
+  /// certifyClearance: the reported minimum (attained) is within this of the true minimum,
+  /// and the certified bound (peak) within this below it.
+  double minimum_tolerance_m = 1e-4;
   /// Distance queries for the whole trajectory before the verdict is indeterminate.
   std::size_t max_queries = 200000;
 };
 
 /// The check named "clearance" (unit "m"): the distance from the vehicle centre to the
 /// nearest obstacle surface (negative inside) must stay >= `required_clearance_m` (vehicle
-/// radius + mission clearance). `limit` is the requirement; `peak` and `attained` are the
-/// smallest distance found, at `time_s` in `segment` (the witness when violated: the
-/// advancement stops there). NOTE: this is a lower limit, so LimitCheck::margin() reads
-/// inverted; the room to spare is peak - limit. An empty world is satisfied with peak +inf.
+/// radius + mission clearance). `limit` is the requirement; `peak` is a certified lower
+/// bound of the distance over the whole curve (never above the true minimum), `attained`
+/// the true minimum within options.minimum_tolerance_m, at `time_s` in `segment`: the
+/// deepest point when violated, not the first. An empty world is satisfied with peak +inf.
 LimitCheck certifyClearance(const Trajectory& trajectory, const CollisionWorld& world, double required_clearance_m,
                             const ClearanceOptions& options = {});
 
-/// The same, one check per segment: every violated segment with its witness, for an
-/// optimiser that adds constraints where the curve collides.
+/// The same, one check per segment, for an optimiser that adds knots where the curve
+/// collides: each stops once its verdict is known, so `peak` is a certified lower bound
+/// but may be loose, and `attained` is the first witness of a violation.
 std::vector<LimitCheck> certifyClearanceBySegment(const Trajectory& trajectory, const CollisionWorld& world,
                                                   double required_clearance_m, const ClearanceOptions& options = {});
 

@@ -176,6 +176,9 @@ class FastestNlp {
           const int a = static_cast<int>(row.kind) - static_cast<int>(Kind::kWorkspaceX);
           const double p0 = problem_.fixedStates()[row.piece](a, 0), p1 = problem_.fixedStates()[row.piece + 1](a, 0);
           const double lo = limits_.workspace_min_W[a], hi = limits_.workspace_max_W[a];
+          // A piece with an end outside (a take-off from or landing on a pad in the
+          // workspace's margin) rests at both ends and so stays on its chord: no rows.
+          if (p0 < lo || p1 < lo || p0 > hi || p1 > hi) break;
           // Between samples h = T/K apart a curve with acceleration a bulges at most a h^2 / 8
           // beyond the line through them; twice that, from the start's durations.
           const double h = x0[row.piece] / options_.samples_per_piece;

@@ -45,9 +45,10 @@ struct FlatResult {
   std::array<S, 4> motor;  // N
 };
 
-/// Sections 6.1-6.3 of the vehicle notes (ZYX / y_C convention). The caller guarantees
-/// c > 0 (checked separately as the free-fall limit); with intervals, a c that may reach
-/// zero makes every quantity unbounded, which the checker reports as indeterminate.
+/// Sections 6.1-6.3 of the vehicle notes, in the vehicle's heading convention. The caller
+/// guarantees c > 0 (checked separately as the free-fall limit); with intervals, a c or a
+/// heading denominator that may reach zero makes every quantity unbounded, which the
+/// checker reports as indeterminate.
 template <class S>
 FlatResult<S> flatness(const FlatInputs<S>& in, const Vehicle& v) {
   using std::cos;
@@ -61,25 +62,54 @@ FlatResult<S> flatness(const FlatInputs<S>& in, const Vehicle& v) {
   const S cy = cos(in.yaw), sy = sin(in.yaw);
   const Vec3<S> x_C{cy, sy, S(0.0)};
   const Vec3<S> y_C{-sy, cy, S(0.0)};
-  const Vec3<S> yc_x_zb = cross(y_C, r.z_B);
-  const S yc_dot_yb = sqrt(norm2(yc_x_zb));  // = y_C . y_B = |y_C x z_B|
-  r.x_B = (S(1.0) / yc_dot_yb) * yc_x_zb;
-  r.y_B = cross(r.z_B, r.x_B);
-
   const S c_dot = dot(r.z_B, in.j);
+  const bool firmware = v.heading == HeadingConvention::kFirmware;
+  // den is the heading denominator: x_C . x_B = |z_B x x_C| (firmware, ZXY) or
+  // y_C . y_B = |y_C x z_B| (seed, ZYX); it vanishes at the convention's singularity.
+  S den;
+  if (firmware) {
+    const Vec3<S> zb_x_xc = cross(r.z_B, x_C);
+    den = sqrt(norm2(zb_x_xc));
+    r.y_B = (S(1.0) / den) * zb_x_xc;
+    r.x_B = cross(r.y_B, r.z_B);
+  } else {
+    const Vec3<S> yc_x_zb = cross(y_C, r.z_B);
+    den = sqrt(norm2(yc_x_zb));
+    r.x_B = (S(1.0) / den) * yc_x_zb;
+    r.y_B = cross(r.z_B, r.x_B);
+  }
   r.omega_x = -dot(r.y_B, in.j) * inv_c;
   r.omega_y = dot(r.x_B, in.j) * inv_c;
-  const S xc_xb = dot(x_C, r.x_B);
-  const S yc_zb = dot(y_C, r.z_B);
-  r.omega_z = (in.yaw_rate * xc_xb + r.omega_y * yc_zb) / yc_dot_yb;
+  if (firmware) {
+    // From x_C . y_B = 0 differentiated: psi' y_C . y_B + x_C . (-omega_z x_B + omega_x z_B) = 0.
+    const S yc_yb = dot(y_C, r.y_B);
+    const S xc_zb = dot(x_C, r.z_B);
+    r.omega_z = (in.yaw_rate * yc_yb + r.omega_x * xc_zb) / den;
+  } else {
+    r.omega_z = (in.yaw_rate * dot(x_C, r.x_B) + r.omega_y * dot(y_C, r.z_B)) / den;
+  }
 
   r.alpha_x = (-dot(r.y_B, in.s) - S(2.0) * c_dot * r.omega_x) * inv_c + r.omega_y * r.omega_z;
   r.alpha_y = (dot(r.x_B, in.s) - S(2.0) * c_dot * r.omega_y) * inv_c - r.omega_x * r.omega_z;
-  const S xc_yb = dot(x_C, r.y_B);
-  const S xc_zb = dot(x_C, r.z_B);
-  r.alpha_z = (in.yaw_acc * xc_xb + S(2.0) * in.yaw_rate * (r.omega_z * xc_yb - r.omega_y * xc_zb) -
-               r.omega_x * r.omega_y * yc_dot_yb - r.omega_x * r.omega_z * yc_zb + r.alpha_y * yc_zb) /
-              yc_dot_yb;
+  if (firmware) {
+    // The omega_z relation differentiated once more (x_B' = omega_z y_B - omega_y z_B,
+    // y_B' = -omega_z x_B + omega_x z_B, z_B' = omega_y x_B - omega_x y_B, x_C' = psi' y_C).
+    const S yc_yb = dot(y_C, r.y_B);
+    const S yc_xb = dot(y_C, r.x_B);
+    const S yc_zb = dot(y_C, r.z_B);
+    const S xc_zb = dot(x_C, r.z_B);
+    r.alpha_z = (in.yaw_acc * yc_yb - S(2.0) * in.yaw_rate * r.omega_z * yc_xb + S(2.0) * in.yaw_rate * r.omega_x * yc_zb +
+                 r.alpha_x * xc_zb + r.omega_x * r.omega_y * den + r.omega_y * r.omega_z * xc_zb) /
+                den;
+  } else {
+    const S xc_xb = dot(x_C, r.x_B);
+    const S xc_yb = dot(x_C, r.y_B);
+    const S xc_zb = dot(x_C, r.z_B);
+    const S yc_zb = dot(y_C, r.z_B);
+    r.alpha_z = (in.yaw_acc * xc_xb + S(2.0) * in.yaw_rate * (r.omega_z * xc_yb - r.omega_y * xc_zb) -
+                 r.omega_x * r.omega_y * den - r.omega_x * r.omega_z * yc_zb + r.alpha_y * yc_zb) /
+                den;
+  }
 
   // tau = J alpha + omega x J omega (diagonal J), then the inverse X mixer.
   const double jx = v.inertia_kgm2.x(), jy = v.inertia_kgm2.y(), jz = v.inertia_kgm2.z();

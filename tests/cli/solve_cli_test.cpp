@@ -234,7 +234,7 @@ waypoints:
   EXPECT_NEAR(nlohmann::json::parse(h.out)["duration_s"].get<double>(), 2.0, 1e-12);
 }
 
-// Waypoints a few centimetres from the workspace's walls, close pairs next to long legs,
+// Waypoints a few centimetres more than radius + clearance from the workspace's walls, close pairs next to long legs,
 // slow limits: min-snap bulges metres out of the box between such unequal pieces, and
 // stretching cannot move a path. Found by a random sweep (it exited 3 before the NLP kept its
 // samples inside the workspace and could start from stopping at every knot).
@@ -247,7 +247,7 @@ start: {position: [0, 0, 0.3]}
 waypoints:
   - {id: w0, position: [3.154, -2.814, 0.891], hold: 0.5}
   - {id: w1, position: [3.205, -3.058, 1.089], yaw: -1.397, priority: 2}
-  - {id: w2, position: [-2.038, 3.921, 0.215], priority: 2}
+  - {id: w2, position: [-2.038, 3.861, 0.215], priority: 2}
   - {id: w3, position: [-2.004, 3.699, 0.248]}
   - {id: w4, position: [2.000, 2.228, 1.950], priority: 2}
   - {id: w5, position: [2.214, 2.422, 2.126], priority: 3}
@@ -277,7 +277,7 @@ start: {position: [0, 0, 0.0], yaw: -2.65}
 finish: start
 solver: {order: as_given}
 waypoints:
-  - {id: w0, position: [-4.958, 1.012, 0.948], yaw: -2.141, hold: 2.0}
+  - {id: w0, position: [-4.858, 1.012, 0.948], yaw: -2.141, hold: 2.0}
   - {id: w1, position: [-3.940, -3.108, 0.376]}
   - {id: w2, position: [-3.867, -3.229, 0.396], yaw: -1.170}
 )");
@@ -286,6 +286,71 @@ waypoints:
   for (const char* ext : {".poly4d", ".compressed", ".csv"}) {
     auto c = runCfplan("check --quiet --mission '" + path("m.yaml") + "' '" + path("out") + "/floor" + ext + "'");
     EXPECT_EQ(c.exit_code, 0) << ext << "\n" << c.err;
+  }
+}
+
+// The workspace's faces are surfaces: the vehicle keeps radius + clearance (0.12 m) from
+// them, except where it takes off from and lands on a pad on the floor, which it leaves and
+// reaches straight up and down.
+TEST_F(SolveCli, KeepsRadiusPlusClearanceFromEveryFaceAndLeavesFloorPadsVertically) {
+  write("m.yaml", R"(cfplan: 1
+name: room
+workspace: {min: [-1.5, -1.5, 0], max: [1.5, 1.5, 1.6]}
+start: {position: [0.4, -0.3, 0.0], yaw: 0.5}
+finish: {position: [-0.6, 0.2, 0.0]}
+limits: {velocity: 2.0, acceleration: 4.0}
+waypoints:
+  - {id: corner, position: [1.37, 1.37, 1.47]}
+  - {id: low, position: [-1.37, 1.3, 0.125]}
+  - {id: wall, position: [-1.0, -1.37, 0.8]}
+output: {formats: [json, csv]}
+)");
+  auto r = runCfplan("solve --json '" + path("m.yaml") + "' -o '" + path("out") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto traj = nlohmann::json::parse(slurp(path("out") + "/room.json"));
+  const double room = 0.12, tol = 1e-9;
+  std::size_t near_floor = 0;
+  for (const auto& piece : traj["pieces"]) {
+    const double T = piece["duration"].get<double>();
+    for (int k = 0; k <= 400; ++k) {
+      const double t = T * k / 400;
+      Eigen::Vector3d p;
+      for (int a = 0; a < 3; ++a) {
+        const auto& c = piece[std::string(1, "xyz"[a])];
+        double v = 0;
+        for (std::size_t i = c.size(); i-- > 0;) v = v * t + c[i].get<double>();
+        p[a] = v;
+      }
+      for (int a = 0; a < 2; ++a) {
+        EXPECT_GE(p[a], -1.5 + room - tol);
+        EXPECT_LE(p[a], 1.5 - room + tol);
+      }
+      EXPECT_LE(p.z(), 1.6 - room + tol);
+      EXPECT_GE(p.z(), -tol);
+      if (p.z() < room - 1e-6) {
+        // On a pad column: straight above the start or the finish.
+        ++near_floor;
+        const double to_start = std::hypot(p.x() - 0.4, p.y() + 0.3), to_finish = std::hypot(p.x() + 0.6, p.y() - 0.2);
+        EXPECT_LT(std::min(to_start, to_finish), 1e-9) << p.transpose();
+      }
+    }
+  }
+  EXPECT_GT(near_floor, 0u);
+  auto c = runCfplan("check --json --mission '" + path("m.yaml") + "' '" + path("out") + "/room.csv'");
+  EXPECT_EQ(c.exit_code, 0) << c.err;
+  // Skimming the floor at 5 cm breaks the workspace, as the certified check reads it.
+  std::ostringstream line;
+  line << "duration,x^0,x^1,x^2,x^3,x^4,x^5,x^6,x^7,y^0,y^1,y^2,y^3,y^4,y^5,y^6,y^7,z^0,z^1,z^2,z^3,z^4,z^5,z^6,z^7,"
+          "yaw^0,yaw^1,yaw^2,yaw^3,yaw^4,yaw^5,yaw^6,yaw^7\n";
+  line << "4,-1,0.5,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0.05,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0\n";
+  write("skim.csv", line.str());
+  auto skim = runCfplan("check --json --mission '" + path("m.yaml") + "' '" + path("skim.csv") + "'");
+  EXPECT_EQ(skim.exit_code, 1) << skim.out;
+  for (const auto& chk : nlohmann::json::parse(skim.out)["files"][0]["checks"]) {
+    if (chk["name"] == "workspace") {
+      EXPECT_EQ(chk["verdict"], "violated");
+      EXPECT_NEAR(chk["attained"].get<double>(), 0.07, 1e-6);  // 12 cm needed, 5 cm had
+    }
   }
 }
 
@@ -298,6 +363,7 @@ TEST_F(SolveCli, RandomMissionsSolveAndTheirTablesPassTheCheck) {
   auto pick = [&](std::initializer_list<double> values) {
     return *(values.begin() + std::uniform_int_distribution<std::size_t>(0, values.size() - 1)(rng));
   };
+  const double kRoom = 0.121;  // over cf21 radius 0.07 m + clearance 0.05 m from every face
   for (int k = 0; k < 8; ++k) {
     const double w = pick({1.5, 2.5, 4.0}), h = pick({1.5, 2.5});
     std::ostringstream m;
@@ -311,9 +377,9 @@ TEST_F(SolveCli, RandomMissionsSolveAndTheirTablesPassTheCheck) {
     for (int i = 0; i < n; ++i) {
       if (i > 0 && uniform(0, 1) < 0.3) {
         p += Eigen::Vector3d(uniform(-0.15, 0.15), uniform(-0.15, 0.15), uniform(-0.1, 0.1));
-        p = p.cwiseMax(Eigen::Vector3d(-w, -w, 0)).cwiseMin(Eigen::Vector3d(w, w, h));
+        p = p.cwiseMax(Eigen::Vector3d(-w + kRoom, -w + kRoom, kRoom)).cwiseMin(Eigen::Vector3d(w - kRoom, w - kRoom, h - kRoom));
       } else {
-        p = Eigen::Vector3d(uniform(-w, w), uniform(-w, w), uniform(0, h));
+        p = Eigen::Vector3d(uniform(-w + kRoom, w - kRoom), uniform(-w + kRoom, w - kRoom), uniform(kRoom, h - kRoom));
       }
       m << "  - {id: w" << i << ", position: [" << p.x() << ", " << p.y() << ", " << p.z() << "], priority: " << 1 + i % 2;
       if (uniform(0, 1) < 0.4) m << ", yaw: " << uniform(-3.1, 3.1);

@@ -34,7 +34,7 @@ TEST(Feasibility, HoverSatisfiesEveryLimit) {
   Segment s;
   s.duration_s = 3.0;
   s[Axis::kZ] = Polynomial::constant(1.0);
-  FeasibilityReport r = checkFeasibility(Trajectory({s}), kCf21, Limits{}, Workspace{{-1, -1, 0}, {1, 1, 2}});
+  FeasibilityReport r = checkFeasibility(Trajectory({s}), kCf21, Limits{}, FlightVolume(Workspace{{-1, -1, 0}, {1, 1, 2}}));
   EXPECT_TRUE(r.feasible());
   for (const auto& c : r.checks) EXPECT_EQ(c.verdict, Verdict::kSatisfied) << c.name;
   EXPECT_NEAR(r.find("motor_thrust_max")->peak, kCf21.hoverMotorThrust_N(), 1e-6);
@@ -122,7 +122,7 @@ TEST(Feasibility, FreeFallIsAViolationNotADivisionByZero) {
 
 TEST(Feasibility, WorkspaceExcursionIsFoundBetweenWaypoints) {
   Trajectory t({restToRestLine(2.0, 3.0)});  // x from 0 to 2
-  FeasibilityReport r = checkFeasibility(t, kCf21, Limits{}, Workspace{{-1, -1, 0}, {1.5, 1, 2}});
+  FeasibilityReport r = checkFeasibility(t, kCf21, Limits{}, FlightVolume(Workspace{{-1, -1, 0}, {1.5, 1, 2}}));
   const LimitCheck* w = r.find("workspace");
   EXPECT_EQ(w->verdict, Verdict::kViolated);
   EXPECT_NEAR(w->attained, 0.5, 1e-6);
@@ -132,7 +132,7 @@ TEST(Feasibility, WorkspaceAllowsTheFirmwareRoundingOfAMillimetre) {
   Segment s;
   s.duration_s = 1.0;
   s[Axis::kZ] = Polynomial::constant(-0.0005);  // half a millimetre below the floor
-  const Workspace box{{-1, -1, 0}, {1, 1, 2}};
+  const FlightVolume box(Workspace{{-1, -1, 0}, {1, 1, 2}});
   EXPECT_EQ(checkFeasibility(Trajectory({s}), kCf21, Limits{}, box).find("workspace")->verdict, Verdict::kSatisfied);
   s[Axis::kZ] = Polynomial::constant(-0.002);
   EXPECT_EQ(checkFeasibility(Trajectory({s}), kCf21, Limits{}, box).find("workspace")->verdict, Verdict::kViolated);

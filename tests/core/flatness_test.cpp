@@ -14,6 +14,14 @@ namespace {
 const Vehicle kCf21 = *Vehicle::fromPreset("cf21");
 constexpr double kG = kGravity_mps2;
 
+Vehicle withHeading(HeadingConvention h) {
+  Vehicle v = kCf21;
+  v.heading = h;
+  return v;
+}
+const Vehicle kSeedHeading = withHeading(HeadingConvention::kSeed);
+constexpr HeadingConvention kBoth[] = {HeadingConvention::kFirmware, HeadingConvention::kSeed};
+
 FlatState circle(double r, double w, double t, double climb = 0.0, bool yaw_follows = false) {
   FlatState s;
   const double c = std::cos(w * t), sn = std::sin(w * t);
@@ -100,28 +108,109 @@ Segment wigglySegment(unsigned seed) {
 
 Eigen::Vector3d vee(const Eigen::Matrix3d& m) { return {m(2, 1), m(0, 2), m(1, 0)}; }
 
-TEST(Flatness, BodyRatesMatchFiniteDifferencesOfTheAttitude) {
+// R(t) built independently of the checker's code, the firmware's way (pptraj.c, Lee,
+// Mellinger): x_C = (cos psi, sin psi, 0), y_B = normalise(z_B x x_C), x_B = y_B x z_B.
+Eigen::Matrix3d firmwareAttitude(const FlatState& s) {
+  const Eigen::Vector3d z_B = (s.acceleration_W + Eigen::Vector3d(0, 0, kG)).normalized();
+  const Eigen::Vector3d x_C(std::cos(s.yaw_rad), std::sin(s.yaw_rad), 0);
+  const Eigen::Vector3d y_B = z_B.cross(x_C).normalized();
+  Eigen::Matrix3d R;
+  R << y_B.cross(z_B), y_B, z_B;
+  return R;
+}
+
+TEST(Flatness, FirmwareAttitudeIsBuiltFromXc) {
   for (unsigned seed = 1; seed <= 5; ++seed) {
+    const FlatState st = wigglySegment(seed).state(0.9);
+    const FlatnessOutputs f = flatnessMap(st, kCf21);
+    ASSERT_TRUE(f.defined);
+    EXPECT_TRUE(f.R_WB.isApprox(firmwareAttitude(st), 1e-12)) << "seed " << seed;
+    // y_B is normal to x_C; in the seed's convention x_B is normal to y_C instead
+    EXPECT_NEAR(f.R_WB.col(1).dot(Eigen::Vector3d(std::cos(st.yaw_rad), std::sin(st.yaw_rad), 0)), 0.0, 1e-12);
+  }
+}
+
+TEST(Flatness, BodyRatesMatchFiniteDifferencesOfTheFirmwareAttitude) {
+  int compared = 0;
+  for (unsigned seed = 1; seed <= 8; ++seed) {
     Segment s = wigglySegment(seed);
     for (double t : {0.3, 1.0, 1.7}) {
       const double h = 1e-5;
-      const Eigen::Matrix3d Rp = flatnessMap(s.state(t + h), kCf21).R_WB;
-      const Eigen::Matrix3d Rm = flatnessMap(s.state(t - h), kCf21).R_WB;
+      const Eigen::Matrix3d Rp = firmwareAttitude(s.state(t + h)), Rm = firmwareAttitude(s.state(t - h));
       const FlatnessOutputs f = flatnessMap(s.state(t), kCf21);
-      // R' = R [omega]x  =>  [omega]x = R^T R'
-      const Eigen::Vector3d fd = vee(f.R_WB.transpose() * (Rp - Rm) / (2 * h));
+      // Far from the heading singularity (z_B along x_C), where finite differences are
+      // well conditioned; every flyable tilt is well below this.
+      if (f.tilt_rad > 1.0) continue;
+      ++compared;
+      const Eigen::Vector3d fd = vee(firmwareAttitude(s.state(t)).transpose() * (Rp - Rm) / (2 * h));
       EXPECT_LT((fd - f.omega_B).norm(), 1e-7 * (1 + f.omega_B.norm())) << "seed " << seed << " t " << t;
+      // the omega-dot from finite differences of the FD body rates
+      auto fdRate = [&](double tc) {
+        const Eigen::Matrix3d A = firmwareAttitude(s.state(tc + h)), B = firmwareAttitude(s.state(tc - h));
+        return Eigen::Vector3d(vee(firmwareAttitude(s.state(tc)).transpose() * (A - B) / (2 * h)));
+      };
+      const double H = 1e-3;
+      const Eigen::Vector3d alpha_fd = (fdRate(t + H) - fdRate(t - H)) / (2 * H);
+      EXPECT_LT((alpha_fd - f.alpha_B).norm(), 1e-3 * (1 + f.alpha_B.norm())) << "seed " << seed << " t " << t;
+    }
+  }
+  EXPECT_GE(compared, 12);
+}
+
+TEST(Flatness, BodyRatesMatchFiniteDifferencesOfTheAttitude) {
+  for (HeadingConvention heading : kBoth) {
+    const Vehicle v = withHeading(heading);
+    for (unsigned seed = 1; seed <= 5; ++seed) {
+      Segment s = wigglySegment(seed);
+      for (double t : {0.3, 1.0, 1.7}) {
+        const double h = 1e-5;
+        const Eigen::Matrix3d Rp = flatnessMap(s.state(t + h), v).R_WB;
+        const Eigen::Matrix3d Rm = flatnessMap(s.state(t - h), v).R_WB;
+        const FlatnessOutputs f = flatnessMap(s.state(t), v);
+        if (f.tilt_rad > 1.0) continue;  // well conditioned only away from the singularities
+        // R' = R [omega]x  =>  [omega]x = R^T R'
+        const Eigen::Vector3d fd = vee(f.R_WB.transpose() * (Rp - Rm) / (2 * h));
+        EXPECT_LT((fd - f.omega_B).norm(), 1e-7 * (1 + f.omega_B.norm()))
+            << headingName(heading) << " seed " << seed << " t " << t;
+      }
     }
   }
 }
 
+TEST(Flatness, ConventionsShareThrustAndRollPitchPlaneButNotTheYawRate) {
+  double largest_difference = 0.0;
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    const FlatState st = wigglySegment(seed).state(1.1);
+    const FlatnessOutputs a = flatnessMap(st, kCf21), b = flatnessMap(st, kSeedHeading);
+    ASSERT_TRUE(a.defined && b.defined);
+    EXPECT_NEAR(a.thrust_N, b.thrust_N, 1e-15);
+    EXPECT_TRUE(a.R_WB.col(2).isApprox(b.R_WB.col(2), 1e-14));
+    EXPECT_NEAR(std::hypot(a.omega_B.x(), a.omega_B.y()), std::hypot(b.omega_B.x(), b.omega_B.y()), 1e-12);
+    largest_difference = std::max(largest_difference, std::abs(a.omega_B.z() - b.omega_B.z()));
+  }
+  EXPECT_GT(largest_difference, 1e-3);  // the two attitudes differ when tilted
+}
+
+TEST(Flatness, FirmwareHeadingSingularityIsUndefinedNotDividedBy) {
+  // Thrust along x_C: tilted 90 degrees towards the heading (a = (g, 0, -g)).
+  FlatState s;
+  s.acceleration_W = {kG, 0, -kG};
+  s.jerk_W = {0.1, 0.2, 0.3};
+  const FlatnessOutputs f = flatnessMap(s, kCf21);
+  EXPECT_FALSE(f.defined);
+  EXPECT_TRUE(f.omega_B.allFinite());
+  EXPECT_TRUE(flatnessMap(s, kSeedHeading).defined);  // the seed's singular direction is y_C
+}
+
 TEST(Flatness, AngularAccelerationAndThrustRateMatchFiniteDifferences) {
+  for (HeadingConvention heading : kBoth) {
+  const Vehicle v = withHeading(heading);
   for (unsigned seed = 1; seed <= 5; ++seed) {
     Segment s = wigglySegment(seed);
     for (double t : {0.4, 1.2}) {
       const double h = 1e-5;
-      const FlatnessOutputs fp = flatnessMap(s.state(t + h), kCf21), fm = flatnessMap(s.state(t - h), kCf21);
-      const FlatnessOutputs f = flatnessMap(s.state(t), kCf21);
+      const FlatnessOutputs fp = flatnessMap(s.state(t + h), v), fm = flatnessMap(s.state(t - h), v);
+      const FlatnessOutputs f = flatnessMap(s.state(t), v);
       const Eigen::Vector3d fd = (fp.omega_B - fm.omega_B) / (2 * h);
       EXPECT_LT((fd - f.alpha_B).norm(), 1e-6 * (1 + f.alpha_B.norm())) << "seed " << seed << " t " << t;
       // torque from the Newton-Euler equation with the finite-difference alpha
@@ -129,6 +218,7 @@ TEST(Flatness, AngularAccelerationAndThrustRateMatchFiniteDifferences) {
       const Eigen::Vector3d tau_fd = J.cwiseProduct(fd) + f.omega_B.cross(J.cwiseProduct(f.omega_B));
       EXPECT_LT((tau_fd - f.torque_B).norm(), 1e-6 * (1e-6 + f.torque_B.norm()) + 1e-10);
     }
+  }
   }
 }
 
@@ -143,8 +233,9 @@ TEST(Flatness, AttitudeSatisfiesTheTranslationalDynamics) {
   EXPECT_TRUE((f.R_WB.transpose() * f.R_WB).isIdentity(1e-12));
   EXPECT_NEAR(f.R_WB.determinant(), 1.0, 1e-12);
   EXPECT_TRUE(f.q_WB.toRotationMatrix().isApprox(f.R_WB, 1e-12));
-  // heading: x_B lies in the plane spanned by x_C and z_W... the ZYX convention keeps x_B . y_C = 0
-  EXPECT_NEAR(f.R_WB.col(0).dot(Eigen::Vector3d(-std::sin(st.yaw_rad), std::cos(st.yaw_rad), 0)), 0.0, 1e-12);
+  // heading: the seed's ZYX convention keeps x_B . y_C = 0
+  const FlatnessOutputs seed = flatnessMap(st, kSeedHeading);
+  EXPECT_NEAR(seed.R_WB.col(0).dot(Eigen::Vector3d(-std::sin(st.yaw_rad), std::cos(st.yaw_rad), 0)), 0.0, 1e-12);
 }
 
 }  // namespace
