@@ -167,5 +167,50 @@ TEST_F(CheckCli, HumanTableGoesToStdout) {
   EXPECT_NE(r.out.find("violated"), std::string::npos);
 }
 
+// A banking turn with a slow yaw, one piece: its body yaw rate differs between the
+// firmware's x_C attitude and the seed's y_C attitude.
+std::string bankingTurnCsv() {
+  const double x[8] = {0, 1.2, 0, -0.45, 0.1, 0, 0, 0}, y[8] = {0, 0, 1.4, -0.3, -0.12, 0.02, 0, 0},
+               z[8] = {1, 0, 0.2, -0.05, 0, 0, 0, 0}, yaw[8] = {0.4, 0.6, -0.2, 0, 0, 0, 0, 0};
+  std::ostringstream s;
+  s.precision(17);
+  s << "duration";
+  for (const char* a : {"x", "y", "z", "yaw"})
+    for (int i = 0; i < 8; ++i) s << "," << a << "^" << i;
+  s << "\n2";
+  for (const double* axis : {x, y, z, yaw})
+    for (int i = 0; i < 8; ++i) s << "," << axis[i];
+  s << "\n";
+  return s.str();
+}
+
+double yawRatePeak(const std::string& json) {
+  const auto doc = nlohmann::json::parse(json);
+  for (const auto& c : doc["files"][0]["checks"]) {
+    if (c["name"] == "yaw_rate") return c["peak"].get<double>();
+  }
+  return -1;
+}
+
+TEST_F(CheckCli, CertifiesTheFirmwaresHeadingByDefaultAndTheSeedsOnRequest) {
+  write("turn.csv", bankingTurnCsv());
+  const std::string loose = " --limit tilt=1.5 --limit acceleration=100 --limit velocity=100 --limit roll_pitch_rate=100 ";
+  auto fw = runCfplan("check --json" + loose + "--limit yaw_rate=100 '" + path("turn.csv") + "'");
+  auto seed = runCfplan("check --json --heading seed" + loose + "--limit yaw_rate=100 '" + path("turn.csv") + "'");
+  ASSERT_EQ(fw.exit_code, 0) << fw.out << fw.err;
+  ASSERT_EQ(seed.exit_code, 0) << seed.err;
+  EXPECT_EQ(nlohmann::json::parse(fw.out)["files"][0]["heading"], "firmware");
+  EXPECT_EQ(nlohmann::json::parse(seed.out)["files"][0]["heading"], "seed");
+  const double p_fw = yawRatePeak(fw.out), p_seed = yawRatePeak(seed.out);
+  ASSERT_GT(std::abs(p_fw - p_seed), 0.05 * std::max(p_fw, p_seed)) << p_fw << " " << p_seed;
+  std::ostringstream mid;
+  mid << " --limit yaw_rate=" << 0.5 * (p_fw + p_seed) << " ";
+  const auto at_mid_fw = runCfplan("check --quiet" + loose + mid.str() + "'" + path("turn.csv") + "'");
+  const auto at_mid_seed = runCfplan("check --quiet --heading seed" + loose + mid.str() + "'" + path("turn.csv") + "'");
+  EXPECT_EQ(at_mid_fw.exit_code, p_fw > p_seed ? 1 : 0) << at_mid_fw.err;
+  EXPECT_EQ(at_mid_seed.exit_code, p_seed > p_fw ? 1 : 0) << at_mid_seed.err;
+  EXPECT_EQ(runCfplan("check --heading zyx '" + path("turn.csv") + "'").exit_code, 2);
+}
+
 }  // namespace
 }  // namespace cfplan

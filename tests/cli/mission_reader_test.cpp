@@ -123,6 +123,36 @@ output: {directory: results, formats: [csv, json], memory_bytes: 8192}
   EXPECT_EQ(m.output.memory_bytes, 8192u);
 }
 
+TEST(MissionReader, HeadingIsTheFirmwaresUnlessTheSeedsIsAskedFor) {
+  const std::string base = "cfplan: 1\nstart: {position: [0, 0, 1]}\nwaypoints: [{id: a, position: [1, 1, 1]}]\n";
+  MissionReadResult plain = parseMission(base, "h.yaml");
+  ASSERT_TRUE(plain.mission) << plain.diagnostics.format();
+  EXPECT_EQ(plain.mission->vehicle.heading, HeadingConvention::kFirmware);
+  MissionReadResult seed = parseMission(base + "vehicle: {preset: cf21, heading: seed}\n", "h.yaml");
+  ASSERT_TRUE(seed.mission) << seed.diagnostics.format();
+  EXPECT_EQ(seed.mission->vehicle.heading, HeadingConvention::kSeed);
+  MissionReadResult bad = parseMission(base + "vehicle: {preset: cf21, heading: zyx}\n", "h.yaml");
+  EXPECT_FALSE(bad.mission);
+  EXPECT_NE(bad.diagnostics.format().find("vehicle.heading"), std::string::npos) << bad.diagnostics.format();
+}
+
+TEST(MissionReader, StartAndFinishMayBeOnAPadInTheWorkspacesMargin) {
+  MissionReadResult r = parseMission(
+      "cfplan: 1\nworkspace: {min: [-2, -2, 0], max: [2, 2, 2]}\nstart: {position: [0, 0, 0]}\n"
+      "finish: {position: [1.95, 0, 0.5]}\nwaypoints: [{id: a, position: [1, 1, 1]}]\n",
+      "pad.yaml");
+  ASSERT_TRUE(r.mission) << r.diagnostics.format();
+  const std::optional<FlightVolume> v = r.mission->flightVolume();
+  ASSERT_TRUE(v);
+  EXPECT_TRUE(v->interior.min_W.isApprox(Eigen::Vector3d(-1.88, -1.88, 0.12)));
+  EXPECT_TRUE(v->interior.max_W.isApprox(Eigen::Vector3d(1.88, 1.88, 1.88)));
+  ASSERT_EQ(v->pads.size(), 2u);
+  EXPECT_TRUE(v->contains({0, 0, 0.05}));       // above the start's pad
+  EXPECT_FALSE(v->contains({0.3, 0, 0.05}));    // beside it
+  EXPECT_TRUE(v->contains({1.92, 0, 0.5}));     // on the way out to the finish by the wall
+  EXPECT_TRUE(r.mission->padExit({0, 0, 0}).isApprox(Eigen::Vector3d(0, 0, 0.12)));
+}
+
 TEST(MissionReader, ResolvesMeshPathsAgainstTheMissionFolder) {
   MissionReadResult r = readMission(std::string(CFPLAN_SOURCE_DIR) + "/missions/demo.yaml");
   ASSERT_TRUE(r.mission);

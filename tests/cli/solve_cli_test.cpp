@@ -346,12 +346,16 @@ output: {formats: [json, csv]}
   write("skim.csv", line.str());
   auto skim = runCfplan("check --json --mission '" + path("m.yaml") + "' '" + path("skim.csv") + "'");
   EXPECT_EQ(skim.exit_code, 1) << skim.out;
-  for (const auto& chk : nlohmann::json::parse(skim.out)["files"][0]["checks"]) {
+  const auto skim_doc = nlohmann::json::parse(skim.out);
+  bool saw_workspace = false;
+  for (const auto& chk : skim_doc["files"][0]["checks"]) {
     if (chk["name"] == "workspace") {
+      saw_workspace = true;
       EXPECT_EQ(chk["verdict"], "violated");
       EXPECT_NEAR(chk["attained"].get<double>(), 0.07, 1e-6);  // 12 cm needed, 5 cm had
     }
   }
+  EXPECT_TRUE(saw_workspace);
 }
 
 // Random missions of the kind a sweep found failures in (close pairs, points near the walls

@@ -224,3 +224,49 @@ TEST(FeasibilityProperty, CertifiedPeaksBoundDenseSamplesAndWitnessesAreReal) {
 
 }  // namespace
 }  // namespace cfplan
+
+namespace cfplan {
+namespace {
+
+// A banking turn with a slow yaw: both conventions give the same tilt and roll/pitch rate,
+// but different body yaw rates (and, through the angular accelerations, motor thrusts).
+Trajectory bankingTurnWithYaw() {
+  Segment s;
+  s.duration_s = 2.0;
+  s[Axis::kX].c = {0, 1.2, 0, -0.45, 0.1, 0, 0, 0};
+  s[Axis::kY].c = {0, 0, 1.4, -0.3, -0.12, 0.02, 0, 0};
+  s[Axis::kZ].c = {1, 0, 0.2, -0.05, 0, 0, 0, 0};
+  s[Axis::kYaw].c = {0.4, 0.6, -0.2, 0, 0, 0, 0, 0};
+  return Trajectory({s});
+}
+
+TEST(Feasibility, YawRateLimitBetweenTheConventionsPeaksGetsOppositeVerdicts) {
+  const Trajectory t = bankingTurnWithYaw();
+  Limits loose;
+  loose.yaw_rate_radps = 100.0;
+  loose.tilt_rad = 1.5;
+  loose.acceleration_mps2 = 100.0;
+  loose.velocity_mps = 100.0;
+  loose.roll_pitch_rate_radps = 100.0;
+  Vehicle firmware = kCf21, seed = kCf21;
+  seed.heading = HeadingConvention::kSeed;
+  const double peak_firmware = checkFeasibility(t, firmware, loose, std::nullopt).find("yaw_rate")->peak;
+  const double peak_seed = checkFeasibility(t, seed, loose, std::nullopt).find("yaw_rate")->peak;
+  // The certified peaks are the sampled maxima of each convention's exact body yaw rate.
+  auto sampled = [&](const Vehicle& v) {
+    return sampledMax(t, 20000, [&](const FlatState& st) { return std::abs(flatnessMap(st, v).omega_B.z()); });
+  };
+  EXPECT_NEAR(peak_firmware, sampled(firmware), 1e-4 * 100.0);
+  EXPECT_NEAR(peak_seed, sampled(seed), 1e-4 * 100.0);
+  ASSERT_GT(std::abs(peak_firmware - peak_seed), 0.05 * std::max(peak_firmware, peak_seed));
+
+  Limits between = loose;
+  between.yaw_rate_radps = 0.5 * (peak_firmware + peak_seed);
+  const Verdict v_firmware = checkFeasibility(t, firmware, between, std::nullopt).find("yaw_rate")->verdict;
+  const Verdict v_seed = checkFeasibility(t, seed, between, std::nullopt).find("yaw_rate")->verdict;
+  EXPECT_EQ(v_firmware, peak_firmware > peak_seed ? Verdict::kViolated : Verdict::kSatisfied);
+  EXPECT_EQ(v_seed, peak_seed > peak_firmware ? Verdict::kViolated : Verdict::kSatisfied);
+}
+
+}  // namespace
+}  // namespace cfplan

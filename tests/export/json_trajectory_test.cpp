@@ -57,6 +57,27 @@ TEST(JsonTrajectory, RoundTripKeepsEveryDoubleAndTheMetadata) {
   EXPECT_EQ(back.metadata.cfplan_version, CFPLAN_VERSION);
 }
 
+TEST(JsonTrajectory, VehicleParametersKeepTheOverridesAndTheHeading) {
+  std::mt19937_64 rng(5);
+  const Trajectory t = test::randomSmoothTrajectory(rng, 2);
+  TrajectoryMetadata m;
+  m.vehicle_preset = "cf21";
+  Vehicle v = *Vehicle::fromPreset("cf21");
+  v.mass_kg = 0.0345;  // a mocap deck
+  v.inertia_kgm2 = {1.7e-5, 1.8e-5, 3e-5};
+  v.heading = HeadingConvention::kSeed;
+  m.vehicle = v;
+  const JsonTrajectory back = readJsonTrajectory(writeJsonTrajectory(t, m), "mem");
+  ASSERT_TRUE(back.metadata.vehicle);
+  EXPECT_EQ(back.metadata.vehicle->mass_kg, 0.0345);
+  EXPECT_EQ(back.metadata.vehicle->inertia_kgm2, v.inertia_kgm2);
+  EXPECT_EQ(back.metadata.vehicle->heading, HeadingConvention::kSeed);
+  EXPECT_EQ(back.metadata.vehicle->motor_thrust_max_N, v.motor_thrust_max_N);
+  const std::string bad = messageOf(R"({"format":"cfplan-trajectory","version":1,"vehicle_parameters":{"heading":"zyx"},)"
+                                    R"("pieces":[{"duration":1,"x":[0],"y":[0],"z":[1],"yaw":[0]}]})");
+  EXPECT_NE(bad.find("vehicle_parameters.heading"), std::string::npos) << bad;
+}
+
 TEST(JsonTrajectory, MetadataIsOptionalAndShortAxesArePaddedWithZeros) {
   const JsonTrajectory j = readJsonTrajectory(onePiece(R"({"duration":1,"x":[1,2],"y":[0],"z":[1],"yaw":[0]})"), "t.json");
   EXPECT_FALSE(j.metadata.mission_name.has_value());
