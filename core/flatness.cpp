@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/detail/dual.hpp"
 #include "core/detail/flatness_impl.hpp"
 
 namespace cfplan {
@@ -17,6 +18,34 @@ Eigen::Vector4d motorThrusts(double thrust_N, const Eigen::Vector3d& torque_B, c
   const double qt = thrust_N / 4, qx = torque_B.x() / (4 * arm), qy = torque_B.y() / (4 * arm),
                qz = torque_B.z() / (4 * v.yaw_torque_coefficient_m);
   return {qt - qx - qy - qz, qt - qx + qy + qz, qt + qx + qy - qz, qt + qx - qy + qz};
+}
+
+BodyYawRate bodyYawRate(const Eigen::Vector3d& acceleration_W, const Eigen::Vector3d& jerk_W, double yaw_rad,
+                        double yaw_rate_radps, HeadingConvention heading, bool with_gradient) {
+  BodyYawRate out;
+  const Eigen::Vector3d t = acceleration_W + Eigen::Vector3d(0, 0, kGravity_mps2);
+  const double c = t.norm();
+  if (c < kMinNormalisedThrust_mps2) return out;
+  const Eigen::Vector3d z_B = t / c;
+  const Eigen::Vector3d h = heading == HeadingConvention::kFirmware ? Eigen::Vector3d(std::cos(yaw_rad), std::sin(yaw_rad), 0.0)
+                                                                    : Eigen::Vector3d(-std::sin(yaw_rad), std::cos(yaw_rad), 0.0);
+  if (h.cross(z_B).norm() < kMinHeadingDenominator) return out;
+  out.defined = true;
+  if (!with_gradient) {
+    out.omega_z_radps = detail::bodyRates(v3(acceleration_W), v3(jerk_W), yaw_rad, yaw_rate_radps, heading).omega_z;
+    return out;
+  }
+  // Directions: a (0..2), j (3..5), yaw (6), yaw rate (7).
+  using D = detail::Dual<8>;
+  const detail::Vec3<D> a{D::variable(acceleration_W.x(), 0), D::variable(acceleration_W.y(), 1), D::variable(acceleration_W.z(), 2)};
+  const detail::Vec3<D> j{D::variable(jerk_W.x(), 3), D::variable(jerk_W.y(), 4), D::variable(jerk_W.z(), 5)};
+  const D w = detail::bodyRates(a, j, D::variable(yaw_rad, 6), D::variable(yaw_rate_radps, 7), heading).omega_z;
+  out.omega_z_radps = w.v;
+  out.d_acceleration = {w.d[0], w.d[1], w.d[2]};
+  out.d_jerk = {w.d[3], w.d[4], w.d[5]};
+  out.d_yaw = w.d[6];
+  out.d_yaw_rate = w.d[7];
+  return out;
 }
 
 FlatnessOutputs flatnessMap(const FlatState& s, const Vehicle& v) {

@@ -36,6 +36,22 @@ struct FlatnessOutputs {
 /// thrust are left undefined (`defined == false`): callers treat that as a violation.
 FlatnessOutputs flatnessMap(const FlatState& s, const Vehicle& v);
 
+/// The exact body yaw rate in a heading convention, with its partial derivatives with
+/// respect to the acceleration, the jerk, the yaw and the yaw rate (forward-mode
+/// differentiation of the same map): for an optimiser's yaw-rate rows. `defined` is false in
+/// free fall and at the convention's singularity. Without `with_gradient` only the value is
+/// computed (a ninth of the work).
+struct BodyYawRate {
+  bool defined = false;
+  double omega_z_radps = 0.0;
+  Eigen::Vector3d d_acceleration = Eigen::Vector3d::Zero();
+  Eigen::Vector3d d_jerk = Eigen::Vector3d::Zero();
+  double d_yaw = 0.0;
+  double d_yaw_rate = 0.0;
+};
+BodyYawRate bodyYawRate(const Eigen::Vector3d& acceleration_W, const Eigen::Vector3d& jerk_W, double yaw_rad,
+                        double yaw_rate_radps, HeadingConvention heading, bool with_gradient = true);
+
 /// Per-motor thrusts from collective thrust and body torques (inverse of the X mixer).
 Eigen::Vector4d motorThrusts(double thrust_N, const Eigen::Vector3d& torque_B, const Vehicle& v);
 

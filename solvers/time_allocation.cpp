@@ -1,5 +1,7 @@
 #include "solvers/time_allocation.hpp"
 
+#include "core/flatness.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -96,6 +98,7 @@ DynamicLimits DynamicLimits::from(const Limits& limits, const Vehicle& vehicle) 
   d.tilt_rad = limits.tilt_rad;
   d.roll_pitch_rate_radps = limits.roll_pitch_rate_radps;
   d.yaw_rate_radps = limits.yaw_rate_radps;
+  d.heading = vehicle.heading;
   if (vehicle.mass_kg > 0.0) {
     d.thrust_min_mps2 = 4.0 * vehicle.motor_thrust_min_N / vehicle.mass_kg;
     d.thrust_max_mps2 = 4.0 * limits.motor_thrust_fraction * vehicle.motor_thrust_max_N / vehicle.mass_kg;
@@ -126,7 +129,8 @@ FeasibilityOracle sampledOracle(const DynamicLimits& limits, int samples_per_pie
           const double rate = (s.jerk_W - s.jerk_W.dot(z) * z).norm() / fn;
           worst = std::max(worst, rate / limits.roll_pitch_rate_radps);
         }
-        worst = std::max(worst, std::abs(s.yaw_rate_radps) / limits.yaw_rate_radps);
+        const BodyYawRate w = bodyYawRate(s.acceleration_W, s.jerk_W, s.yaw_rad, s.yaw_rate_radps, limits.heading, false);
+        worst = std::max(worst, w.defined ? std::abs(w.omega_z_radps) / limits.yaw_rate_radps : 1e9);
       }
     }
     return worst;

@@ -72,9 +72,9 @@ struct DynamicLimits {
   /// Roll/pitch rate through the bound ω_xy <= |j| / |a + g e3| (conservative: the exact
   /// rate uses only the part of j normal to the thrust axis).
   double roll_pitch_rate_radps = std::numeric_limits<double>::infinity();
-  /// Yaw rate through |dψ/dt| (the body rate equals it when level; the certified check
-  /// uses the exact body rate).
+  /// The exact body yaw rate in `heading`'s attitude (the certified check's quantity).
   double yaw_rate_radps = std::numeric_limits<double>::infinity();
+  HeadingConvention heading = HeadingConvention::kFirmware;
   /// The box the position must stay in (the mission's workspace); infinite = none. The
   /// fastest NLP keeps its samples a little inside it; stretching cannot change the path, so
   /// sampledOracle does not look at it.

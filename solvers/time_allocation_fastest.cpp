@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "core/error.hpp"
+#include "core/flatness.hpp"
 #include "solvers/minsnap_hermite.hpp"
 #include "solvers/time_allocation.hpp"
 
@@ -13,8 +14,9 @@ namespace {
 
 enum class Kind { kSpeed, kAcceleration, kThrustMax, kThrustMin, kTilt, kRollPitchRate, kYawRate, kWorkspaceX, kWorkspaceY, kWorkspaceZ };
 
-// The axes a row depends on: yaw rate on yaw alone, the others on x, y, z.
-std::pair<int, int> axesOf(Kind kind) { return kind == Kind::kYawRate ? std::pair{3, 4} : std::pair{0, 3}; }
+// The axes a row depends on: the body yaw rate on all four (yaw, and the attitude through
+// acceleration and jerk), the others on x, y, z.
+std::pair<int, int> axesOf(Kind kind) { return kind == Kind::kYawRate ? std::pair{0, 4} : std::pair{0, 3}; }
 
 // Samples keep at least this far inside the workspace, more where samples are far apart
 // (see buildProblem), less when a knot of the piece is closer to the wall.
@@ -307,10 +309,23 @@ class FastestNlp {
               grad[2].head<3>() = -2.0 * w2 * f;
               break;
             }
-            case Kind::kYawRate:
-              c = value[1](3) * value[1](3);
-              grad[1](3) = 2.0 * value[1](3);
+            case Kind::kYawRate: {
+              // ω_z² of the exact body yaw rate in the vehicle's heading convention; its
+              // gradient by forward differentiation of the flatness map.
+              // The gradient only where it is used: Jacobians, and active rows of Jᵀw.
+              const bool with_gradient = jac != nullptr || (out != nullptr && weights != nullptr && weights[r] != 0.0);
+              const BodyYawRate w = bodyYawRate(acc, jerk, value[0](3), value[1](3), limits_.heading, with_gradient);
+              if (!w.defined) {  // free fall or the heading singularity: far outside the limits
+                c = 1e6 * scaleOf(kind);
+                break;
+              }
+              c = w.omega_z_radps * w.omega_z_radps;
+              grad[2].head<3>() = 2.0 * w.omega_z_radps * w.d_acceleration;
+              grad[3].head<3>() = 2.0 * w.omega_z_radps * w.d_jerk;
+              grad[0](3) = 2.0 * w.omega_z_radps * w.d_yaw;
+              grad[1](3) = 2.0 * w.omega_z_radps * w.d_yaw_rate;
               break;
+            }
             case Kind::kWorkspaceX:
             case Kind::kWorkspaceY:
             case Kind::kWorkspaceZ: {

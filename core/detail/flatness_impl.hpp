@@ -27,7 +27,10 @@ Vec3<S> cross(const Vec3<S>& a, const Vec3<S>& b) {
 }
 
 template <class S>
-S norm2(const Vec3<S>& a) { return sqr(a.x) + sqr(a.y) + sqr(a.z); }
+S norm2(const Vec3<S>& a) {
+  using cfplan::sqr;  // double and Interval; Dual by argument-dependent lookup
+  return sqr(a.x) + sqr(a.y) + sqr(a.z);
+}
 
 /// Inputs of the map: acceleration, jerk, snap (world frame) and yaw with two derivatives.
 template <class S>
@@ -45,49 +48,72 @@ struct FlatResult {
   std::array<S, 4> motor;  // N
 };
 
+/// The attitude and the body rates (sections 6.1-6.2 of the vehicle notes) in a heading
+/// convention; `den` is the heading denominator: x_C . x_B = |z_B x x_C| (firmware, ZXY)
+/// or y_C . y_B = |y_C x z_B| (seed, ZYX), zero at the convention's singularity.
+template <class S>
+struct Rates {
+  S c, inv_c, den;
+  Vec3<S> x_C, y_C, x_B, y_B, z_B;
+  S omega_x, omega_y, omega_z;
+};
+
+template <class S>
+Rates<S> bodyRates(const Vec3<S>& a, const Vec3<S>& j, const S& yaw, const S& yaw_rate, HeadingConvention heading) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  Rates<S> r;
+  const Vec3<S> t{a.x, a.y, a.z + S(kGravity_mps2)};
+  r.c = sqrt(norm2(t));
+  r.inv_c = S(1.0) / r.c;
+  r.z_B = r.inv_c * t;
+  const S cy = cos(yaw), sy = sin(yaw);
+  r.x_C = {cy, sy, S(0.0)};
+  r.y_C = {-sy, cy, S(0.0)};
+  const bool firmware = heading == HeadingConvention::kFirmware;
+  if (firmware) {
+    const Vec3<S> zb_x_xc = cross(r.z_B, r.x_C);
+    r.den = sqrt(norm2(zb_x_xc));
+    r.y_B = (S(1.0) / r.den) * zb_x_xc;
+    r.x_B = cross(r.y_B, r.z_B);
+  } else {
+    const Vec3<S> yc_x_zb = cross(r.y_C, r.z_B);
+    r.den = sqrt(norm2(yc_x_zb));
+    r.x_B = (S(1.0) / r.den) * yc_x_zb;
+    r.y_B = cross(r.z_B, r.x_B);
+  }
+  r.omega_x = -dot(r.y_B, j) * r.inv_c;
+  r.omega_y = dot(r.x_B, j) * r.inv_c;
+  if (firmware) {
+    // From x_C . y_B = 0 differentiated: psi' y_C . y_B + x_C . (-omega_z x_B + omega_x z_B) = 0.
+    r.omega_z = (yaw_rate * dot(r.y_C, r.y_B) + r.omega_x * dot(r.x_C, r.z_B)) / r.den;
+  } else {
+    r.omega_z = (yaw_rate * dot(r.x_C, r.x_B) + r.omega_y * dot(r.y_C, r.z_B)) / r.den;
+  }
+  return r;
+}
+
 /// Sections 6.1-6.3 of the vehicle notes, in the vehicle's heading convention. The caller
 /// guarantees c > 0 (checked separately as the free-fall limit); with intervals, a c or a
 /// heading denominator that may reach zero makes every quantity unbounded, which the
 /// checker reports as indeterminate.
 template <class S>
 FlatResult<S> flatness(const FlatInputs<S>& in, const Vehicle& v) {
-  using std::cos;
-  using std::sin;
-  using std::sqrt;
+  const Rates<S> b = bodyRates(in.a, in.j, in.yaw, in.yaw_rate, v.heading);
   FlatResult<S> r;
-  const Vec3<S> t{in.a.x, in.a.y, in.a.z + S(kGravity_mps2)};
-  r.c = sqrt(norm2(t));
-  const S inv_c = S(1.0) / r.c;
-  r.z_B = inv_c * t;
-  const S cy = cos(in.yaw), sy = sin(in.yaw);
-  const Vec3<S> x_C{cy, sy, S(0.0)};
-  const Vec3<S> y_C{-sy, cy, S(0.0)};
+  r.c = b.c;
+  r.x_B = b.x_B;
+  r.y_B = b.y_B;
+  r.z_B = b.z_B;
+  r.omega_x = b.omega_x;
+  r.omega_y = b.omega_y;
+  r.omega_z = b.omega_z;
+  const S inv_c = b.inv_c, den = b.den;
+  const Vec3<S>& x_C = b.x_C;
+  const Vec3<S>& y_C = b.y_C;
   const S c_dot = dot(r.z_B, in.j);
   const bool firmware = v.heading == HeadingConvention::kFirmware;
-  // den is the heading denominator: x_C . x_B = |z_B x x_C| (firmware, ZXY) or
-  // y_C . y_B = |y_C x z_B| (seed, ZYX); it vanishes at the convention's singularity.
-  S den;
-  if (firmware) {
-    const Vec3<S> zb_x_xc = cross(r.z_B, x_C);
-    den = sqrt(norm2(zb_x_xc));
-    r.y_B = (S(1.0) / den) * zb_x_xc;
-    r.x_B = cross(r.y_B, r.z_B);
-  } else {
-    const Vec3<S> yc_x_zb = cross(y_C, r.z_B);
-    den = sqrt(norm2(yc_x_zb));
-    r.x_B = (S(1.0) / den) * yc_x_zb;
-    r.y_B = cross(r.z_B, r.x_B);
-  }
-  r.omega_x = -dot(r.y_B, in.j) * inv_c;
-  r.omega_y = dot(r.x_B, in.j) * inv_c;
-  if (firmware) {
-    // From x_C . y_B = 0 differentiated: psi' y_C . y_B + x_C . (-omega_z x_B + omega_x z_B) = 0.
-    const S yc_yb = dot(y_C, r.y_B);
-    const S xc_zb = dot(x_C, r.z_B);
-    r.omega_z = (in.yaw_rate * yc_yb + r.omega_x * xc_zb) / den;
-  } else {
-    r.omega_z = (in.yaw_rate * dot(x_C, r.x_B) + r.omega_y * dot(y_C, r.z_B)) / den;
-  }
 
   r.alpha_x = (-dot(r.y_B, in.s) - S(2.0) * c_dot * r.omega_x) * inv_c + r.omega_y * r.omega_z;
   r.alpha_y = (dot(r.x_B, in.s) - S(2.0) * c_dot * r.omega_y) * inv_c - r.omega_x * r.omega_z;

@@ -133,13 +133,17 @@ TEST(StretchUntilFeasible, ReportsFailureWhenNoScaleIsAccepted) {
 
 using cfplan::testing::demoLimits;
 
-TEST(FastestTimeNlp, ConstraintJacobianAndObjectiveGradientMatchCentralDifferences) {
+// The yaw-rate rows are the exact body yaw rate of either heading convention.
+class FastestTimeNlpHeading : public ::testing::TestWithParam<HeadingConvention> {};
+
+TEST_P(FastestTimeNlpHeading, ConstraintJacobianAndObjectiveGradientMatchCentralDifferences) {
   const MinSnapProblem problem(squareWithHold());
   const std::vector<double> durations{1.7, 2.1, 1.9, 2.4};
   FastestOptions options = demoLimits();
   options.limits.workspace_min_W = Eigen::Vector3d(-3.0, -3.0, 0.0);  // position rows too
   options.limits.workspace_max_W = Eigen::Vector3d(3.0, 3.0, 3.0);
   options.limits.yaw_rate_radps = 2.0;  // and yaw-rate rows on the yaw variables
+  options.limits.heading = GetParam();
   const NlpProblem nlp = fastestTimeNlp(problem, durations, problem.knotStates(durations), options, 0.3);
   ASSERT_EQ(nlp.problem(), "");
   const std::size_t n = static_cast<std::size_t>(nlp.variables), m = static_cast<std::size_t>(nlp.constraints);
@@ -172,6 +176,10 @@ TEST(FastestTimeNlp, ConstraintJacobianAndObjectiveGradientMatchCentralDifferenc
     EXPECT_NEAR(gradient[j], fd, 1e-5 * std::max(1.0, std::abs(fd))) << "objective, variable " << j;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(BothHeadings, FastestTimeNlpHeading,
+                         ::testing::Values(HeadingConvention::kFirmware, HeadingConvention::kSeed),
+                         [](const ::testing::TestParamInfo<HeadingConvention>& i) { return std::string(headingName(i.param)); });
 
 TEST(FastestTimeNlp, TransposedJacobianProductEqualsTheSparseJacobianAndSkipsZeroWeights) {
   const MinSnapProblem problem(squareWithHold());
