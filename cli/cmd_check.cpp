@@ -1,4 +1,5 @@
 // `cfplan check TRAJ...`: certified feasibility of trajectory files, for people and for CI.
+// A blob manifest is checked as the one flight its blobs make, plus its hand-overs.
 #include <CLI/CLI.hpp>
 
 #include <atomic>
@@ -102,6 +103,32 @@ std::pair<std::string, double> parseLimit(const std::string& text) {
   return {key, v};
 }
 
+// A hand-over must be at rest: the firmware holds the finished blob's end point at zero
+// velocity and acceleration until the next start arrives, so what the vehicle had there
+// becomes a step. The evaluator tests hold it to 1 cm/s; acceleration to the continuity
+// check's 0.5 m/s^2.
+constexpr double kHandoverSpeedLimit_mps = 0.01;
+constexpr double kHandoverAccelerationLimit_mps2 = 0.5;
+
+std::vector<LimitCheck> handoverChecks(const firmware::ManifestFlight& m, const Trajectory& flown) {
+  std::vector<std::size_t> pieces;
+  for (const auto& b : m.blobs) pieces.push_back(b.pieces);
+  LimitCheck speed{.name = "handover_speed", .limit = kHandoverSpeedLimit_mps, .unit = "m/s"};
+  LimitCheck accel{.name = "handover_acceleration", .limit = kHandoverAccelerationLimit_mps2, .unit = "m/s^2"};
+  auto worst = [](LimitCheck& c, double value, const firmware::Handover& h) {
+    if (value <= c.peak) return;
+    c.peak = c.attained = value;
+    c.time_s = h.time_s;
+    c.segment = h.join;
+  };
+  for (const firmware::Handover& h : firmware::handoversOf(flown, pieces)) {
+    worst(speed, h.speed_mps, h);
+    worst(accel, h.acceleration_mps2, h);
+  }
+  for (LimitCheck* c : {&speed, &accel}) c->verdict = c->peak <= c->limit ? Verdict::kSatisfied : Verdict::kViolated;
+  return {speed, accel};
+}
+
 FileResult checkOne(const std::string& path, const Setting& setting, const CheckOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   FileResult r;
@@ -126,6 +153,9 @@ FileResult checkOne(const std::string& path, const Setting& setting, const Check
     r.vehicle = vehicle.preset;
     r.report = checkFeasibility(flown, vehicle, limits, setting.workspace);
     if (setting.world) r.report.checks.push_back(geometry::certifyClearance(flown, *setting.world, setting.required_clearance_m));
+    if (loaded.manifest) {
+      for (const LimitCheck& c : handoverChecks(*loaded.manifest, flown)) r.report.checks.push_back(c);
+    }
     switch (r.report.overall()) {
       case Verdict::kSatisfied: r.status = FileStatus::kFeasible; break;
       case Verdict::kViolated: r.status = FileStatus::kInfeasible; break;
@@ -340,7 +370,7 @@ int runCheck(const CheckOptions& o, const GlobalOptions& g, std::ostream& out, s
 void setupCheck(CLI::App& app, RunState& state, std::ostream& out, std::ostream& err) {
   auto o = std::make_shared<CheckOptions>();
   CLI::App* cmd = app.add_subcommand("check", "certified feasibility check of trajectory files (CSV, poly4d, compressed, JSON)");
-  cmd->add_option("TRAJ", o->files, "trajectory files: .csv (Crazyswarm), .bin/.poly4d, .cbin/.compressed, .json")->required();
+  cmd->add_option("TRAJ", o->files, "trajectory files: .csv (Crazyswarm), .bin/.poly4d, .cbin/.compressed, .json, blob manifests (.manifest.json)")->required();
   cmd->add_option("--mission", o->mission, "take vehicle, limits and workspace from this mission file");
   cmd->add_option("--vehicle", o->vehicle, "vehicle preset: cf20, cf21 (default) or cf21bl");
   cmd->add_option("--limit", o->limits, "override a limit, KEY=VALUE with keys as in the mission's limits: (repeatable)");

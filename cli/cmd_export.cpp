@@ -52,6 +52,7 @@ int runExport(const ExportOptions& o, const GlobalOptions& g, std::ostream& out)
   firmware::WriteOptions w;
   w.metadata = in.metadata;
   w.memory.memory_bytes = o.memory_bytes;
+  w.memory.source = o.input;
   w.compressed.position_tolerance_m = o.tolerance_mm / 1000.0;
   w.compressed.yaw_tolerance_rad = o.yaw_tolerance_deg * std::numbers::pi / 180.0;
   w.header_symbol = o.symbol.empty() ? std::filesystem::path(o.output).stem().string() : o.symbol;
@@ -96,12 +97,12 @@ void setupExport(CLI::App& app, RunState& state, std::ostream& out, std::ostream
   (void)err;  // errors travel as exceptions to runMain, which prints them
   auto o = std::make_shared<ExportOptions>();
   CLI::App* cmd = app.add_subcommand("export", "convert a trajectory file (csv, poly4d, compressed, json) to another format");
-  cmd->add_option("TRAJ", o->input, "trajectory file: .csv, .bin/.poly4d, .cbin (compressed), .json")->required();
+  cmd->add_option("TRAJ", o->input, "trajectory file: .csv, .bin/.poly4d, .cbin (compressed), .json, or a blob manifest (.manifest.json)")->required();
   cmd->add_option("--to", o->to, "output format: poly4d, compressed, csv, json, header")->required();
-  cmd->add_option("-o,--output", o->output, "output file; blobs beyond the memory become OUT-<k>.ext plus OUT.manifest.json")
+  cmd->add_option("-o,--output", o->output, "output file; a flight longer than the memory becomes OUT-<k>.ext plus OUT.<format>.manifest.json")
       ->required();
   cmd->add_option("--from", o->from, "input format when the extension does not tell");
-  cmd->add_option("--memory-bytes", o->memory_bytes, "trajectory memory per blob, bytes (default 4096)")
+  cmd->add_option("--memory-bytes", o->memory_bytes, "trajectory memory, bytes (default 4096): longer flights are split into blobs of half of it")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--tolerance-mm", o->tolerance_mm, "compressed: refuse when the certified position deviation exceeds this (default 2)")
       ->check(CLI::PositiveNumber);

@@ -1,5 +1,6 @@
 // `cfplan info TRAJ [--json]`: pieces, duration, degree per axis, continuity at the joins,
-// bytes in each format, whether it fits the trajectory memory and how many blobs it needs.
+// bytes in each format, whether it fits the trajectory memory and how many blobs it needs;
+// for a blob manifest, the whole sequence as one flight with its blobs and hand-overs.
 #include <CLI/CLI.hpp>
 
 #include <memory>
@@ -35,7 +36,8 @@ int runInfo(const InfoOptions& o, const GlobalOptions& g, std::ostream& out) {
   firmware::CompressedOptions compressed;
   compressed.position_tolerance_m = o.tolerance_mm / 1000.0;
   compressed.yaw_tolerance_rad = o.yaw_tolerance_deg * std::numbers::pi / 180.0;
-  const firmware::TrajectoryInfo info = firmware::computeInfo(in.trajectory, memory, compressed);
+  firmware::TrajectoryInfo info = firmware::computeInfo(in.trajectory, memory, compressed);
+  info.manifest = in.manifest;  // a manifest: its blobs, regions and hand-overs as well
   if (g.json) {
     out << firmware::infoJson(info, o.input);
   } else if (!g.quiet) {
@@ -50,9 +52,9 @@ void setupInfo(CLI::App& app, RunState& state, std::ostream& out, std::ostream& 
   (void)err;  // errors travel as exceptions to runMain, which prints them
   auto o = std::make_shared<InfoOptions>();
   CLI::App* cmd = app.add_subcommand("info", "pieces, duration, continuity, bytes per format, memory fit of a trajectory file");
-  cmd->add_option("TRAJ", o->input, "trajectory file: .csv, .bin/.poly4d, .cbin (compressed), .json")->required();
+  cmd->add_option("TRAJ", o->input, "trajectory file: .csv, .bin/.poly4d, .cbin (compressed), .json, or a blob manifest (.manifest.json)")->required();
   cmd->add_option("--from", o->from, "input format when the extension does not tell");
-  cmd->add_option("--memory-bytes", o->memory_bytes, "trajectory memory per blob, bytes (default 4096)")
+  cmd->add_option("--memory-bytes", o->memory_bytes, "trajectory memory, bytes (default 4096): longer flights are split into blobs of half of it")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--tolerance-mm", o->tolerance_mm, "compressed tolerance used for the verdict (default 2)")
       ->check(CLI::PositiveNumber);

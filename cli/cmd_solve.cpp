@@ -13,6 +13,7 @@
 #include "cli/mission_reader.hpp"
 #include "cli/pipeline.hpp"
 #include "core/error.hpp"
+#include "export/info.hpp"
 #include "export/trajectory_io.hpp"
 
 namespace cfplan::cli {
@@ -109,6 +110,8 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
     const std::string path = (std::filesystem::path(dir) / (stemFor(mission) + extensionOf(f))).string();
     written.push_back(firmware::writeTrajectoryFile(path, plan.trajectory, f, w));
   }
+  // Says so when the flight fits one compressed blob but not one poly4d blob.
+  const std::optional<std::string> advice = firmware::computeInfo(plan.trajectory, w.memory).format_advice;
   plan.times.export_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_export).count();
   plan.times.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -148,6 +151,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
                   {"total", plan.times.total_s}}},
                 {"outputs", outputs},
                 {"exported_checks", exported_checks},
+                {"format_advice", advice ? Json(*advice) : Json(nullptr)},
                 {"seed", o.seed.value_or(mission.solver.seed)},
                 {"optimiser", plan.optimiser},
                 {"time_scale", plan.time_scale}};
@@ -177,6 +181,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
     for (const auto& f : r.files) out << " " << f.path << " (" << f.bytes << " B)";
     if (r.manifest_path) out << " " << *r.manifest_path;
   }
+  if (advice) out << "\n  choice     " << *advice;
   out << "\n  time       routes " << fmt(plan.times.routes_s, 3) << " s, order " << fmt(plan.times.order_s, 3) << " s, trajectory " << fmt(plan.times.trajectory_s, 3)
       << " s, verify " << fmt(plan.times.verify_s, 3) << " s, export " << fmt(plan.times.export_s, 3) << " s, total "
       << fmt(plan.times.total_s, 3) << " s\n";

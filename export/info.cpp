@@ -67,13 +67,12 @@ TrajectoryInfo computeInfo(const Trajectory& trajectory, const MemoryPlanOptions
         fp.bytes = trajectory.size() * kPoly4dPieceBytes;
         encodePoly4d(trajectory);  // refuses values beyond float32
         fp.fits = *fp.bytes <= memory.memory_bytes;
-        const std::size_t per_blob = poly4dPiecesPerBlob(memory.memory_bytes);
-        if (per_blob == 0) {
+        try {
+          fp.blobs = layoutBlobs(trajectory, std::vector<std::size_t>(trajectory.size(), kPoly4dPieceBytes), 0, f, memory).blobs.size();
+        } catch (const InputError& e) {
           fp.fits = false;
           fp.blobs = 0;
-          fp.problem = "the memory budget is smaller than one piece";
-        } else {
-          fp.blobs = (trajectory.size() + per_blob - 1) / per_blob;
+          fp.problem = e.what();
         }
       } else if (f == OutputFormat::kCompressed) {
         fp.firmware = true;
@@ -89,8 +88,10 @@ TrajectoryInfo computeInfo(const Trajectory& trajectory, const MemoryPlanOptions
                        fmt("%.4g", whole.yaw_deviation_bound_rad * 180.0 / std::numbers::pi) +
                        " deg exceeds the tolerance; export would refuse";
         }
+        std::vector<std::size_t> piece_bytes;
+        for (const auto& p : whole.pieces) piece_bytes.push_back(p.bytes);
         try {
-          fp.blobs = compressedBlobRanges(whole, memory.memory_bytes).size();
+          fp.blobs = layoutBlobs(pieces, piece_bytes, kCompressedStartBytes + kCompressedTerminatorBytes, f, memory).blobs.size();
         } catch (const InputError& e) {
           fp.fits = false;
           fp.blobs = 0;
@@ -107,7 +108,23 @@ TrajectoryInfo computeInfo(const Trajectory& trajectory, const MemoryPlanOptions
     }
     info.formats.push_back(fp);
   }
+  info.format_advice = formatAdvice(info.formats, info.compressed_within_tolerance);
   return info;
+}
+
+std::optional<std::string> formatAdvice(const std::vector<FormatFootprint>& formats, bool compressed_within_tolerance) {
+  const FormatFootprint* poly4d = nullptr;
+  const FormatFootprint* compressed = nullptr;
+  for (const auto& f : formats) {
+    if (f.format == OutputFormat::kPoly4d) poly4d = &f;
+    if (f.format == OutputFormat::kCompressed) compressed = &f;
+  }
+  if (!poly4d || !compressed || !poly4d->bytes || !compressed->bytes) return std::nullopt;
+  if (poly4d->fits || !compressed->fits || !compressed_within_tolerance) return std::nullopt;
+  std::string poly4d_part = std::to_string(*poly4d->bytes) + " bytes";
+  poly4d_part += poly4d->blobs > 1 ? ", " + std::to_string(poly4d->blobs) + " blobs with hand-overs at rest" : ", cannot be split";
+  return "fits one compressed blob (" + std::to_string(*compressed->bytes) + " bytes) but not one poly4d blob (" + poly4d_part +
+         "): fly the compressed table to avoid hand-overs (firmware 2026.08+ for a turning yaw)";
 }
 
 std::string infoJson(const TrajectoryInfo& info, const std::string& file) {
@@ -150,6 +167,29 @@ std::string infoJson(const TrajectoryInfo& info, const std::string& file) {
   c["yaw_tolerance_rad"] = info.compressed.yaw_tolerance_rad;
   c["within_tolerance"] = info.compressed_within_tolerance;
   doc["compressed"] = c;
+  doc["format_advice"] = info.format_advice ? nlohmann::ordered_json(*info.format_advice) : nlohmann::ordered_json();
+  if (info.manifest) {
+    const ManifestFlight& m = *info.manifest;
+    nlohmann::ordered_json mj;
+    mj["format"] = formatName(m.format);
+    mj["memory_bytes"] = m.memory_bytes;
+    auto regions = nlohmann::ordered_json::array();
+    for (const auto& r : m.regions) regions.push_back({{"offset", r.offset_bytes}, {"bytes", r.size_bytes}});
+    mj["regions"] = regions;
+    auto blobs = nlohmann::ordered_json::array();
+    for (const auto& b : m.blobs) {
+      blobs.push_back({{"file", b.file}, {"region", b.region}, {"trajectory_id", b.trajectory_id}, {"upload_offset", b.upload_offset},
+                       {"bytes", b.bytes}, {"pieces", b.pieces}, {"start_time_s", b.start_time_s}, {"duration_s", b.duration_s}});
+    }
+    mj["blobs"] = blobs;
+    auto handovers = nlohmann::ordered_json::array();
+    for (const auto& h : m.handovers) {
+      handovers.push_back({{"blob", h.blob}, {"time_s", h.time_s}, {"at_rest", h.at_rest}, {"speed_mps", h.speed_mps},
+                           {"acceleration_mps2", h.acceleration_mps2}});
+    }
+    mj["handovers"] = handovers;
+    doc["manifest"] = mj;
+  }
   return doc.dump(1) + "\n";
 }
 
@@ -182,6 +222,25 @@ std::string infoText(const TrajectoryInfo& info, const std::string& file) {
     }
     if (!f.problem.empty()) out += " (" + f.problem + ")";
     out += "\n";
+  }
+  if (info.format_advice) out += "  choice: " + *info.format_advice + "\n";
+  if (info.manifest) {
+    const ManifestFlight& m = *info.manifest;
+    out += "  manifest: " + std::to_string(m.blobs.size()) + " " + formatName(m.format) + " blob" + (m.blobs.size() == 1 ? "" : "s") +
+           " in " + std::to_string(m.regions.size()) + " region" + (m.regions.size() == 1 ? "" : "s") + " of the " +
+           std::to_string(m.memory_bytes) + "-byte trajectory memory\n";
+    for (std::size_t k = 0; k < m.blobs.size(); ++k) {
+      const ManifestBlob& b = m.blobs[k];
+      out += "    blob " + std::to_string(k) + ": " + b.file + ", region " + std::to_string(b.region) + " at offset " +
+             std::to_string(b.upload_offset) + ", id " + std::to_string(b.trajectory_id) + ", " + std::to_string(b.bytes) + " bytes, " +
+             std::to_string(b.pieces) + " pieces, t = " + fmt("%.6g", b.start_time_s) + " .. " + fmt("%.6g", b.start_time_s + b.duration_s) +
+             " s\n";
+    }
+    for (const Handover& h : m.handovers) {
+      out += "    hand-over " + std::to_string(h.blob) + " -> " + std::to_string(h.blob + 1) + " at t = " + fmt("%.6g", h.time_s) +
+             " s: " + (h.at_rest ? "at rest" : "NOT at rest") + " (speed " + fmt("%.3g", h.speed_mps) + " m/s, acceleration " +
+             fmt("%.3g", h.acceleration_mps2) + " m/s^2)\n";
+    }
   }
   return out;
 }

@@ -9,6 +9,7 @@
 #include "core/mission.hpp"
 #include "core/trajectory.hpp"
 #include "export/compressed.hpp"
+#include "export/manifest.hpp"
 #include "export/memory_plan.hpp"
 
 namespace cfplan::firmware {
@@ -20,7 +21,7 @@ struct FormatFootprint {
   std::string problem;               ///< why not, when bytes is empty (or why compressed would be refused)
   bool firmware = false;             ///< poly4d or compressed: subject to the memory budget
   bool fits = true;                  ///< firmware formats: within one budget
-  std::size_t blobs = 1;             ///< firmware formats: blobs needed
+  std::size_t blobs = 1;             ///< firmware formats: blobs needed (0: cannot be split)
 };
 
 /// The worst jump of one derivative order over the joins.
@@ -42,6 +43,11 @@ struct TrajectoryInfo {
   bool compressed_within_tolerance = false;
   MemoryPlanOptions memory;
   CompressedOptions compressed;
+  /// Set when the flight fits one compressed blob but not one poly4d blob: the sentence
+  /// that says so (solve and info print it).
+  std::optional<std::string> format_advice;
+  /// Set when the file read was a blob manifest: the sequence as it will be flown.
+  std::optional<ManifestFlight> manifest;
 };
 
 /// The degree of `p` over a piece of length `duration_s`: the highest k whose term
@@ -51,7 +57,12 @@ int effectiveDegree(const Polynomial& p, double duration_s);
 TrajectoryInfo computeInfo(const Trajectory& trajectory, const MemoryPlanOptions& memory = {},
                            const CompressedOptions& compressed = {});
 
-/// `{"file", "pieces", "duration_s", "degree": {...}, "continuity": {...}, "formats": [...], ...}`.
+/// formatAdvice of the footprints: fits one compressed blob (within its tolerance) but needs
+/// several poly4d blobs, or none.
+std::optional<std::string> formatAdvice(const std::vector<FormatFootprint>& formats, bool compressed_within_tolerance);
+
+/// `{"file", "pieces", "duration_s", "degree": {...}, "continuity": {...}, "formats": [...],
+/// "format_advice", ..., "manifest": {...} (manifests only)}`.
 std::string infoJson(const TrajectoryInfo& info, const std::string& file);
 
 /// The human-readable summary `cfplan info` prints.

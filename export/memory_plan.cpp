@@ -1,6 +1,8 @@
 #include "export/memory_plan.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 
 #include <nlohmann/json.hpp>
 
@@ -10,16 +12,70 @@
 namespace cfplan::firmware {
 namespace {
 
-std::size_t roundUpTo4(std::size_t n) { return (n + 3) / 4 * 4; }
+std::string seconds(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
 
-void assignSlots(MemoryPlan& plan) {
-  const std::size_t region_bytes = roundUpTo4(plan.options.memory_bytes);
-  plan.regions = std::clamp<std::size_t>(plan.options.trajectory_memory_bytes / region_bytes, 1, kTrajectorySlots);
-  for (std::size_t k = 0; k < plan.blobs.size(); ++k) {
-    const std::size_t region = k % plan.regions;
-    plan.blobs[k].trajectory_id = static_cast<int>(region);
-    plan.blobs[k].upload_offset = region * region_bytes;
+std::string named(const MemoryPlanOptions& options) { return options.source.empty() ? std::string() : options.source + ": "; }
+
+/// |d^order p / dt^order| at t is within the tolerance of zero. The scale is the sum of
+/// the magnitudes of the terms, which is what float rounding of the coefficients is
+/// relative to.
+bool derivativeNegligible(const Polynomial& p, double t, int order, const RestTolerance& tol) {
+  double value = 0.0, scale = 0.0;
+  for (int k = order; k < kPolynomialCoefficients; ++k) {
+    double factor = 1.0;
+    for (int m = 0; m < order; ++m) factor *= static_cast<double>(k - m);
+    const double term = factor * p.c[static_cast<std::size_t>(k)] * std::pow(t, k - order);
+    value += term;
+    scale += std::abs(term);
   }
+  return std::abs(value) <= tol.absolute + tol.relative * scale;
+}
+
+bool atRest(const Segment& s, double t, const RestTolerance& tol) {
+  for (const Polynomial& p : s.axes) {
+    for (int order = 1; order <= 3; ++order) {
+      if (!derivativeNegligible(p, t, order, tol)) return false;
+    }
+  }
+  return true;
+}
+
+/// Blob k in region k mod 2 under id k mod 2, at the region's start, with its upload window.
+void assignLayout(MemoryPlan& plan) {
+  for (std::size_t k = 0; k < plan.blobs.size(); ++k) {
+    Blob& b = plan.blobs[k];
+    b.region = k % plan.regions.size();
+    b.trajectory_id = static_cast<int>(b.region);
+    b.upload_offset = plan.regions[b.region].offset_bytes;
+    b.upload_before_s = b.start_time_s;
+    if (k >= 2) b.upload_after_s = plan.blobs[k - 1].start_time_s;
+  }
+}
+
+[[noreturn]] void refuseSplit(OutputFormat format, const MemoryPlanOptions& options, const Trajectory& pieces, const BlobSplit& split,
+                              std::size_t capacity, std::size_t overhead) {
+  const PieceRange r = *split.stuck;
+  const std::string what = named(options) + formatName(format) + ": ";
+  if (split.piece_too_big) {
+    throw InputError(what + "piece " + std::to_string(r.first) + " does not fit a region of " + std::to_string(capacity) +
+                     " bytes (half of the " + std::to_string(options.memory_bytes) +
+                     "-byte trajectory memory, with " + std::to_string(overhead) + " bytes of start point and terminator)");
+  }
+  // Why refuse instead of cutting anyway: at a hand-over the firmware holds the end point
+  // of the finished blob at zero velocity until the next start command arrives. Cut while
+  // moving, any latency is a velocity step of the full speed (1.16 m/s measured on the
+  // inventory mission), a jump the certificate never saw. `solve` places the rests itself.
+  throw InputError(what + "the flight needs " + std::to_string(capacity) + "-byte blobs (half of the " +
+                   std::to_string(options.memory_bytes) + "-byte trajectory memory, double-buffered), but pieces " +
+                   std::to_string(r.first) + ".." + std::to_string(r.last - 1) + " (t = " + seconds(pieces.startTime(r.first)) +
+                   " .. " + seconds(pieces.startTime(r.last)) +
+                   " s), as much as one blob holds, have no join where the vehicle is at rest (v = a = j = 0); a hand-over "
+                   "while moving would be a velocity jump when the next blob starts late. Plan the flight with stops (cfplan "
+                   "solve places them), or use a larger --memory-bytes if the firmware has more trajectory memory");
 }
 
 }  // namespace
@@ -46,74 +102,147 @@ double MemoryPlan::yawDeviationBound_rad() const {
   return worst;
 }
 
-std::vector<std::pair<std::size_t, std::size_t>> compressedBlobRanges(const CompressedEncoding& whole,
-                                                                      std::size_t memory_bytes) {
-  const std::size_t overhead = kCompressedStartBytes + kCompressedTerminatorBytes;
-  std::vector<std::pair<std::size_t, std::size_t>> ranges;
-  std::size_t first = 0;
-  while (first < whole.pieces.size()) {
-    std::size_t bytes = overhead;
-    std::size_t last = first;
-    while (last < whole.pieces.size() && bytes + whole.pieces[last].bytes <= memory_bytes) bytes += whole.pieces[last++].bytes;
-    if (last == first) {
-      throw InputError("memory budget of " + std::to_string(memory_bytes) + " bytes cannot hold compressed piece " +
-                       std::to_string(first) + " (" + std::to_string(overhead + whole.pieces[first].bytes) +
-                       " bytes with the start point and terminator)");
-    }
-    ranges.emplace_back(first, last);
-    first = last;
-  }
-  return ranges;
+std::size_t poly4dPiecesPerBlob(std::size_t memory_bytes) { return memory_bytes / kPoly4dPieceBytes; }
+
+std::size_t poly4dPiecesPerRegion(std::size_t memory_bytes) { return poly4dPiecesPerBlob(memory_bytes / kDoubleBufferRegions); }
+
+std::vector<MemoryRegion> doubleBufferRegions(OutputFormat format, std::size_t memory_bytes) {
+  const std::size_t size = format == OutputFormat::kPoly4d ? poly4dPiecesPerRegion(memory_bytes) * kPoly4dPieceBytes
+                                                           : memory_bytes / kDoubleBufferRegions / 4 * 4;
+  std::vector<MemoryRegion> regions;
+  for (std::size_t r = 0; r < kDoubleBufferRegions; ++r) regions.push_back({r * size, size});
+  return regions;
 }
 
-std::size_t poly4dPiecesPerBlob(std::size_t memory_bytes) { return memory_bytes / kPoly4dPieceBytes; }
+bool isRestJoin(const Trajectory& trajectory, std::size_t join, const RestTolerance& tolerance) {
+  if (join + 1 >= trajectory.size()) throw LogicError("isRestJoin: join " + std::to_string(join) + " out of range");
+  const Segment& left = trajectory.segment(join);
+  return atRest(left, left.duration_s, tolerance) && atRest(trajectory.segment(join + 1), 0.0, tolerance);
+}
+
+std::vector<bool> restJoins(const Trajectory& trajectory, const RestTolerance& tolerance) {
+  std::vector<bool> out;
+  for (std::size_t j = 0; j + 1 < trajectory.size(); ++j) out.push_back(isRestJoin(trajectory, j, tolerance));
+  return out;
+}
+
+BlobSplit splitAtJoins(const std::vector<std::size_t>& piece_bytes, const std::vector<bool>& may_cut_after,
+                       std::size_t overhead_bytes, std::size_t capacity_bytes) {
+  const std::size_t n = piece_bytes.size();
+  if (n > 0 && may_cut_after.size() != n - 1) throw LogicError("splitAtJoins: one flag per join expected");
+  BlobSplit split;
+  std::size_t first = 0;
+  while (first < n) {
+    std::size_t bytes = overhead_bytes;
+    std::size_t reach = first;  // pieces [first, reach) fit one blob
+    while (reach < n && bytes + piece_bytes[reach] <= capacity_bytes) bytes += piece_bytes[reach++];
+    if (reach == first) {
+      split.stuck = PieceRange{first, first + 1};
+      split.piece_too_big = true;
+      return split;
+    }
+    if (reach == n) {
+      split.blobs.push_back({first, n});
+      return split;
+    }
+    // The last permitted cut within reach packs this blob fullest.
+    std::size_t last = reach;
+    while (last > first && !may_cut_after[last - 1]) --last;
+    if (last == first) {
+      split.stuck = PieceRange{first, reach};
+      return split;
+    }
+    split.blobs.push_back({first, last});
+    first = last;
+  }
+  return split;
+}
+
+std::vector<std::size_t> poly4dRestJoins(std::size_t pieces, std::size_t memory_bytes) {
+  std::vector<std::size_t> joins;
+  const std::size_t per_region = poly4dPiecesPerRegion(memory_bytes);
+  if (pieces <= poly4dPiecesPerBlob(memory_bytes) || per_region == 0) return joins;
+  for (std::size_t end = per_region; end < pieces; end += per_region) joins.push_back(end - 1);
+  return joins;
+}
+
+BlobLayout layoutBlobs(const Trajectory& pieces, const std::vector<std::size_t>& piece_bytes, std::size_t overhead_bytes,
+                       OutputFormat format, const MemoryPlanOptions& options) {
+  std::size_t total = overhead_bytes;
+  for (std::size_t b : piece_bytes) total += b;
+  BlobLayout layout;
+  if (total <= options.memory_bytes) {
+    layout.regions = {{0, options.memory_bytes}};
+    layout.blobs.push_back({0, piece_bytes.size()});
+    return layout;
+  }
+  layout.regions = doubleBufferRegions(format, options.memory_bytes);
+  const std::size_t capacity = layout.regions[0].size_bytes;
+  const BlobSplit split = splitAtJoins(piece_bytes, restJoins(pieces), overhead_bytes, capacity);
+  if (split.stuck) refuseSplit(format, options, pieces, split, capacity, overhead_bytes);
+  layout.blobs = split.blobs;
+  return layout;
+}
 
 MemoryPlan planMemory(const Trajectory& trajectory, OutputFormat format, const MemoryPlanOptions& options,
                       const CompressedOptions& compressed) {
-  if (trajectory.empty()) throw InputError("memory plan: the trajectory has no pieces");
+  if (trajectory.empty()) throw InputError(named(options) + "memory plan: the trajectory has no pieces");
+  if (format != OutputFormat::kPoly4d && format != OutputFormat::kCompressed) {
+    throw InputError(std::string("memory planning applies to poly4d and compressed, not ") + formatName(format));
+  }
   MemoryPlan plan;
   plan.format = format;
   plan.options = options;
-  const std::size_t budget = options.memory_bytes;
+  const std::size_t memory = options.memory_bytes;
+
+  // Piece sizes, the blob overhead, and whether the whole flight fits one blob.
+  Trajectory pieces = trajectory;
+  std::vector<std::size_t> piece_bytes;
+  std::size_t overhead = 0;
+  std::optional<CompressedEncoding> whole;
+  std::vector<std::uint8_t> poly4d;
   if (format == OutputFormat::kPoly4d) {
-    const std::size_t per_blob = poly4dPiecesPerBlob(budget);
-    if (per_blob == 0) {
-      throw InputError("memory budget of " + std::to_string(budget) + " bytes is smaller than one poly4d piece (132 bytes)");
+    if (poly4dPiecesPerBlob(memory) == 0) {
+      throw InputError(named(options) + "memory of " + std::to_string(memory) +
+                       " bytes is smaller than one poly4d piece (132 bytes)");
     }
-    const std::vector<std::uint8_t> all = encodePoly4d(trajectory);
-    for (std::size_t first = 0; first < trajectory.size(); first += per_blob) {
-      Blob b;
-      b.first_piece = first;
-      b.piece_count = std::min(per_blob, trajectory.size() - first);
-      b.bytes.assign(all.begin() + static_cast<std::ptrdiff_t>(first * kPoly4dPieceBytes),
-                     all.begin() + static_cast<std::ptrdiff_t>((first + b.piece_count) * kPoly4dPieceBytes));
-      b.start_time_s = trajectory.startTime(first);
-      b.duration_s = trajectory.startTime(first + b.piece_count) - b.start_time_s;
-      plan.blobs.push_back(std::move(b));
-    }
-  } else if (format == OutputFormat::kCompressed) {
+    poly4d = encodePoly4d(trajectory);
+    piece_bytes.assign(trajectory.size(), kPoly4dPieceBytes);
+  } else {
     // Piece sizes depend only on the Bezier degrees, which come from the original, so one
-    // encoding of the whole trajectory tells where to cut.
-    // Blobs count the pieces of compressedPieces (long pieces cut for the format).
-    const Trajectory pieces = compressedPieces(trajectory);
-    const CompressedEncoding whole = planCompressed(pieces, 0, pieces.size(), compressed);
-    for (const auto& [first, last] : compressedBlobRanges(whole, budget)) {
-      Blob b;
-      b.first_piece = first;
-      b.piece_count = last - first;
-      CompressedEncoding enc = planCompressed(pieces, first, last, compressed);
-      requireWithinTolerance(enc, compressed, "compressed blob " + std::to_string(plan.blobs.size()));
-      if (enc.bytes.size() > budget) throw LogicError("compressed blob grew past the budget after re-encoding");
+    // encoding of the whole trajectory tells where to cut. Blobs count the pieces of
+    // compressedPieces (long pieces cut for the format).
+    pieces = compressedPieces(trajectory);
+    whole = planCompressed(pieces, 0, pieces.size(), compressed);
+    overhead = kCompressedStartBytes + kCompressedTerminatorBytes;
+    for (const auto& p : whole->pieces) piece_bytes.push_back(p.bytes);
+  }
+  const BlobLayout layout = layoutBlobs(pieces, piece_bytes, overhead, format, options);
+  plan.regions = layout.regions;
+  const std::vector<PieceRange>& ranges = layout.blobs;
+  for (const PieceRange& r : ranges) {
+    Blob b;
+    b.first_piece = r.first;
+    b.piece_count = r.size();
+    if (format == OutputFormat::kPoly4d) {
+      b.bytes.assign(poly4d.begin() + static_cast<std::ptrdiff_t>(r.first * kPoly4dPieceBytes),
+                     poly4d.begin() + static_cast<std::ptrdiff_t>(r.last * kPoly4dPieceBytes));
+      b.start_time_s = trajectory.startTime(r.first);
+      b.duration_s = trajectory.startTime(r.last) - b.start_time_s;
+    } else {
+      CompressedEncoding enc = ranges.size() == 1 ? *whole : planCompressed(pieces, r.first, r.last, compressed);
+      const std::string what = named(options) + (ranges.size() == 1 ? std::string("compressed")
+                                                                      : "compressed blob " + std::to_string(plan.blobs.size()));
+      requireWithinTolerance(enc, compressed, what);
+      if (enc.bytes.size() > plan.regions[0].size_bytes) throw LogicError("compressed blob grew past its region after re-encoding");
       b.bytes = enc.bytes;
       b.start_time_s = enc.start_time_s;
       b.duration_s = enc.duration_s;
       b.compressed = std::move(enc);
-      plan.blobs.push_back(std::move(b));
     }
-  } else {
-    throw InputError(std::string("memory planning applies to poly4d and compressed, not ") + formatName(format));
+    plan.blobs.push_back(std::move(b));
   }
-  assignSlots(plan);
+  assignLayout(plan);
   return plan;
 }
 
@@ -121,14 +250,17 @@ std::string manifestJson(const MemoryPlan& plan, const std::vector<std::string>&
   if (files.size() != plan.blobs.size()) throw LogicError("manifestJson: one file name per blob expected");
   nlohmann::ordered_json doc;
   doc["format"] = "cfplan-blob-manifest";
-  doc["version"] = 1;
+  doc["version"] = kManifestVersion;
   doc["cfplan_version"] = CFPLAN_VERSION;
   doc["trajectory_format"] = formatName(plan.format);
   doc["firmware_type"] = plan.format == OutputFormat::kPoly4d ? 0 : 1;
   doc["memory_bytes"] = plan.options.memory_bytes;
-  doc["trajectory_memory_bytes"] = plan.options.trajectory_memory_bytes;
-  doc["regions"] = plan.regions;
-  doc["double_buffered"] = plan.regions >= 2;
+  doc["double_buffered"] = plan.doubleBuffered();
+  auto regions = nlohmann::ordered_json::array();
+  for (std::size_t r = 0; r < plan.regions.size(); ++r) {
+    regions.push_back({{"index", r}, {"offset", plan.regions[r].offset_bytes}, {"bytes", plan.regions[r].size_bytes}});
+  }
+  doc["regions"] = regions;
   double total = 0.0;
   std::size_t pieces = 0;
   for (const auto& b : plan.blobs) {
@@ -151,12 +283,15 @@ std::string manifestJson(const MemoryPlan& plan, const std::vector<std::string>&
     e["bytes"] = b.bytes.size();
     e["pieces"] = b.piece_count;
     e["first_piece"] = b.first_piece;
-    e["duration_s"] = b.duration_s;
-    e["start_time_s"] = b.start_time_s;
+    e["region"] = b.region;
     e["trajectory_id"] = b.trajectory_id;
     e["upload_offset"] = b.upload_offset;
     // The define command's n_pieces: used by poly4d, ignored by the firmware for compressed.
     e["n_pieces"] = b.piece_count;
+    e["start_time_s"] = b.start_time_s;
+    e["duration_s"] = b.duration_s;
+    e["upload_after_s"] = b.upload_after_s ? nlohmann::ordered_json(*b.upload_after_s) : nlohmann::ordered_json();
+    e["upload_before_s"] = b.upload_before_s;
     if (b.compressed) {
       e["position_deviation_bound_m"] = b.compressed->position_deviation_bound_m;
       e["yaw_deviation_bound_rad"] = b.compressed->yaw_deviation_bound_rad;

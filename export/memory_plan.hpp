@@ -1,6 +1,17 @@
 #pragma once
-// Splitting a trajectory into blobs that each fit the Crazyflie's trajectory memory, and
-// the manifest a host script needs to upload and start them one after another.
+// Splitting a trajectory into blobs that the Crazyflie can fly one after another, and the
+// manifest a host script needs to upload, define and start them.
+//
+// The firmware reads the trajectory memory live at every evaluation (firmware-formats.md
+// section 2), so a blob must never be written into bytes that the flying blob occupies,
+// and it holds the end point of a finished trajectory at zero velocity until the next
+// start command arrives. Hence:
+// - a flight that fits the memory stays one blob (region 0, offset 0, id 0);
+// - a longer one is double-buffered: two regions of at most half the memory, blob k in
+//   region k mod 2 under trajectory id k mod 2, so the host uploads blob k + 1 while blob k
+//   flies;
+// - blobs are cut only at joins where the vehicle is at rest (v = a = j = 0, yaw rates too),
+//   so that a start that comes late (radio latency) is a pause, not a velocity step.
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -16,10 +27,24 @@ namespace cfplan::firmware {
 
 inline constexpr std::size_t kTrajectoryMemoryBytes = 4096;
 inline constexpr int kTrajectorySlots = 31;  ///< ids 0..30
+inline constexpr std::size_t kDoubleBufferRegions = 2;
+/// Version of the manifest layout (2: double-buffered regions, rest hand-overs, one
+/// manifest per format named NAME.<format>.manifest.json).
+inline constexpr int kManifestVersion = 2;
 
 struct MemoryPlanOptions {
-  std::size_t memory_bytes = kTrajectoryMemoryBytes;             ///< budget of one blob
-  std::size_t trajectory_memory_bytes = kTrajectoryMemoryBytes;  ///< the firmware's whole buffer
+  /// The trajectory memory the blobs may use (the firmware's is 4096 bytes). A flight that
+  /// fits it is one blob; a longer one is split into blobs of at most half of it.
+  std::size_t memory_bytes = kTrajectoryMemoryBytes;
+  /// Names the trajectory in error messages (the input file); empty: not named.
+  std::string source;
+};
+
+/// Pieces [first, last) of a trajectory.
+struct PieceRange {
+  std::size_t first = 0;
+  std::size_t last = 0;
+  std::size_t size() const { return last - first; }
 };
 
 /// One upload: consecutive pieces, encoded on their own.
@@ -29,20 +54,30 @@ struct Blob {
   std::vector<std::uint8_t> bytes;
   double start_time_s = 0.0;   ///< within the mission: start it when the previous blob ends
   double duration_s = 0.0;
-  int trajectory_id = 0;       ///< suggested slot for the define command
-  std::size_t upload_offset = 0;  ///< suggested byte offset in the trajectory memory
+  std::size_t region = 0;      ///< k mod 2 when double-buffered
+  int trajectory_id = 0;       ///< the define/start commands' id: k mod 2 when double-buffered
+  std::size_t upload_offset = 0;  ///< byte offset in the trajectory memory (the region's start)
+  /// The upload window in mission time: the region is free once blob k - 1 has been started
+  /// (blob k - 2, its previous tenant, is then no longer read); nothing for blobs 0 and 1,
+  /// whose regions are free before take-off.
+  std::optional<double> upload_after_s;
+  double upload_before_s = 0.0;  ///< blob k must be uploaded and defined before it starts
   std::optional<CompressedEncoding> compressed;  ///< certificate, compressed blobs only
+};
+
+/// One part of the trajectory memory.
+struct MemoryRegion {
+  std::size_t offset_bytes = 0;
+  std::size_t size_bytes = 0;
 };
 
 struct MemoryPlan {
   OutputFormat format = OutputFormat::kPoly4d;  ///< poly4d or compressed
   MemoryPlanOptions options;
-  /// Regions of the budget (rounded up to 4 bytes) that fit the trajectory memory side by
-  /// side. With two or more, consecutive blobs alternate, so the next one can be uploaded
-  /// while the current one flies; with one, the host uploads each after the previous ends.
-  std::size_t regions = 1;
+  std::vector<MemoryRegion> regions;  ///< one (the whole memory) or two (double-buffered)
   std::vector<Blob> blobs;
 
+  bool doubleBuffered() const { return regions.size() > 1; }
   std::size_t totalBytes() const;
   double positionDeviationBound_m() const;  ///< compressed only (0 for poly4d)
   double yawDeviationBound_rad() const;
@@ -51,23 +86,84 @@ struct MemoryPlan {
 /// Pieces of 132 bytes that fit `memory_bytes` (31 for 4096).
 std::size_t poly4dPiecesPerBlob(std::size_t memory_bytes);
 
-/// Piece ranges [first, last) of the fewest consecutive compressed blobs within
-/// `memory_bytes`, from an encoding of the whole trajectory (piece sizes do not change
-/// when a range is encoded on its own). Throws InputError when one piece alone is too big.
-std::vector<std::pair<std::size_t, std::size_t>> compressedBlobRanges(const CompressedEncoding& whole,
-                                                                      std::size_t memory_bytes);
+/// The regions of a double-buffered plan: poly4d regions hold whole pieces, so that their
+/// offsets are multiples of 132 (Crazyswarm2's uploadTrajectory takes a piece offset) and
+/// of 4 (the firmware casts the bytes to floats): 2 x 15 pieces = 2 x 1980 bytes for 4096.
+/// Compressed regions are half the memory rounded down to 4 bytes (2 x 2048).
+std::vector<MemoryRegion> doubleBufferRegions(OutputFormat format, std::size_t memory_bytes);
 
-/// Greedy split into the fewest consecutive blobs within the budget. Compressed blobs use
-/// the mission's millisecond grid and get their own start point, so each is checked against
-/// the tolerance on its own. Throws InputError when one piece alone does not fit the budget,
-/// when the format is not poly4d or compressed, or (compressed) when a blob is not within
-/// the tolerance.
+/// The rule for planners: the most poly4d pieces one double-buffered blob holds,
+/// floor(floor(memory / 2) / 132) = 15 for 4096 bytes. A flight of more pieces than
+/// poly4dPiecesPerBlob(memory) needs a rest join within every this many pieces.
+std::size_t poly4dPiecesPerRegion(std::size_t memory_bytes);
+
+/// Rest at a join: within these, velocity, acceleration and jerk (and the yaw rates) on
+/// both sides count as zero. Relative to the sum of the magnitudes of the polynomial's
+/// terms at that point (float32 coefficients evaluate to about 1e-7 of it), plus an
+/// absolute floor for terms that are all zero.
+struct RestTolerance {
+  double relative = 1e-6;
+  double absolute = 1e-9;  ///< m/s^k (rad/s^k for yaw)
+};
+
+/// True when the vehicle is at rest where piece `join` ends and piece `join + 1` starts.
+bool isRestJoin(const Trajectory& trajectory, std::size_t join, const RestTolerance& tolerance = {});
+
+/// isRestJoin for every join (size() - 1 entries).
+std::vector<bool> restJoins(const Trajectory& trajectory, const RestTolerance& tolerance = {});
+
+/// How a sequence of pieces was cut into blobs.
+struct BlobSplit {
+  std::vector<PieceRange> blobs;
+  /// Set when no split exists: the pieces that one blob starting at the last cut could
+  /// hold, none of whose joins may be cut. With `piece_too_big`, piece stuck->first alone
+  /// is larger than the capacity.
+  std::optional<PieceRange> stuck;
+  bool piece_too_big = false;
+};
+
+/// Greedy split of pieces with the given sizes into the fewest blobs of at most
+/// `capacity_bytes` (each blob also carries `overhead_bytes`), ending a blob only after a
+/// piece i with `may_cut_after[i]` (size = pieces - 1). Each blob is packed as full as a
+/// permitted cut allows, which gives the fewest blobs. The planner can call it with the
+/// joins where it could stop to learn which ones must become rests.
+BlobSplit splitAtJoins(const std::vector<std::size_t>& piece_bytes, const std::vector<bool>& may_cut_after,
+                       std::size_t overhead_bytes, std::size_t capacity_bytes);
+
+/// For the planner: the joins (join i is between piece i and i + 1) that must be rest joins
+/// for a flight of `pieces` poly4d pieces to be flown blob by blob within `memory_bytes`:
+/// none when it fits one blob, else after every poly4dPiecesPerRegion pieces (14, 29, 44,
+/// ... for 4096 bytes). Rests there also serve the compressed format, whose pieces are
+/// smaller (at most 59 bytes, so a 2048-byte region holds at least 34).
+std::vector<std::size_t> poly4dRestJoins(std::size_t pieces, std::size_t memory_bytes);
+
+/// Where planMemory cuts `pieces` (compressed: compressedPieces of the trajectory), whose
+/// encoded sizes are `piece_bytes` plus `overhead_bytes` per blob.
+struct BlobLayout {
+  std::vector<MemoryRegion> regions;
+  std::vector<PieceRange> blobs;
+};
+
+/// One blob in one region when everything fits options.memory_bytes, else the
+/// double-buffered regions and splitAtJoins at the rest joins. Throws InputError as
+/// planMemory does when no split exists.
+BlobLayout layoutBlobs(const Trajectory& pieces, const std::vector<std::size_t>& piece_bytes, std::size_t overhead_bytes,
+                       OutputFormat format, const MemoryPlanOptions& options);
+
+/// One blob when the whole trajectory fits options.memory_bytes; otherwise double-buffered
+/// blobs cut at rest joins. Compressed blobs use the mission's millisecond grid and get
+/// their own start point, so each is checked against the tolerance on its own. Throws
+/// InputError (naming options.source) when a piece alone does not fit a region, when the
+/// trajectory must be split but has no rest join within reach (the message gives the piece
+/// range and times), when the format is not poly4d or compressed, or (compressed) when a
+/// blob is not within the tolerance.
 MemoryPlan planMemory(const Trajectory& trajectory, OutputFormat format, const MemoryPlanOptions& options = {},
                       const CompressedOptions& compressed = {});
 
-/// JSON manifest: one entry per blob with file, format, bytes, pieces, duration, suggested
-/// trajectory id and upload offset, and start time within the mission. `files[i]` names
-/// blob i's file as the host should see it.
+/// JSON manifest (version 2): the memory, its regions and per blob the file, format, bytes,
+/// pieces, region, trajectory id, upload offset, start time and duration within the mission
+/// and the upload window. `files[i]` names blob i's file as the host should see it (beside
+/// the manifest).
 std::string manifestJson(const MemoryPlan& plan, const std::vector<std::string>& files);
 
 }  // namespace cfplan::firmware

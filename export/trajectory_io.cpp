@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <set>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -20,6 +21,57 @@ std::string lowerExtension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return ext;
+}
+
+bool isFile(const std::filesystem::path& p) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(p, ec);
+}
+
+/// Files an earlier solve/export into the same folder, with the same stem and format, may
+/// have left: the single file, `<stem>-<k><ext>` blobs (consecutive from 0, and any its
+/// manifest lists), its manifest, and a version-1 `<stem>.manifest.json` of this format.
+/// Only names cfplan itself writes are candidates, never what a manifest lists otherwise.
+std::vector<std::string> earlierOutputs(const std::string& path, OutputFormat format) {
+  namespace fs = std::filesystem;
+  const fs::path p(path);
+  const fs::path folder = p.parent_path();
+  const std::string stem = p.stem().string(), ext = p.extension().string();
+  std::set<std::string> names;
+  names.insert(p.filename().string());
+  auto blob = [&](std::size_t k) { return stem + "-" + std::to_string(k) + ext; };
+  for (std::size_t k = 0; isFile(folder / blob(k)); ++k) names.insert(blob(k));
+  const std::string manifest = manifestPathFor(path, format);
+  if (isFile(manifest)) {
+    names.insert(fs::path(manifest).filename().string());
+    try {
+      for (const std::string& n : manifestFileNames(readFile(manifest))) {
+        const std::string head = stem + "-";
+        const bool blob_name = n.size() > head.size() + ext.size() && n.compare(0, head.size(), head) == 0 &&
+                               n.compare(n.size() - ext.size(), ext.size(), ext) == 0 &&
+                               std::all_of(n.begin() + static_cast<std::ptrdiff_t>(head.size()),
+                                           n.end() - static_cast<std::ptrdiff_t>(ext.size()),
+                                           [](char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; });
+        if (blob_name) names.insert(n);
+      }
+    } catch (const Error&) {
+      // An unreadable old manifest is replaced anyway; its blobs were found by name above.
+    }
+  }
+  const fs::path legacy = folder / (stem + ".manifest.json");
+  if (isFile(legacy)) {
+    try {
+      const std::string text = readFile(legacy.string());
+      if (manifestTrajectoryFormat(text) == formatName(format)) names.insert(legacy.filename().string());
+    } catch (const Error&) {
+      // Not a manifest cfplan can read: not one of ours to remove.
+    }
+  }
+  std::vector<std::string> out;
+  for (const std::string& n : names) {
+    if (isFile(folder / n)) out.push_back((folder / n).lexically_normal().string());
+  }
+  return out;
 }
 
 }  // namespace
@@ -59,7 +111,21 @@ LoadedTrajectory readTrajectoryFile(const std::string& path, std::optional<Outpu
     throw InputError(path + ": cannot tell the format from the extension `" + lowerExtension(path) +
                      "` (expected .csv, .bin, .poly4d, .cbin, .json); use --from FORMAT");
   }
-  return parseTrajectory(readFile(path), *format, path);
+  const std::string content = readFile(path);
+  if (*format == OutputFormat::kJson &&
+      (isManifestName(path) || (content.find("cfplan-blob-manifest") != std::string::npos && looksLikeManifest(content)))) {
+    LoadedTrajectory out;
+    out.manifest = readManifest(path, content);
+    out.trajectory = out.manifest->flight;
+    out.format = out.manifest->format;
+    return out;
+  }
+  return parseTrajectory(content, *format, path);
+}
+
+std::string manifestPathFor(const std::string& path, OutputFormat format) {
+  const std::filesystem::path p(path);
+  return (p.parent_path() / (p.stem().string() + "." + formatName(format) + ".manifest.json")).string();
 }
 
 std::string serialiseTrajectory(const Trajectory& trajectory, OutputFormat format, const WriteOptions& options) {
@@ -69,7 +135,7 @@ std::string serialiseTrajectory(const Trajectory& trajectory, OutputFormat forma
     case OutputFormat::kCompressed: return toString(encodeCompressed(trajectory, options.compressed).bytes);
     case OutputFormat::kCsv: return writeCsv(trajectory);
     case OutputFormat::kJson: return writeJsonTrajectory(trajectory, options.metadata);
-    case OutputFormat::kHeader: return writeCHeader(trajectory, options.metadata, options.header_symbol);
+    case OutputFormat::kHeader: return writeCHeader(trajectory, options.metadata, options.header_symbol, options.memory);
   }
   throw LogicError("serialiseTrajectory: unknown format");
 }
@@ -83,7 +149,9 @@ WriteResult writeTrajectoryFile(const std::string& path, const Trajectory& traje
     result.files.push_back({path, format, content.size()});
     return result;
   }
-  const MemoryPlan plan = planMemory(trajectory, format, options.memory, options.compressed);
+  MemoryPlanOptions memory = options.memory;
+  if (memory.source.empty()) memory.source = path;
+  const MemoryPlan plan = planMemory(trajectory, format, memory, options.compressed);
   result.blobs = plan.blobs.size();
   if (format == OutputFormat::kCompressed) {
     result.position_deviation_bound_m = plan.positionDeviationBound_m();
@@ -102,14 +170,29 @@ WriteResult writeTrajectoryFile(const std::string& path, const Trajectory& traje
       names.push_back(name);
     }
   }
+  const bool with_manifest = plan.blobs.size() > 1 || options.always_write_manifest;
+  const std::string manifest = manifestPathFor(path, format);
+  std::vector<std::string> stale = earlierOutputs(path, format);
+
+  StagedFiles staged;
   for (std::size_t k = 0; k < plan.blobs.size(); ++k) {
-    writeFileAtomically(paths[k], toString(plan.blobs[k].bytes));
+    staged.stage(paths[k], toString(plan.blobs[k].bytes));
     result.files.push_back({paths[k], format, plan.blobs[k].bytes.size()});
   }
-  if (plan.blobs.size() > 1 || options.always_write_manifest) {
-    const std::string manifest = (p.parent_path() / (p.stem().string() + ".manifest.json")).string();
-    writeFileAtomically(manifest, manifestJson(plan, names));
+  if (with_manifest) {
+    staged.stage(manifest, manifestJson(plan, names));
     result.manifest_path = manifest;
+  }
+  staged.commit();
+
+  std::set<std::string> written;
+  for (const std::string& w : paths) written.insert(std::filesystem::path(w).lexically_normal().string());
+  if (with_manifest) written.insert(std::filesystem::path(manifest).lexically_normal().string());
+  for (const std::string& old : stale) {
+    if (written.count(old) != 0) continue;
+    std::error_code ec;
+    std::filesystem::remove(old, ec);
+    if (ec) throw OutputError(old + ": cannot remove this stale output of an earlier run: " + ec.message());
   }
   return result;
 }

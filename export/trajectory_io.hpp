@@ -9,6 +9,7 @@
 #include "core/trajectory.hpp"
 #include "export/compressed.hpp"
 #include "export/json_trajectory.hpp"
+#include "export/manifest.hpp"
 #include "export/memory_plan.hpp"
 
 namespace cfplan::firmware {
@@ -20,13 +21,17 @@ std::optional<OutputFormat> formatFromExtension(const std::string& path);
 struct LoadedTrajectory {
   Trajectory trajectory;
   TrajectoryMetadata metadata;  ///< only the JSON format carries any
-  OutputFormat format = OutputFormat::kJson;
+  OutputFormat format = OutputFormat::kJson;  ///< a manifest's: the blobs' format
+  /// Set when the file was a blob manifest: the trajectory is then the whole sequence.
+  std::optional<ManifestFlight> manifest;
 };
 
 /// Reads `bytes` (the contents of `source`) in `format`; a header cannot be read back.
 LoadedTrajectory parseTrajectory(const std::string& bytes, OutputFormat format, const std::string& source);
 
-/// Reads a trajectory file in the format its extension implies, or `forced`. Throws
+/// Reads a trajectory file in the format its extension implies, or `forced`. A blob
+/// manifest (a name ending in .manifest.json, or JSON whose format is
+/// "cfplan-blob-manifest") is read as the whole flight, see readManifest. Throws
 /// InputError naming the file for an unknown extension or unreadable content.
 LoadedTrajectory readTrajectoryFile(const std::string& path, std::optional<OutputFormat> forced = std::nullopt);
 
@@ -52,14 +57,21 @@ struct WriteResult {
   std::optional<double> yaw_deviation_bound_rad;
 };
 
-/// The content of `format` for the whole trajectory in one file (firmware formats: one
-/// blob, however large; compressed refuses beyond the tolerance).
+/// The content of `format` for the whole trajectory in one file (poly4d and compressed:
+/// one blob, however large; compressed refuses beyond the tolerance; header: one array per
+/// blob of the poly4d memory plan, see writeCHeader).
 std::string serialiseTrajectory(const Trajectory& trajectory, OutputFormat format, const WriteOptions& options);
 
-/// Writes `trajectory` to `path` in `format`, atomically (temp file + rename). poly4d and
-/// compressed trajectories that do not fit options.memory are split into blobs named
-/// `<stem>-<k><ext>` beside `path`, with `<stem>.manifest.json`. Throws InputError for
-/// input that the format cannot hold and OutputError when a file cannot be written.
+/// `<stem>.<format>.manifest.json` beside `path`: one manifest per firmware format.
+std::string manifestPathFor(const std::string& path, OutputFormat format);
+
+/// Writes `trajectory` to `path` in `format`, atomically (temp files, then renames). poly4d
+/// and compressed trajectories that do not fit options.memory are split into blobs named
+/// `<stem>-<k><ext>` beside `path`, with manifestPathFor(path, format). Files of an earlier
+/// output with the same stem and format that the new one does not have (blobs beyond the
+/// new count, the single file, the manifest) are removed, so the manifest and the files
+/// agree. Throws InputError for input that the format cannot hold (nothing is written
+/// then) and OutputError when a file cannot be written or removed.
 WriteResult writeTrajectoryFile(const std::string& path, const Trajectory& trajectory, OutputFormat format,
                                 const WriteOptions& options);
 

@@ -7,9 +7,15 @@
 // - compressed: a play-head that moves on while t >= the current piece's end (the later
 //   piece wins), decodes each piece from the previous piece's end evaluated in float32,
 //   rewinds when t goes back, and holds the end point after the terminator.
+// - FwCommander: the 4096-byte trajectory memory and the high-level commander's define and
+//   start commands. Poly4d pieces are read from the memory at every evaluation and
+//   compressed ones at every piece change, so writing into a flying region shows.
 #include <array>
 #include <cstdint>
 #include <cstring>
+#include <optional>
+#include <stdexcept>
+#include <utility>
 #include <vector>
 
 namespace cfplan::test {
@@ -91,7 +97,11 @@ inline FwSetpoint fwEvalPoly4d(const std::vector<FwPiece>& pieces, float t) {
 /// The compressed format's play-back.
 class FwCompressedPlayer {
  public:
-  explicit FwCompressedPlayer(std::vector<std::uint8_t> bytes) : bytes_(std::move(bytes)) { rewind(); }
+  explicit FwCompressedPlayer(std::vector<std::uint8_t> bytes) : owned_(std::move(bytes)), bytes_(owned_.data()) { rewind(); }
+  /// Plays bytes in live memory: what is there at each piece change is what is decoded.
+  explicit FwCompressedPlayer(const std::uint8_t* live) : bytes_(live) { rewind(); }
+  FwCompressedPlayer(const FwCompressedPlayer&) = delete;
+  FwCompressedPlayer& operator=(const FwCompressedPlayer&) = delete;
 
   FwSetpoint evaluate(float t) {
     if (t < piece_start_) rewind();
@@ -176,12 +186,73 @@ class FwCompressedPlayer {
     offset_ = at;
   }
 
-  std::vector<std::uint8_t> bytes_;
+  std::vector<std::uint8_t> owned_;
+  const std::uint8_t* bytes_ = nullptr;
   std::size_t offset_ = 8;
   float end_[4] = {};
   float piece_start_ = 0.0f;
   bool finished_ = false;
   FwPiece piece_;
+};
+
+/// The trajectory memory and the high-level commander (crtp_commander_high_level.c,
+/// planner.c): define gives an id a type, an offset and a piece count; start plays it from
+/// the current time; after the end the last point is held with zero derivatives until the
+/// next start. Nothing is copied at define or start: evaluation reads the live memory.
+class FwCommander {
+ public:
+  static constexpr std::size_t kMemoryBytes = 4096;
+
+  /// A memory write; the firmware refuses writes past the end (EIO).
+  void write(std::size_t offset, const std::vector<std::uint8_t>& bytes) {
+    if (offset + bytes.size() > kMemoryBytes) throw std::out_of_range("FwCommander: write past the trajectory memory");
+    std::memcpy(memory_.data() + offset, bytes.data(), bytes.size());
+  }
+
+  void define(int id, int type, std::size_t offset, int n_pieces) {
+    if (id < 0 || id >= 31) throw std::out_of_range("FwCommander: trajectory id outside 0..30");
+    definitions_[static_cast<std::size_t>(id)] = Definition{type, offset, n_pieces};
+  }
+
+  void start(int id, float now_s) {
+    const auto& d = definitions_.at(static_cast<std::size_t>(id));
+    if (!d) return;  // an undefined id does nothing (and still answers OK)
+    active_ = *d;
+    t_begin_ = now_s;
+    if (d->type == 1) player_.emplace(memory_.data() + d->offset);
+  }
+
+  /// The setpoint at absolute time `now_s`; nothing before the first start.
+  std::optional<FwSetpoint> evaluate(float now_s) {
+    if (!active_) return std::nullopt;
+    const float t = now_s - t_begin_;
+    if (active_->type == 0) {
+      std::vector<FwPiece> pieces(static_cast<std::size_t>(active_->n_pieces));
+      for (std::size_t i = 0; i < pieces.size(); ++i) {
+        float raw[33];
+        std::memcpy(raw, memory_.data() + active_->offset + 132 * i, sizeof raw);
+        for (int a = 0; a < 4; ++a) {
+          for (int k = 0; k < 8; ++k) pieces[i].c[a][k] = raw[8 * a + k];
+        }
+        pieces[i].duration = raw[32];
+      }
+      return fwEvalPoly4d(pieces, t);
+    }
+    return player_->evaluate(t);
+  }
+
+ private:
+  struct Definition {
+    int type = 0;
+    std::size_t offset = 0;
+    int n_pieces = 0;
+  };
+
+  std::array<std::uint8_t, kMemoryBytes> memory_{};
+  std::array<std::optional<Definition>, 31> definitions_{};
+  std::optional<Definition> active_;
+  float t_begin_ = 0.0f;
+  std::optional<FwCompressedPlayer> player_;
 };
 
 }  // namespace cfplan::test

@@ -122,4 +122,31 @@ inline Trajectory randomSmoothTrajectory(std::mt19937_64& rng, std::size_t piece
   return Trajectory(std::move(segments));
 }
 
+/// Like randomSmoothTrajectory (C3, all four axes Hermite), but at rest (v = a = j = 0 on
+/// every axis, yaw too) after every piece i with (i + 1) % rest_every == 0: the stop knots
+/// a planner places so that the flight can be cut into blobs there.
+inline Trajectory randomTrajectoryWithRests(std::mt19937_64& rng, std::size_t pieces, std::size_t rest_every) {
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), duration(0.4, 2.5);
+  std::array<std::array<double, 4>, 4> left{};
+  for (int a = 0; a < 4; ++a) left[static_cast<std::size_t>(a)] = {a == 2 ? 1.0 : 0.0, 0.0, 0.0, 0.0};
+  std::vector<Segment> segments;
+  for (std::size_t i = 0; i < pieces; ++i) {
+    Segment s;
+    s.duration_s = duration(rng);
+    const bool rest = (i + 1) % rest_every == 0 || i + 1 == pieces;
+    for (int a = 0; a < 4; ++a) {
+      const auto ua = static_cast<std::size_t>(a);
+      const double centre = a == 2 ? 1.2 : 0.0;
+      const double limit = a == 3 ? 3.0 : (a == 2 ? 0.8 : 2.0);
+      const double next = std::clamp(left[ua][0] + 0.6 * s.duration_s * unit(rng), centre - limit, centre + limit);
+      const std::array<double, 4> right =
+          rest ? std::array<double, 4>{next, 0.0, 0.0, 0.0} : std::array<double, 4>{next, 0.6 * unit(rng), 1.0 * unit(rng), 2.0 * unit(rng)};
+      s.axes[ua] = hermite7(left[ua], right, s.duration_s);
+      left[ua] = right;
+    }
+    segments.push_back(s);
+  }
+  return Trajectory(std::move(segments));
+}
+
 }  // namespace cfplan::test
