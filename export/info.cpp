@@ -214,7 +214,9 @@ std::string infoText(const TrajectoryInfo& info, const std::string& file) {
     out += std::string("  ") + formatName(f.format) + ": ";
     out += f.bytes ? std::to_string(*f.bytes) + " bytes" : std::string("cannot hold it");
     if (f.firmware && f.bytes) {
-      out += f.fits ? ", fits in one blob" : ", needs " + std::to_string(f.blobs) + " blobs";
+      out += f.fits ? ", fits in one blob"
+                    : f.blobs == 0 ? ", cannot be split into blobs"
+                                   : ", needs " + std::to_string(f.blobs) + " blobs (hand-overs at rest)";
     }
     if (f.format == OutputFormat::kCompressed && info.compressed_position_bound_m) {
       out += ", certified deviation " + fmt("%.3g", *info.compressed_position_bound_m * 1000.0) + " mm / " +

@@ -23,7 +23,11 @@ struct Flight {
   double position_jump_m = 0.0;    ///< worst |p1 - (p0 + v0 dt + a0 dt^2 / 2)| over a tick
   double velocity_jump_mps = 0.0;  ///< worst |v1 - (v0 + a0 dt)|
   double tracking_error_m = 0.0;   ///< worst distance from the plan, shifted by the latencies
-  double jump_time_s = 0.0;
+  double jump_time_s = 0.0;        ///< where velocity_jump_mps is
+  /// The same jumps over the ticks around each hand-over only: from the last tick of blob
+  /// k to the second of blob k + 1.
+  double handover_position_jump_m = 0.0;
+  double handover_velocity_jump_mps = 0.0;
 };
 
 Eigen::Vector3d vec(const std::array<float, 3>& a) { return {a[0], a[1], a[2]}; }
@@ -47,7 +51,15 @@ Flight fly(const MemoryPlan& plan, const Trajectory& original, double latency_s)
     const double end = static_cast<double>(start_tick[k - 1]) * kTick_s + plan.blobs[k - 1].duration_s;
     start_tick[k] = static_cast<long>(std::ceil((end + latency_s) / kTick_s - 1e-9));
   }
-  const long last_tick = start_tick.back() + static_cast<long>(plan.blobs.back().duration_s / kTick_s) + 200;
+  // Until the last blob ends: then the flight is over and the firmware holds its end point.
+  const long last_tick = start_tick.back() + static_cast<long>(plan.blobs.back().duration_s / kTick_s);
+  auto nearHandover = [&](long tick) {
+    for (std::size_t k = 1; k < n; ++k) {
+      const long end = start_tick[k - 1] + static_cast<long>(plan.blobs[k - 1].duration_s / kTick_s);
+      if (tick >= end && tick <= start_tick[k] + 2) return true;
+    }
+    return false;
+  };
 
   Flight f;
   std::size_t next = 0;  // next blob to start
@@ -56,7 +68,8 @@ Flight fly(const MemoryPlan& plan, const Trajectory& original, double latency_s)
     const double now = static_cast<double>(tick) * kTick_s;
     if (next < n && tick == start_tick[next]) {
       fw.start(plan.blobs[next].trajectory_id, static_cast<float>(now));
-      if (next + 2 < n) upload(next + 2);  // its region's tenant, blob next, is no longer read
+      // The window of blob next + 1 opens: its region's tenant, blob next - 1, is no longer read.
+      if (next >= 1 && next + 1 < n) upload(next + 1);
       ++next;
     }
     const auto sp = fw.evaluate(static_cast<float>(now));
@@ -73,6 +86,10 @@ Flight fly(const MemoryPlan& plan, const Trajectory& original, double latency_s)
       if (dv > f.velocity_jump_mps) f.jump_time_s = now;
       f.position_jump_m = std::max(f.position_jump_m, dp);
       f.velocity_jump_mps = std::max(f.velocity_jump_mps, dv);
+      if (nearHandover(tick)) {
+        f.handover_position_jump_m = std::max(f.handover_position_jump_m, dp);
+        f.handover_velocity_jump_mps = std::max(f.handover_velocity_jump_mps, dv);
+      }
     }
     previous = sp;
   }
@@ -118,6 +135,7 @@ TEST(BlobSequence, Poly4dHandOversNeverJumpWhenStartsComeLate) {
     const Flight f = fly(plan, t, latency);
     EXPECT_LE(f.position_jump_m, kPositionJumpLimit_m) << "latency " << latency;
     EXPECT_LE(f.velocity_jump_mps, kVelocityJumpLimit_mps) << "latency " << latency << " at t = " << f.jump_time_s;
+    EXPECT_LE(f.handover_velocity_jump_mps, kVelocityJumpLimit_mps) << "latency " << latency;
     EXPECT_LE(f.tracking_error_m, 1e-4) << "latency " << latency;  // float32 tables
   }
 }
@@ -131,8 +149,12 @@ TEST(BlobSequence, CompressedHandOversNeverJumpWhenStartsComeLate) {
   ASSERT_GE(plan.blobs.size(), 3u);
   for (double latency : {0.0, 0.010, 0.050}) {
     const Flight f = fly(plan, t, latency);
+    EXPECT_LE(f.handover_position_jump_m, kPositionJumpLimit_m) << "latency " << latency;
+    EXPECT_LE(f.handover_velocity_jump_mps, kVelocityJumpLimit_mps) << "latency " << latency;
+    // Inside a blob the joins carry the format's 1 mm control-point rounding (the
+    // continuity check allows 1 mm and 2 cm/s for it); the hand-overs add nothing.
     EXPECT_LE(f.position_jump_m, kPositionJumpLimit_m) << "latency " << latency;
-    EXPECT_LE(f.velocity_jump_mps, kVelocityJumpLimit_mps) << "latency " << latency << " at t = " << f.jump_time_s;
+    EXPECT_LE(f.velocity_jump_mps, 0.02) << "latency " << latency << " at t = " << f.jump_time_s;
     EXPECT_LE(f.tracking_error_m, plan.positionDeviationBound_m() + 1e-4) << "latency " << latency;
   }
 }
@@ -146,8 +168,8 @@ TEST(BlobSequence, TheEvaluatorSeesTheOldSharedSlotAndMovingHandOvers) {
   // Cut while moving: the held end point is a velocity step once the start comes 10 ms late.
   std::mt19937_64 rng2(12);
   const Trajectory moving = test::randomSmoothTrajectory(rng2, 45);
-  EXPECT_LE(fly(cutAnywhere(moving, 15), moving, 0.0).velocity_jump_mps, kVelocityJumpLimit_mps);
-  EXPECT_GT(fly(cutAnywhere(moving, 15), moving, 0.010).velocity_jump_mps, 0.05);
+  EXPECT_LE(fly(cutAnywhere(moving, 15), moving, 0.0).handover_velocity_jump_mps, kVelocityJumpLimit_mps);
+  EXPECT_GT(fly(cutAnywhere(moving, 15), moving, 0.010).handover_velocity_jump_mps, 0.05);
 }
 
 }  // namespace

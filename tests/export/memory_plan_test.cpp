@@ -104,8 +104,12 @@ TEST(MemoryPlan, LongerFlightsAlternateTwoRegionsAndIdsCutAtRests) {
     EXPECT_DOUBLE_EQ(b.start_time_s, t.startTime(b.first_piece));
     EXPECT_DOUBLE_EQ(b.upload_before_s, b.start_time_s);
     EXPECT_EQ(b.upload_after_s.has_value(), k >= 2);
-    if (k >= 2) EXPECT_DOUBLE_EQ(*b.upload_after_s, plan.blobs[k - 1].start_time_s);
-    if (k + 1 < plan.blobs.size()) EXPECT_TRUE(isRestJoin(t, b.first_piece + b.piece_count - 1));
+    if (k >= 2) {
+      EXPECT_DOUBLE_EQ(*b.upload_after_s, plan.blobs[k - 1].start_time_s);
+    }
+    if (k + 1 < plan.blobs.size()) {
+      EXPECT_TRUE(isRestJoin(t, b.first_piece + b.piece_count - 1));
+    }
     joined.insert(joined.end(), b.bytes.begin(), b.bytes.end());
   }
   EXPECT_EQ(joined, encodePoly4d(t));  // consecutive, nothing lost or repeated

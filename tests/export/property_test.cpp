@@ -31,7 +31,11 @@ TEST(ExportProperty, RandomTrajectoriesSurviveEveryFormatAndFlyTheSameCurve) {
   double largest_bound = 0.0;
   for (int round = 0; round < caseCount(); ++round) {
     const std::size_t pieces = round == 0 ? 1 : round == 1 ? 200 : 1 + rng() % 200;
-    const Trajectory t = test::randomSmoothTrajectory(rng, pieces);
+    // Flights longer than the memory stop every few pieces, as solve plans them, so that
+    // they can be cut into blobs; shorter ones vary their yaw kind for the compressed degrees.
+    const Trajectory t = pieces <= poly4dPiecesPerBlob(kTrajectoryMemoryBytes)
+                             ? test::randomSmoothTrajectory(rng, pieces)
+                             : test::randomTrajectoryWithRests(rng, pieces, 3 + rng() % 13);
     SCOPED_TRACE("round " + std::to_string(round) + ", " + std::to_string(pieces) + " pieces");
 
     // Text formats: bit-exact.
@@ -43,7 +47,7 @@ TEST(ExportProperty, RandomTrajectoriesSurviveEveryFormatAndFlyTheSameCurve) {
     }
 
     // poly4d: the float32 pieces re-encode to the same bytes; split to the memory (at most
-    // 31 pieces a blob, as flown: the firmware walks a blob in float local time), every blob
+    // 15 pieces a double-buffered blob, as flown: the firmware walks a blob in float local time), every blob
     // flies within 1e-4 m of the original.
     const auto bytes = encodePoly4d(t);
     ASSERT_EQ(encodePoly4d(decodePoly4d(bytes, "poly4d")), bytes);
@@ -58,10 +62,11 @@ TEST(ExportProperty, RandomTrajectoriesSurviveEveryFormatAndFlyTheSameCurve) {
       }
     }
 
-    // compressed, split to the 4096-byte memory: every blob within its certified bound.
+    // compressed, split to the 4096-byte memory: every blob within its certified bound and
+    // its region.
     const MemoryPlan plan = planMemory(t, OutputFormat::kCompressed);
     for (const Blob& b : plan.blobs) {
-      ASSERT_LE(b.bytes.size(), kTrajectoryMemoryBytes);
+      ASSERT_LE(b.bytes.size(), plan.regions[b.region].size_bytes);
       const double bound = b.compressed->position_deviation_bound_m;
       largest_bound = std::max(largest_bound, bound);
       test::FwCompressedPlayer player(b.bytes);

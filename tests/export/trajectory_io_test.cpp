@@ -79,17 +79,75 @@ TEST_F(TrajectoryFiles, AHeaderCannotBeReadBack) {
 
 TEST_F(TrajectoryFiles, LongTrajectoriesAreWrittenAsBlobsWithAManifest) {
   std::mt19937_64 rng(3);
-  const Trajectory t = test::randomSmoothTrajectory(rng, 45);
+  const Trajectory t = test::randomTrajectoryWithRests(rng, 45, 5);
   const WriteResult w = writeTrajectoryFile(path("long.bin"), t, OutputFormat::kPoly4d, {});
-  ASSERT_EQ(w.blobs, 2u);
+  ASSERT_EQ(w.blobs, 3u);
   ASSERT_TRUE(w.manifest_path.has_value());
-  EXPECT_TRUE(fs::exists(path("long-0.bin")));
-  EXPECT_TRUE(fs::exists(path("long-1.bin")));
+  EXPECT_EQ(*w.manifest_path, path("long.poly4d.manifest.json"));
+  for (const char* f : {"long-0.bin", "long-1.bin", "long-2.bin"}) EXPECT_TRUE(fs::exists(path(f))) << f;
   EXPECT_FALSE(fs::exists(path("long.bin")));
   const auto manifest = nlohmann::json::parse(readFile(*w.manifest_path));
   EXPECT_EQ(manifest["blobs"][1]["file"], "long-1.bin");
-  EXPECT_EQ(readTrajectoryFile(path("long-1.bin")).trajectory.size(), 14u);
+  EXPECT_EQ(readTrajectoryFile(path("long-2.bin")).trajectory.size(), 15u);
   for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos);
+}
+
+TEST_F(TrajectoryFiles, BothFormatsGetTheirOwnManifest) {
+  std::mt19937_64 rng(3);
+  const Trajectory t = test::randomTrajectoryWithRests(rng, 150, 10);  // too long for one blob in either format
+  const WriteResult p = writeTrajectoryFile(path("m.poly4d"), t, OutputFormat::kPoly4d, {});
+  const WriteResult c = writeTrajectoryFile(path("m.compressed"), t, OutputFormat::kCompressed, {});
+  ASSERT_TRUE(p.manifest_path && c.manifest_path);
+  EXPECT_NE(*p.manifest_path, *c.manifest_path);
+  const auto pm = nlohmann::json::parse(readFile(path("m.poly4d.manifest.json")));
+  const auto cm = nlohmann::json::parse(readFile(path("m.compressed.manifest.json")));
+  EXPECT_EQ(pm["trajectory_format"], "poly4d");
+  EXPECT_EQ(cm["trajectory_format"], "compressed");
+  for (const auto& b : pm["blobs"]) EXPECT_EQ(fs::path(b["file"].get<std::string>()).extension(), ".poly4d");
+  for (const auto& b : cm["blobs"]) EXPECT_EQ(fs::path(b["file"].get<std::string>()).extension(), ".compressed");
+  // Each reads back as the whole flight.
+  EXPECT_EQ(readTrajectoryFile(path("m.poly4d.manifest.json")).trajectory.size(), t.size());
+  EXPECT_EQ(readTrajectoryFile(path("m.compressed.manifest.json")).trajectory.size(), t.size());
+}
+
+TEST_F(TrajectoryFiles, RewritingIntoAUsedFolderLeavesNoStaleBlob) {
+  // (Never two blobs: two halves hold no more than the whole memory, which is one blob.)
+  std::mt19937_64 rng(5);
+  const Trajectory four = test::randomTrajectoryWithRests(rng, 60, 5);
+  const Trajectory three = test::randomTrajectoryWithRests(rng, 45, 5);
+  const Trajectory one = test::randomTrajectoryWithRests(rng, 10, 5);
+  // A version-1 manifest of this format from an older cfplan goes too; other formats' files stay.
+  writeFileAtomically(path("f.manifest.json"), R"({"format": "cfplan-blob-manifest", "version": 1, "trajectory_format": "poly4d"})");
+  writeFileAtomically(path("f.compressed"), "unrelated");
+  writeFileAtomically(path("f-2023.poly4d"), "not a blob of ours");
+  ASSERT_EQ(writeTrajectoryFile(path("f.poly4d"), four, OutputFormat::kPoly4d, {}).blobs, 4u);
+  EXPECT_TRUE(fs::exists(path("f-3.poly4d")));
+  EXPECT_FALSE(fs::exists(path("f.manifest.json")));
+  ASSERT_EQ(writeTrajectoryFile(path("f.poly4d"), three, OutputFormat::kPoly4d, {}).blobs, 3u);
+  EXPECT_FALSE(fs::exists(path("f-3.poly4d")));
+  EXPECT_TRUE(fs::exists(path("f-2.poly4d")));
+  EXPECT_EQ(nlohmann::json::parse(readFile(path("f.poly4d.manifest.json")))["blobs"].size(), 3u);
+  EXPECT_EQ(readTrajectoryFile(path("f.poly4d.manifest.json")).trajectory.size(), 45u);
+  // One blob: the single file, no blobs and no manifest left from before.
+  ASSERT_EQ(writeTrajectoryFile(path("f.poly4d"), one, OutputFormat::kPoly4d, {}).blobs, 1u);
+  EXPECT_TRUE(fs::exists(path("f.poly4d")));
+  for (const char* stale : {"f-0.poly4d", "f-1.poly4d", "f-2.poly4d", "f.poly4d.manifest.json"}) {
+    EXPECT_FALSE(fs::exists(path(stale))) << stale;
+  }
+  EXPECT_EQ(readFile(path("f.compressed")), "unrelated");
+  EXPECT_TRUE(fs::exists(path("f-2023.poly4d")));
+  // And back to blobs: the single file goes.
+  ASSERT_EQ(writeTrajectoryFile(path("f.poly4d"), three, OutputFormat::kPoly4d, {}).blobs, 3u);
+  EXPECT_FALSE(fs::exists(path("f.poly4d")));
+}
+
+TEST_F(TrajectoryFiles, ARefusedSplitWritesNothingAndKeepsTheOldFiles) {
+  std::mt19937_64 rng(5);
+  ASSERT_EQ(writeTrajectoryFile(path("f.poly4d"), test::randomTrajectoryWithRests(rng, 45, 5), OutputFormat::kPoly4d, {}).blobs, 3u);
+  const std::string before = readFile(path("f.poly4d.manifest.json"));
+  EXPECT_THROW(writeTrajectoryFile(path("f.poly4d"), test::randomSmoothTrajectory(rng, 45), OutputFormat::kPoly4d, {}), InputError);
+  EXPECT_EQ(readFile(path("f.poly4d.manifest.json")), before);
+  EXPECT_TRUE(fs::exists(path("f-2.poly4d")));
 }
 
 TEST_F(TrajectoryFiles, CompressedRefusalWritesNothing) {
@@ -130,10 +188,31 @@ TEST(TrajectoryInfo, ReportsShapeContinuityAndFootprints) {
 
 TEST(TrajectoryInfo, CountsBlobsForATrajectoryTooLongForTheMemory) {
   std::mt19937_64 rng(6);
-  const TrajectoryInfo info = computeInfo(test::randomSmoothTrajectory(rng, 100));
+  const TrajectoryInfo info = computeInfo(test::randomTrajectoryWithRests(rng, 100, 5));
   EXPECT_FALSE(info.formats[0].fits);
-  EXPECT_EQ(info.formats[0].blobs, 4u);  // 31 + 31 + 31 + 7
+  EXPECT_EQ(info.formats[0].blobs, 7u);  // 6 x 15 + 10, cut at the rests
   EXPECT_GE(info.formats[1].blobs, 2u) << info.formats[1].problem;
+  EXPECT_FALSE(info.format_advice.has_value());  // compressed needs blobs too
+
+  // Without rests it cannot be split: info says why instead of counting blobs.
+  std::mt19937_64 rng2(6);
+  const TrajectoryInfo moving = computeInfo(test::randomSmoothTrajectory(rng2, 100));
+  EXPECT_EQ(moving.formats[0].blobs, 0u);
+  EXPECT_NE(moving.formats[0].problem.find("at rest"), std::string::npos) << moving.formats[0].problem;
+  EXPECT_NE(infoText(moving, "m.csv").find("poly4d: 13200 bytes, cannot be split into blobs"), std::string::npos)
+      << infoText(moving, "m.csv");
+}
+
+TEST(TrajectoryInfo, SaysWhenOneCompressedBlobHoldsWhatPoly4dMustSplit) {
+  std::mt19937_64 rng(7);
+  // 40 pieces: 5280 poly4d bytes (two blobs), about 2.4 KB compressed (one blob).
+  const TrajectoryInfo info = computeInfo(test::randomTrajectoryWithRests(rng, 40, 5));
+  ASSERT_FALSE(info.formats[0].fits);
+  ASSERT_TRUE(info.formats[1].fits);
+  ASSERT_TRUE(info.format_advice.has_value());
+  EXPECT_NE(info.format_advice->find("fits one compressed blob"), std::string::npos) << *info.format_advice;
+  EXPECT_NE(infoText(info, "x.csv").find("choice: fits one compressed blob"), std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(infoJson(info, "x.csv"))["format_advice"], *info.format_advice);
 }
 
 TEST(TrajectoryInfo, ExplainsWhyCompressedCannotHoldAPiece) {
