@@ -104,17 +104,14 @@ TEST_F(ExportCli, HeaderJsonAndCsvExportsRoundTrip) {
   for (std::size_t i = 0; i < t.size(); ++i) EXPECT_EQ(back.segment(i), t.segment(i));
 }
 
-TEST_F(ExportCli, LongTrajectoriesComeOutAsBlobsWithAManifest) {
-  const auto r = runCfplan("export --json '" + kFigure8 + "' --to poly4d --memory-bytes 600 -o '" + path("f8.bin") + "'");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto doc = nlohmann::json::parse(r.out);
-  EXPECT_EQ(doc["blobs"], 3);  // 4 + 4 + 2 pieces of 132 bytes
-  const auto manifest = nlohmann::json::parse(readFile(path("f8.manifest.json")));
-  ASSERT_EQ(manifest["blobs"].size(), 3u);
-  EXPECT_EQ(manifest["blobs"][2]["file"], "f8-2.bin");
-  EXPECT_EQ(manifest["blobs"][2]["pieces"], 2);
-  EXPECT_DOUBLE_EQ(manifest["blobs"][2]["start_time_s"].get<double>(), 8.0);
-  EXPECT_EQ(fs::file_size(path("f8-2.bin")), 264u);
+// The figure eight never stops, so a memory too small for it cannot be used blob after blob.
+TEST_F(ExportCli, LongFlightsWithoutRestsAreRefusedNotCutWhileMoving) {
+  const auto r = runCfplan("export '" + kFigure8 + "' --to poly4d --memory-bytes 600 -o '" + path("f8.bin") + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(kFigure8 + ": poly4d: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("pieces 0..1 "), std::string::npos) << r.err;  // regions of 300 bytes: 2 pieces
+  EXPECT_NE(r.err.find("velocity jump"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::is_empty(dir_));
 }
 
 TEST_F(ExportCli, CompressedRefusalExitsTwoWithTheFigure) {

@@ -1,0 +1,229 @@
+// End-to-end: flights longer than the trajectory memory as double-buffered blobs with one
+// manifest per format, read back by `info` and `check` as one flight, and the host script.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "core/atomic_file.hpp"
+#include "support/run_binary.hpp"
+
+namespace cfplan {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::runCfplan;
+
+/// `pieces` rest-to-rest moves of 1 m along x and back, 3 s each, at z = 1 (peak 0.73 m/s),
+/// as a Crazyswarm CSV: every join is a rest, so any cut is a hand-over at rest.
+std::string shuttleCsv(int pieces) {
+  const double k[8] = {0, 0, 0, 0, 35, -84, 70, -20};
+  const double T = 3.0;
+  std::ostringstream s;
+  s.precision(17);
+  s << "duration";
+  for (const char* a : {"x", "y", "z", "yaw"})
+    for (int i = 0; i < 8; ++i) s << "," << a << "^" << i;
+  s << "\n";
+  for (int p = 0; p < pieces; ++p) {
+    const double from = p % 2 == 0 ? 0.0 : 1.0, L = p % 2 == 0 ? 1.0 : -1.0;
+    s << T;
+    for (int i = 0; i < 8; ++i) s << "," << (i == 0 ? from : L * k[i] / std::pow(T, i));
+    for (int i = 0; i < 8; ++i) s << ",0";
+    s << ",1";
+    for (int i = 1; i < 8; ++i) s << ",0";
+    for (int i = 0; i < 8; ++i) s << ",0";
+    s << "\n";
+  }
+  return s.str();
+}
+
+class BlobCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("cfplan-blob-cli-" + std::to_string(::getpid()) + "-" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    writeFileAtomically(path("shuttle.csv"), shuttleCsv(40));  // 5280 poly4d bytes: 15 + 15 + 10
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  /// Quoted for the shell (appended: GCC 12 gives a false -Wrestrict for "'" + path here).
+  std::string q(const std::string& name) const {
+    std::string quoted(1, '\'');
+    quoted.append(path(name)).push_back('\'');
+    return quoted;
+  }
+  nlohmann::json json(const std::string& name) const { return nlohmann::json::parse(readFile(path(name))); }
+
+  /// Exports the shuttle as three poly4d blobs, rewrites the manifest with `edit` applied.
+  void tamper(const std::function<void(nlohmann::json&)>& edit) {
+    ASSERT_EQ(runCfplan("export --quiet " + q("shuttle.csv") + " --to poly4d -o " + q("out/s.poly4d")).exit_code, 0);
+    nlohmann::json doc = json("out/s.poly4d.manifest.json");
+    edit(doc);
+    writeFileAtomically(path("out/s.poly4d.manifest.json"), doc.dump(1));
+  }
+  fs::path dir_;
+};
+
+TEST_F(BlobCli, OneExportPerFormatGivesTwoManifestsThatDoNotCollide) {
+  // 600 bytes of memory: compressed (17 bytes a piece here) must split too.
+  for (const char* f : {"poly4d", "compressed"}) {
+    const auto r = runCfplan("export --json " + q("shuttle.csv") + " --to " + f + " --memory-bytes 600 -o " + q(std::string("out/s.") + f));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(nlohmann::json::parse(r.out)["manifest"], path(std::string("out/s.") + f + ".manifest.json"));
+  }
+  const auto p = json("out/s.poly4d.manifest.json"), c = json("out/s.compressed.manifest.json");
+  EXPECT_EQ(p["trajectory_format"], "poly4d");
+  EXPECT_EQ(c["trajectory_format"], "compressed");
+  EXPECT_EQ(p["blobs"].size(), 20u);  // regions of 264 bytes: 2 pieces
+  EXPECT_GE(c["blobs"].size(), 3u);
+  for (const auto* m : {&p, &c}) {
+    for (std::size_t k = 0; k < (*m)["blobs"].size(); ++k) {
+      const auto& b = (*m)["blobs"][k];
+      EXPECT_EQ(b["trajectory_id"], k % 2);
+      const fs::path file = fs::path(path("out")) / b["file"].get<std::string>();
+      EXPECT_EQ(file.extension().string().substr(1), (*m)["trajectory_format"].get<std::string>());
+      EXPECT_TRUE(fs::exists(file)) << file;
+    }
+  }
+  EXPECT_FALSE(fs::exists(path("out/s.manifest.json")));  // the old shared name
+}
+
+TEST_F(BlobCli, ReExportIntoAUsedFolderLeavesNoStaleBlob) {
+  ASSERT_EQ(runCfplan("export --quiet " + q("shuttle.csv") + " --to poly4d -o " + q("out/s.poly4d")).exit_code, 0);
+  EXPECT_TRUE(fs::exists(path("out/s-2.poly4d")));
+  writeFileAtomically(path("short.csv"), shuttleCsv(33));  // 15 + 15 + 3: still three
+  writeFileAtomically(path("shorter.csv"), shuttleCsv(20));  // fits: one blob
+  ASSERT_EQ(runCfplan("export --quiet " + q("shorter.csv") + " --to poly4d -o " + q("out/s.poly4d")).exit_code, 0);
+  EXPECT_TRUE(fs::exists(path("out/s.poly4d")));
+  for (const char* stale : {"out/s-0.poly4d", "out/s-1.poly4d", "out/s-2.poly4d", "out/s.poly4d.manifest.json"}) {
+    EXPECT_FALSE(fs::exists(path(stale))) << stale;
+  }
+  ASSERT_EQ(runCfplan("export --quiet " + q("short.csv") + " --to poly4d -o " + q("out/s.poly4d")).exit_code, 0);
+  EXPECT_FALSE(fs::exists(path("out/s.poly4d")));
+  EXPECT_EQ(json("out/s.poly4d.manifest.json")["blobs"].size(), 3u);
+}
+
+TEST_F(BlobCli, InfoAndCheckReadTheManifestAsOneFlight) {
+  ASSERT_EQ(runCfplan("export --quiet " + q("shuttle.csv") + " --to poly4d -o " + q("out/s.poly4d")).exit_code, 0);
+  const auto info = runCfplan("info " + q("out/s.poly4d.manifest.json"));
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_NE(info.out.find("40 pieces, 120 s"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("manifest: 3 poly4d blobs in 2 regions"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("blob 1: s-1.poly4d, region 1 at offset 1980, id 1, 1980 bytes, 15 pieces, t = 45 .. 90 s"),
+            std::string::npos)
+      << info.out;
+  EXPECT_NE(info.out.find("hand-over 1 -> 2 at t = 90 s: at rest"), std::string::npos) << info.out;
+  // One compressed blob would do: info says so.
+  EXPECT_NE(info.out.find("choice: fits one compressed blob"), std::string::npos) << info.out;
+
+  const auto check = runCfplan("check --json " + q("out/s.poly4d.manifest.json"));
+  ASSERT_EQ(check.exit_code, 0) << check.out << check.err;
+  const auto doc = nlohmann::json::parse(check.out);
+  EXPECT_EQ(doc["files"][0]["status"], "feasible");
+  EXPECT_EQ(doc["files"][0]["pieces"], 40);
+  bool saw_handover = false;
+  for (const auto& c : doc["files"][0]["checks"]) {
+    if (c["name"] == "handover_speed") {
+      saw_handover = true;
+      EXPECT_TRUE(c["ok"].get<bool>());
+      EXPECT_LT(c["peak"].get<double>(), 1e-5);
+    }
+  }
+  EXPECT_TRUE(saw_handover);
+}
+
+TEST_F(BlobCli, TamperedManifestsExitTwoNamingFileAndFieldWhileOtherFilesAreStillChecked) {
+  struct Case {
+    std::function<void(nlohmann::json&)> edit;
+    std::string field;
+  };
+  const std::vector<Case> cases = {
+      {[](nlohmann::json& d) { d["blobs"][1]["trajectory_id"] = 0; }, "blobs[1].trajectory_id"},
+      {[](nlohmann::json& d) { d["blobs"][2]["upload_offset"] = 3000; }, "blobs[2].upload_offset"},
+      {[](nlohmann::json& d) { d["blobs"][1]["file"] = "gone.poly4d"; }, "blobs[1].file"},
+      {[](nlohmann::json& d) { d["regions"][1]["offset"] = 1000; }, "regions[1].offset"},
+      {[](nlohmann::json& d) { d["blobs"][1]["start_time_s"] = 44.0; }, "blobs[1].start_time_s"},
+  };
+  const std::string manifest = path("out/s.poly4d.manifest.json");
+  for (const Case& c : cases) {
+    fs::remove_all(path("out"));
+    tamper(c.edit);
+    const auto check = runCfplan("check --json '" + manifest + "' " + q("shuttle.csv"));
+    EXPECT_EQ(check.exit_code, 2) << c.field << "\n" << check.out;
+    const auto doc = nlohmann::json::parse(check.out);
+    EXPECT_EQ(doc["files"][0]["status"], "error") << c.field;
+    EXPECT_EQ(doc["files"][0]["message"].get<std::string>().rfind(manifest + ": " + c.field + ":", 0), 0u)
+        << doc["files"][0]["message"];
+    EXPECT_EQ(doc["files"][1]["status"], "feasible") << c.field;  // the other file is still checked
+    const auto info = runCfplan("info '" + manifest + "'");
+    EXPECT_EQ(info.exit_code, 2) << c.field;
+    EXPECT_NE(info.err.find(manifest + ": " + c.field + ":"), std::string::npos) << info.err;
+  }
+  // A blob file removed after the export.
+  fs::remove_all(path("out"));
+  tamper([](nlohmann::json&) {});
+  fs::remove(path("out/s-2.poly4d"));
+  const auto missing = runCfplan("check '" + manifest + "'");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("blobs[2].file"), std::string::npos) << missing.err;
+}
+
+TEST_F(BlobCli, HostScriptPrintsTheUploadDefineStartSequence) {
+  if (std::system("command -v python3 > /dev/null 2>&1") != 0) GTEST_SKIP() << "no python3";
+  ASSERT_EQ(runCfplan("export --quiet " + q("shuttle.csv") + " --to poly4d -o " + q("out/s.poly4d")).exit_code, 0);
+  const std::string script = std::string(CFPLAN_SOURCE_DIR) + "/scripts/fly_manifest.py";
+  const std::string out = path("steps.txt");
+  ASSERT_EQ(std::system(("python3 '" + script + "' " + q("out/s.poly4d.manifest.json") + " > '" + out + "'").c_str()), 0);
+  std::istringstream lines(readFile(out));
+  std::vector<std::string> steps;
+  for (std::string line; std::getline(lines, line);) steps.push_back(line);
+  ASSERT_EQ(steps.size(), 9u) << readFile(out);  // 3 uploads, 3 defines, 3 starts
+  EXPECT_NE(steps[0].find("upload  blob 0  s-0.poly4d  1980 bytes at offset 0"), std::string::npos) << steps[0];
+  EXPECT_NE(steps[1].find("define  id 0  type 0 (poly4d)  offset 0  15 pieces"), std::string::npos) << steps[1];
+  EXPECT_NE(steps[2].find("upload  blob 1"), std::string::npos);
+  EXPECT_NE(steps[3].find("offset 1980"), std::string::npos);
+  EXPECT_NE(steps[4].find("start   id 0  blob 0"), std::string::npos);
+  EXPECT_EQ(steps[5].rfind("t=45.000", 0), 0u) << steps[5];
+  EXPECT_NE(steps[5].find("start   id 1  blob 1"), std::string::npos);
+  EXPECT_NE(steps[6].find("upload  blob 2"), std::string::npos);
+  EXPECT_NE(steps[6].find("before t=90.000"), std::string::npos) << steps[6];
+  EXPECT_NE(steps[8].find("start   id 0  blob 2"), std::string::npos);
+  // A tampered manifest is refused with the field named.
+  tamper([](nlohmann::json& d) { d["blobs"][1]["trajectory_id"] = 0; });
+  EXPECT_EQ(WEXITSTATUS(std::system(("python3 '" + script + "' " + q("out/s.poly4d.manifest.json") + " 2> '" + out + "'").c_str())), 2);
+  EXPECT_NE(readFile(out).find("blobs[1].trajectory_id"), std::string::npos) << readFile(out);
+}
+
+TEST_F(BlobCli, SolveSplitsAFlightWithHoldsAndSaysWhenCompressedWouldFitOneBlob) {
+  writeFileAtomically(path("hops.yaml"), R"(cfplan: 1
+name: hops
+start: {position: [0, 0, 1]}
+solver: {order: as_given}
+output: {memory_bytes: 1200}
+waypoints:
+  - {id: a, position: [1, 0, 1], hold: 0.5}
+  - {id: b, position: [1, 1, 1], hold: 0.5}
+  - {id: c, position: [0, 1, 1], hold: 0.5}
+  - {id: d, position: [-1, 1, 1], hold: 0.5}
+  - {id: e, position: [-1, 0, 1], hold: 0.5}
+  - {id: f, position: [-1, -1, 1], hold: 0.5}
+)");
+  const auto r = runCfplan("solve " + q("hops.yaml") + " -o " + q("out"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("out/hops.poly4d.manifest.json"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("choice     fits one compressed blob"), std::string::npos) << r.out;
+  const auto check = runCfplan("check --mission " + q("hops.yaml") + " " + q("out/hops.poly4d.manifest.json"));
+  EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
+}
+
+}  // namespace
+}  // namespace cfplan
