@@ -209,7 +209,8 @@ std::string infoText(const TrajectoryInfo& info, const std::string& file) {
              " (join " + std::to_string(*info.jumps[k].join) + ")";
     }
   }
-  out += "\n  memory budget: " + std::to_string(info.memory.memory_bytes) + " bytes\n";
+  out += "\n  trajectory memory: " + std::to_string(info.memory.memory_bytes) + " bytes (longer flights: blobs of half of it, " +
+         "cut where the vehicle is at rest)\n";
   for (const auto& f : info.formats) {
     out += std::string("  ") + formatName(f.format) + ": ";
     out += f.bytes ? std::to_string(*f.bytes) + " bytes" : std::string("cannot hold it");

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "export/memory_plan.hpp"
 #include "export/poly4d.hpp"
@@ -133,6 +134,9 @@ TEST(BlobSequence, Poly4dHandOversNeverJumpWhenStartsComeLate) {
   ASSERT_GE(plan.blobs.size(), 3u);
   for (double latency : {0.0, 0.010, 0.050}) {
     const Flight f = fly(plan, t, latency);
+    std::printf("poly4d, %zu blobs, starts %.0f ms late: worst jump %.3g m, %.3g m/s (hand-overs %.3g m, %.3g m/s); tracking %.3g m\n",
+                plan.blobs.size(), latency * 1000, f.position_jump_m, f.velocity_jump_mps, f.handover_position_jump_m,
+                f.handover_velocity_jump_mps, f.tracking_error_m);
     EXPECT_LE(f.position_jump_m, kPositionJumpLimit_m) << "latency " << latency;
     EXPECT_LE(f.velocity_jump_mps, kVelocityJumpLimit_mps) << "latency " << latency << " at t = " << f.jump_time_s;
     EXPECT_LE(f.handover_velocity_jump_mps, kVelocityJumpLimit_mps) << "latency " << latency;
@@ -149,6 +153,9 @@ TEST(BlobSequence, CompressedHandOversNeverJumpWhenStartsComeLate) {
   ASSERT_GE(plan.blobs.size(), 3u);
   for (double latency : {0.0, 0.010, 0.050}) {
     const Flight f = fly(plan, t, latency);
+    std::printf("compressed, %zu blobs, starts %.0f ms late: worst jump %.3g m, %.3g m/s (hand-overs %.3g m, %.3g m/s); tracking %.3g m\n",
+                plan.blobs.size(), latency * 1000, f.position_jump_m, f.velocity_jump_mps, f.handover_position_jump_m,
+                f.handover_velocity_jump_mps, f.tracking_error_m);
     EXPECT_LE(f.handover_position_jump_m, kPositionJumpLimit_m) << "latency " << latency;
     EXPECT_LE(f.handover_velocity_jump_mps, kVelocityJumpLimit_mps) << "latency " << latency;
     // Inside a blob the joins carry the format's 1 mm control-point rounding (the
@@ -164,12 +171,16 @@ TEST(BlobSequence, TheEvaluatorSeesTheOldSharedSlotAndMovingHandOvers) {
   std::mt19937_64 rng(12);
   const Trajectory t = test::randomTrajectoryWithRests(rng, 50, 7);
   // One slot: uploading blob k + 1 while blob k flies rewrites blob k under the vehicle.
-  EXPECT_GT(fly(sharedSlot(planMemory(t, OutputFormat::kPoly4d)), t, 0.0).tracking_error_m, 0.1);
+  const Flight shared = fly(sharedSlot(planMemory(t, OutputFormat::kPoly4d)), t, 0.0);
+  std::printf("one slot at offset 0: tracking error %.3g m\n", shared.tracking_error_m);
+  EXPECT_GT(shared.tracking_error_m, 0.1);
   // Cut while moving: the held end point is a velocity step once the start comes 10 ms late.
   std::mt19937_64 rng2(12);
   const Trajectory moving = test::randomSmoothTrajectory(rng2, 45);
   EXPECT_LE(fly(cutAnywhere(moving, 15), moving, 0.0).handover_velocity_jump_mps, kVelocityJumpLimit_mps);
-  EXPECT_GT(fly(cutAnywhere(moving, 15), moving, 0.010).handover_velocity_jump_mps, 0.05);
+  const Flight late = fly(cutAnywhere(moving, 15), moving, 0.010);
+  std::printf("cut while moving, starts 10 ms late: hand-over velocity jump %.3g m/s\n", late.handover_velocity_jump_mps);
+  EXPECT_GT(late.handover_velocity_jump_mps, 0.05);
 }
 
 }  // namespace
