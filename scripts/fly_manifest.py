@@ -124,7 +124,7 @@ def steps(doc, latency_s=0.0):
                                f"(ends at t={end:.3f})"))
         if 1 <= k and k + 1 < len(blobs):
             nxt = blobs[k + 1]
-            deadline = nxt["start_time_s"] + shift
+            deadline = nxt["start_time_s"] + shift + latency_s  # blob k + 1 starts one latency later still
             upload(k + 1, start, f"  window: after blob {k} started, before t={deadline:.3f}")
         shift += latency_s
     return out
