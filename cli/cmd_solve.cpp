@@ -86,6 +86,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
   w.metadata.limits = mission.limits;
   w.metadata.seed = o.seed.value_or(mission.solver.seed);
   w.memory.memory_bytes = mission.output.memory_bytes;
+  w.memory.source = o.mission;  // a refused split names the mission
   w.header_symbol = "cfplan_" + stemFor(mission);
   for (char& c : w.header_symbol) {
     if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
