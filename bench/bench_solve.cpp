@@ -56,10 +56,16 @@ std::string stressMission(const std::filesystem::path& dir) {
   return (dir / "stress.yaml").string();
 }
 
-void run(const std::string& path) {
+// With `csv_only`, the mission writes no firmware table, so no blob needs a hand-over at
+// rest: the same knots without the stops, which shows what those cost.
+double run(const std::string& path, bool csv_only = false) {
   const auto t0 = std::chrono::steady_clock::now();
   try {
-    const Mission mission = cli::loadMissionOrThrow(path);
+    Mission mission = cli::loadMissionOrThrow(path);
+    if (csv_only) {
+      mission.output.formats = {OutputFormat::kCsv};
+      mission.name += " (csv)";
+    }
     const double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const cli::Plan plan = cli::planMission(mission, {});
     const auto& t = plan.times;
@@ -67,13 +73,16 @@ void run(const std::string& path) {
     std::printf("%-16s %4zu %4zu %8.1f %7.2f %6.3f %6.3f %6.3f %7.3f %6.3f %7.3f  %s\n", mission.name.c_str(),
                 mission.waypoints.size(), plan.trajectory.size(), plan.trajectory.duration_s(), ratio, read_s, t.routes_s,
                 t.order_s - t.routes_s, t.trajectory_s, t.verify_s, read_s + t.total_s, plan.optimiser.c_str());
+    if (plan.handover_stops > 0) std::printf("%*s%zu stops added for blob hand-overs at rest\n", 22, "", plan.handover_stops);
     for (const auto& c : plan.report.checks) {
       if (c.name == "continuity" || c.name == "workspace") continue;
       std::printf("%*s%s %.4g %s %.4g %s\n", 22, "", c.name.c_str(), c.peak, c.lowerBound() ? ">=" : "<=", c.limit, c.unit.c_str());
     }
+    return plan.trajectory.duration_s();
   } catch (const Error& e) {
     std::printf("%-16s failed: %s\n", path.c_str(), e.what());
   }
+  return 0.0;
 }
 
 }  // namespace
@@ -84,8 +93,16 @@ int main(int argc, char** argv) {
   std::printf("%-16s %4s %4s %8s %7s %6s %6s %6s %7s %6s %7s  %s\n", "mission", "wps", "pcs", "flight s", "ratio", "read", "routes",
               "order", "traj", "verify", "total s", "optimiser");
   std::printf("(ratio = flight time / (route length / speed limit); holds included in the flight time)\n");
-  for (const char* name : {"figure8", "photo_tour", "narrow_gap", "demo", "inventory"}) {
+  for (const char* name : {"figure8", "photo_tour", "narrow_gap", "demo"}) {
     run(std::string(CFPLAN_SOURCE_DIR) + "/missions/" + name + ".yaml");
+  }
+  // Blob sequences: the inventory needs six poly4d blobs, each hand-over a stop.
+  const std::string inventory = std::string(CFPLAN_SOURCE_DIR) + "/missions/inventory.yaml";
+  const double split = run(inventory);
+  const double whole = run(inventory, true);
+  if (split > 0 && whole > 0) {
+    std::printf("hand-overs at rest cost %.1f s (%+.1f %%) of flight against the same knots without stops\n", split - whole,
+                100.0 * (split - whole) / whole);
   }
   if (stress) {
     const auto dir = std::filesystem::temp_directory_path() / "cfplan-bench-stress";

@@ -142,6 +142,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
                 {"min_clearance", plan.min_clearance_m ? Json{{"time_s", plan.min_clearance_time_s}, {"obstacle", plan.min_clearance_obstacle}}
                                                        : Json(nullptr)},
                 {"knots", plan.knots},
+                {"handover_stops", plan.handover_stops},
                 {"repair_rounds", plan.repair_rounds},
                 {"warnings", plan.warnings},
                 {"timings_s",
@@ -165,7 +166,9 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
   out << "  order      ";
   for (std::size_t i = 0; i < plan.order.size(); ++i) out << (i ? " " : "") << mission.waypoints[plan.order[i]].id;
   out << "\n  route      " << fmt(plan.length_m) << " m" << (mission.obstacles.empty() ? "" : " (around the obstacles)") << "\n";
-  out << "  trajectory " << plan.trajectory.size() << " pieces, " << fmt(plan.trajectory.duration_s()) << " s\n";
+  out << "  trajectory " << plan.trajectory.size() << " pieces, " << fmt(plan.trajectory.duration_s()) << " s";
+  if (plan.handover_stops > 0) out << " (" << plan.handover_stops << " stops added for blob hand-overs at rest)";
+  out << "\n";
   out << "  peaks      ";
   const char* sep = "";
   for (const auto& c : plan.report.checks) {

@@ -113,6 +113,7 @@ std::vector<solvers::Knot> mergeCoincident(const std::vector<solvers::Knot>& kno
         if (k.yaw_rad) prev.yaw_rad = k.yaw_rad;
         prev.hold_s += k.hold_s;
         prev.rest = prev.rest || k.rest;
+        prev.mission_point = prev.mission_point || k.mission_point;
         continue;
       }
     }
@@ -160,6 +161,64 @@ std::vector<solvers::Knot> splitLongLegs(const std::vector<solvers::Knot>& knots
   return out;
 }
 
+// Flights longer than one table are flown blob by blob (export/memory_plan), and every
+// hand-over must be at rest, so that a start late by radio latency adds a hover, never a
+// jump. Walking along the flight, each blob ends at the furthest stop within one region:
+// an existing rest or hold in the region's second half if there is one (free), else the
+// furthest waypoint (a turn, where the flight is slow anyway), else the furthest knot.
+// Regions hold `region_pieces` pieces; nothing changes when all of them fit `whole_pieces`.
+std::size_t addHandOverStops(std::vector<solvers::Knot>& knots, std::size_t region_pieces, std::size_t whole_pieces) {
+  // first[k]: the index of the piece that leaves knot k (a hold's hover piece comes first).
+  std::vector<std::size_t> first(knots.size(), 0);
+  std::size_t pieces = 0;
+  for (std::size_t k = 0; k < knots.size(); ++k) {
+    first[k] = pieces;
+    if (k + 1 < knots.size()) pieces += 1 + (knots[k].hold_s > 0.0 ? 1 : 0);
+  }
+  if (pieces <= whole_pieces || region_pieces == 0) return 0;
+  std::size_t added = 0, blob_start = 0;
+  while (pieces - blob_start > region_pieces) {
+    // A cut at knot k ends the blob before the piece leaving k (after its hover, if any).
+    auto cutAt = [&](std::size_t k) { return first[k] + (knots[k].hold_s > 0.0 ? 1 : 0); };
+    std::size_t best_stop = 0, best_waypoint = 0, best_any = 0;
+    for (std::size_t k = 1; k + 1 < knots.size(); ++k) {
+      const std::size_t at = knots[k].hold_s > 0.0 ? cutAt(k) : first[k];
+      if (first[k] <= blob_start || at - blob_start > region_pieces) continue;
+      if (knots[k].stops() && 2 * (at - blob_start) >= region_pieces) best_stop = k;
+      if (knots[k].mission_point) best_waypoint = k;
+      best_any = k;
+    }
+    const std::size_t k = best_stop ? best_stop : best_waypoint ? best_waypoint : best_any;
+    if (k == 0) break;  // cannot happen: every piece ends at a knot
+    if (!knots[k].stops()) {
+      knots[k].rest = true;
+      ++added;
+    }
+    blob_start = knots[k].hold_s > 0.0 ? cutAt(k) : first[k];
+  }
+  return added;
+}
+
+// Pieces per region and in the whole memory for the firmware tables the mission writes
+// (poly4d when it writes poly4d or a header, which also serves compressed; compressed alone
+// at its largest piece, 59 bytes); zeros when it writes neither.
+std::pair<std::size_t, std::size_t> tablePieceBudget(const Mission& m) {
+  const auto wants = [&](OutputFormat f) {
+    return std::find(m.output.formats.begin(), m.output.formats.end(), f) != m.output.formats.end();
+  };
+  const std::size_t memory = m.output.memory_bytes;
+  if (wants(OutputFormat::kPoly4d) || wants(OutputFormat::kHeader)) {
+    return {firmware::poly4dPiecesPerRegion(memory), firmware::poly4dPiecesPerBlob(memory)};
+  }
+  if (wants(OutputFormat::kCompressed)) {
+    constexpr std::size_t kLargestPiece = firmware::kCompressedPieceHeaderBytes + 4 * 7 * 2;
+    constexpr std::size_t kOverhead = firmware::kCompressedStartBytes + firmware::kCompressedTerminatorBytes;
+    auto fit = [&](std::size_t bytes) { return bytes > kOverhead ? (bytes - kOverhead) / kLargestPiece : 0; };
+    return {fit((memory / 2) / 4 * 4), fit(memory)};
+  }
+  return {0, 0};
+}
+
 // Knots through the mission points in flight order; with obstacles, the interior vertices
 // of each leg's collision-free route become pass-through knots.
 std::vector<solvers::Knot> knotsFor(const Mission& m, const std::vector<std::size_t>& order, const geometry::RouteMap* routes) {
@@ -168,6 +227,7 @@ std::vector<solvers::Knot> knotsFor(const Mission& m, const std::vector<std::siz
   start.position_W = m.start.position_W;
   start.yaw_rad = m.start.yaw_rad;
   start.rest = true;
+  start.mission_point = true;
   knots.push_back(start);
   // A start in the workspace's margin (a pad on the floor) is left along the face's
   // normal: a rest at the first point with room makes that piece a straight line (rest to
@@ -192,6 +252,7 @@ std::vector<solvers::Knot> knotsFor(const Mission& m, const std::vector<std::siz
     k.position_W = wp.position_W;
     k.yaw_rad = wp.yaw_rad;
     k.hold_s = wp.hold_s;
+    k.mission_point = true;
     knots.push_back(k);
   }
   if (m.finish.mode != FinishMode::kLast || order.empty()) {
@@ -202,6 +263,7 @@ std::vector<solvers::Knot> knotsFor(const Mission& m, const std::vector<std::siz
     k.position_W = m.padExit(end.position_W);  // the landing, along the face's normal
     k.yaw_rad = end.yaw_rad;
     k.rest = true;
+    k.mission_point = true;
     knots.push_back(k);
     k.position_W = end.position_W;
     knots.push_back(k);
@@ -227,10 +289,18 @@ std::string failedChecks(const FeasibilityReport& r) {
 }  // namespace
 
 Trajectory asFlown(const Trajectory& trajectory, OutputFormat format, const Mission& mission) {
-  firmware::WriteOptions w;
-  w.memory.memory_bytes = mission.output.memory_bytes;
-  const std::string bytes = firmware::serialiseTrajectory(trajectory, format, w);
-  return firmware::parseTrajectory(bytes, format, formatName(format)).trajectory;
+  // Blob by blob, as written: each compressed blob has its own start point and grid.
+  firmware::MemoryPlanOptions memory;
+  memory.memory_bytes = mission.output.memory_bytes;
+  memory.source = mission.file;
+  const firmware::MemoryPlan plan = firmware::planMemory(trajectory, format, memory);
+  std::vector<Segment> flown;
+  for (const firmware::Blob& b : plan.blobs) {
+    const std::string bytes(b.bytes.begin(), b.bytes.end());
+    const Trajectory part = firmware::parseTrajectory(bytes, format, formatName(format)).trajectory;
+    flown.insert(flown.end(), part.segments().begin(), part.segments().end());
+  }
+  return Trajectory(std::move(flown));
 }
 
 MissionWorld prepareWorld(const Mission& mission, std::uint64_t seed) {
@@ -358,7 +428,11 @@ Plan planMission(const Mission& mission, const PlanOptions& options) {
   const solvers::FeasibilityOracle oracle = certifiedOracle(mission);
   solvers::StretchResult chosen;
   bool found = !plan.trajectory.empty();  // the hover needs no optimisation
+  const auto [region_pieces, whole_pieces] = tablePieceBudget(mission);
   for (std::size_t round = 0; round <= kMaxRepairRounds && !found; ++round) {
+    // Hand-overs at rest where the flight needs several blobs (again after each repair
+    // round: added knots move the pieces).
+    plan.handover_stops += addHandOverStops(knots, region_pieces, whole_pieces);
     const solvers::MinSnapProblem snap(knots);
     const std::vector<double> initial =
         solvers::heuristicDurations(knots, L.velocity_mps, L.acceleration_mps2, 0.1, L.yaw_rate_radps);

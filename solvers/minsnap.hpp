@@ -42,6 +42,9 @@ struct Knot {
   std::optional<double> yaw_rad;
   bool rest = false;   ///< v = a = j = 0 here (always true at the first and the last knot)
   double hold_s = 0.0; ///< > 0: rest here and hover this long (a constant piece is inserted)
+  /// A waypoint, the start or the finish (not a route corner or a point added on a chord):
+  /// where a planner prefers to put the stops it needs.
+  bool mission_point = false;
 
   bool stops() const { return rest || hold_s > 0.0; }
 };

@@ -227,3 +227,35 @@ waypoints:
 
 }  // namespace
 }  // namespace cfplan
+
+namespace cfplan {
+namespace {
+
+// A lawn-mower scan of 48 points without a single hold: solve must place the stops that
+// make every blob hand-over a rest itself, and the sequence must check as one flight.
+TEST_F(BlobCli, SolvePlacesStopsForHandOversAtRestInALongFlightWithoutHolds) {
+  std::ostringstream m;
+  m << "cfplan: 1\nname: mower\nworkspace: {min: [-1, -1, 0], max: [7, 7, 2]}\nstart: {position: [0, 0, 0]}\n"
+       "solver: {order: as_given}\noutput: {formats: [poly4d, compressed, header, json]}\nwaypoints:\n";
+  for (int row = 0; row < 6; ++row) {
+    for (int col = 0; col < 8; ++col) {
+      const int c = row % 2 ? 7 - col : col;
+      m << "  - {id: p" << row << c << ", position: [" << 0.8 * c << ", " << 1.1 * row << ", " << (1.0 + 0.1 * (c % 3)) << "]}\n";
+    }
+  }
+  writeFileAtomically(path("mower.yaml"), m.str());
+  const auto r = runCfplan("solve --json " + q("mower.yaml") + " -o " + q("out"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  EXPECT_GT(doc["handover_stops"].get<int>(), 0);
+  const auto manifest = json("out/mower.poly4d.manifest.json");
+  ASSERT_GE(manifest["blobs"].size(), 3u);
+  const auto check = runCfplan("check --json --mission " + q("mower.yaml") + " " + q("out/mower.poly4d.manifest.json"));
+  EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
+  const auto info = runCfplan("info --json " + q("out/mower.poly4d.manifest.json"));
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  for (const auto& h : nlohmann::json::parse(info.out)["manifest"]["handovers"]) EXPECT_TRUE(h["at_rest"].get<bool>()) << h.dump();
+}
+
+}  // namespace
+}  // namespace cfplan
