@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "cli/app.hpp"
+#include "cli/report_builder.hpp"
 #include "cli/json_util.hpp"
 #include "cli/mission_reader.hpp"
 #include "core/atomic_file.hpp"
@@ -32,6 +33,7 @@ struct CheckOptions {
   std::string heading;
   std::vector<std::string> limits;  // KEY=VALUE
   std::string junit;
+  std::string report;
   std::string from;
   int jobs = 0;
   double timescale = 1.0;
@@ -59,6 +61,12 @@ struct FileResult {
   double seconds = 0.0;  // wall time of the check, for JUnit
   std::string vehicle;
   std::string heading;
+  // For --report: what was checked.
+  Trajectory flown;
+  firmware::TrajectoryMetadata metadata;
+  Vehicle vehicle_used;
+  Limits limits_used;
+  std::vector<double> blob_starts_s;
 };
 
 // What every file is checked against; fixed before any file is read, except that a cfplan
@@ -159,6 +167,13 @@ FileResult checkOne(const std::string& path, const Setting& setting, const Check
     r.vehicle = vehicle.preset;
     r.heading = headingName(vehicle.heading);
     r.report = checkFeasibility(flown, vehicle, limits, setting.workspace);
+    r.flown = flown;
+    r.metadata = loaded.metadata;
+    r.vehicle_used = vehicle;
+    r.limits_used = limits;
+    if (loaded.manifest) {
+      for (const auto& b : loaded.manifest->blobs) r.blob_starts_s.push_back(b.start_time_s * o.timescale);
+    }
     if (setting.world) r.report.checks.push_back(geometry::certifyClearance(flown, *setting.world, setting.required_clearance_m));
     if (loaded.manifest) {
       for (const LimitCheck& c : handoverChecks(*loaded.manifest, flown)) r.report.checks.push_back(c);
@@ -277,10 +292,48 @@ std::string junitXml(const std::vector<FileResult>& results) {
   return x.str();
 }
 
+// The batch as pictures, failing files first (errors, violations, undecided, then feasible).
+void writeBatchReport(const std::string& path, const std::vector<FileResult>& results, const std::optional<Mission>& mission,
+                      const Setting& setting) {
+  report::ReportInput in;
+  in.title = "cfplan check: " + std::to_string(results.size()) + " file" + (results.size() == 1 ? "" : "s");
+  if (mission) in.scene = sceneOf(*mission);
+  in.vehicle = setting.vehicle.value_or(*Vehicle::fromPreset("cf21"));
+  in.limits = setting.limits.value_or(Limits{});
+  std::vector<const FileResult*> ordered;
+  for (const auto& r : results) ordered.push_back(&r);
+  auto rank = [](FileStatus s) {
+    switch (s) {
+      case FileStatus::kError: return 0;
+      case FileStatus::kInfeasible: return 1;
+      case FileStatus::kIndeterminate: return 2;
+      case FileStatus::kFeasible: return 3;
+    }
+    return 4;
+  };
+  std::stable_sort(ordered.begin(), ordered.end(), [&](const FileResult* a, const FileResult* b) { return rank(a->status) < rank(b->status); });
+  bool first_checked = true;
+  for (const FileResult* r : ordered) {
+    report::Item item = reportItem(r->file + (r->status == FileStatus::kError ? ": " + r->message : ""), statusName(r->status), r->flown,
+                                   r->report, r->metadata, r->vehicle_used, setting.world.get(), mission ? mission->clearance_m : 0.0,
+                                   r->blob_starts_s);
+    item.limits = r->limits_used;
+    if (r->status != FileStatus::kError && first_checked) {
+      in.vehicle = r->vehicle_used;  // profiles are drawn against the first checked file's
+      in.limits = r->limits_used;
+      first_checked = false;
+    }
+    in.items.push_back(std::move(item));
+  }
+  writeReport(path, in);
+}
+
 int runCheck(const CheckOptions& o, const GlobalOptions& g, std::ostream& out, std::ostream& err) {
   Setting setting;
+  std::optional<Mission> mission;
   if (!o.mission.empty()) {
-    Mission m = loadMissionOrThrow(o.mission);
+    mission = loadMissionOrThrow(o.mission);
+    const Mission& m = *mission;
     setting.vehicle = m.vehicle;
     setting.limits = m.limits;
     setting.workspace = m.flightVolume();
@@ -336,6 +389,7 @@ int runCheck(const CheckOptions& o, const GlobalOptions& g, std::ostream& out, s
     }
   }
   if (!o.junit.empty()) writeFileAtomically(o.junit, junitXml(results));
+  if (!o.report.empty()) writeBatchReport(o.report, results, mission, setting);
 
   if (g.json) {
     Json files = Json::array();
@@ -389,6 +443,7 @@ void setupCheck(CLI::App& app, RunState& state, std::ostream& out, std::ostream&
                   "attitude convention: firmware (x_C, as pptraj.c and its controllers fly; default) or seed (y_C)");
   cmd->add_option("--limit", o->limits, "override a limit, KEY=VALUE with keys as in the mission's limits: (repeatable)");
   cmd->add_option("--junit", o->junit, "also write a JUnit XML report (one testcase per file) to this file");
+  cmd->add_option("--report", o->report, "also write an HTML report of the batch (failing files first), or an SVG picture (.svg)");
   cmd->add_option("--from", o->from, "read every file in this format: poly4d, compressed, csv or json");
   cmd->add_option("-j,--jobs", o->jobs, "files checked in parallel (default: all cores)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--timescale", o->timescale, "check as flown with the firmware's timescale (> 1 slower, < 1 faster)");

@@ -12,6 +12,7 @@
 #include "cli/json_util.hpp"
 #include "cli/mission_reader.hpp"
 #include "cli/pipeline.hpp"
+#include "cli/report_builder.hpp"
 #include "core/error.hpp"
 #include "export/info.hpp"
 #include "export/trajectory_io.hpp"
@@ -24,6 +25,7 @@ struct SolveOptions {
   std::optional<std::uint64_t> seed;
   std::string output_dir;
   std::string formats;  // comma-separated, overrides output.formats
+  bool no_report = false;
 };
 
 const char* extensionOf(OutputFormat f) {
@@ -44,16 +46,21 @@ std::string stemFor(const Mission& m) {
   return s.empty() ? "trajectory" : s;
 }
 
-std::vector<OutputFormat> parseFormats(const std::string& list) {
+std::vector<OutputFormat> parseFormats(const std::string& list, bool* report) {
   std::vector<OutputFormat> out;
   std::stringstream ss(list);
   std::string item;
+  *report = false;
   while (std::getline(ss, item, ',')) {
+    if (item == "report") {
+      *report = true;
+      continue;
+    }
     auto f = parseOutputFormat(item);
-    if (!f) throw InputError("--formats: unknown format '" + item + "', expected poly4d, compressed, csv, json or header");
+    if (!f) throw InputError("--formats: unknown format '" + item + "', expected poly4d, compressed, csv, json, header or report");
     if (std::find(out.begin(), out.end(), *f) == out.end()) out.push_back(*f);
   }
-  if (out.empty()) throw InputError("--formats: expected at least one format");
+  if (out.empty() && !*report) throw InputError("--formats: expected at least one format");
   return out;
 }
 
@@ -66,7 +73,8 @@ std::string fmt(double v, int precision = 4) {
 int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, std::ostream& err) {
   const auto t0 = std::chrono::steady_clock::now();
   Mission mission = loadMissionOrThrow(o.mission);
-  if (!o.formats.empty()) mission.output.formats = parseFormats(o.formats);
+  if (!o.formats.empty()) mission.output.formats = parseFormats(o.formats, &mission.output.report);
+  if (o.no_report) mission.output.report = false;
   const std::string dir = o.output_dir.empty() ? mission.output.directory : o.output_dir;
 
   PlanOptions plan_options;
@@ -112,6 +120,27 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
     const std::string path = (std::filesystem::path(dir) / (stemFor(mission) + extensionOf(f))).string();
     written.push_back(firmware::writeTrajectoryFile(path, plan.trajectory, f, w));
   }
+  // The pictures: the scene, the route and the profiles against the certified peaks.
+  std::optional<std::string> report_path;
+  if (mission.output.report) {
+    report_path = (std::filesystem::path(dir) / "report.html").string();
+    report::ReportInput in;
+    in.title = "cfplan: " + mission.name;
+    in.vehicle = mission.vehicle;
+    in.limits = mission.limits;
+    in.scene = sceneOf(mission, plan.order, plan.route_W);
+    std::optional<geometry::CollisionWorld> world;
+    if (!mission.obstacles.empty()) world = geometry::CollisionWorld::fromMission(mission);
+    std::vector<double> blob_starts;
+    for (const firmware::WriteResult& r : written) {
+      if (r.blobs > 1 && blob_starts.empty()) {
+        for (const auto& b : r.blob_starts_s) blob_starts.push_back(b);
+      }
+    }
+    in.items.push_back(reportItem(mission.name, "feasible", plan.trajectory, plan.report, w.metadata, mission.vehicle,
+                                  world ? &*world : nullptr, mission.clearance_m, blob_starts));
+    writeReport(*report_path, in);
+  }
   // Says so when the flight fits one compressed blob but not one poly4d blob.
   const std::optional<std::string> advice = firmware::computeInfo(plan.trajectory, w.memory).format_advice;
   plan.times.export_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_export).count();
@@ -131,6 +160,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
         outputs.push_back({{"format", "manifest"}, {"path", *written[k].manifest_path}, {"bytes", std::filesystem::file_size(*written[k].manifest_path)}});
       }
     }
+    if (report_path) outputs.push_back({{"format", "report"}, {"path", *report_path}, {"bytes", std::filesystem::file_size(*report_path)}});
     Json doc = {{"mission", mission.name},
                 {"order", order},
                 {"length_m", plan.length_m},
@@ -186,6 +216,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
     for (const auto& f : r.files) out << " " << f.path << " (" << f.bytes << " B)";
     if (r.manifest_path) out << " " << *r.manifest_path;
   }
+  if (report_path) out << " " << *report_path;
   if (advice) out << "\n  choice     " << *advice;
   out << "\n  time       routes " << fmt(plan.times.routes_s, 3) << " s, order " << fmt(plan.times.order_s, 3) << " s, trajectory " << fmt(plan.times.trajectory_s, 3)
       << " s, verify " << fmt(plan.times.verify_s, 3) << " s, export " << fmt(plan.times.export_s, 3) << " s, total "
@@ -201,7 +232,8 @@ void setupSolve(CLI::App& app, RunState& state, std::ostream& out, std::ostream&
   cmd->add_option("MISSION", o->mission, "mission file (YAML, cfplan: 1)")->required();
   cmd->add_option("--seed", o->seed, "random seed (default: solver.seed)");
   cmd->add_option("-o,--output", o->output_dir, "output folder (default: output.directory)");
-  cmd->add_option("--formats", o->formats, "comma-separated formats, e.g. poly4d,csv (default: output.formats)");
+  cmd->add_option("--formats", o->formats, "comma-separated formats, e.g. poly4d,csv,report (default: output.formats)");
+  cmd->add_flag("--no-report", o->no_report, "do not write report.html (the HTML report of the flight)");
   cmd->callback([o, &state, &out, &err] { state.exit_code = runSolve(*o, state.global, out, err); });
 }
 

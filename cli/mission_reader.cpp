@@ -593,10 +593,16 @@ class Reader {
         error(f, fpath, "expected a list of formats (poly4d, compressed, csv, json, header), got " + describe(f));
       } else {
         std::vector<OutputFormat> formats;
+        m.output.report = false;  // a list names every output, the report included
         for (std::size_t i = 0; i < f.size(); ++i) {
+          if (f[i].IsScalar() && f[i].Scalar() == "report") {
+            if (m.output.report) error(f[i], index(fpath, i), "format 'report' listed twice");
+            m.output.report = true;
+            continue;
+          }
           auto parsed = f[i].IsScalar() ? parseOutputFormat(f[i].Scalar()) : std::nullopt;
           if (!parsed) {
-            error(f[i], index(fpath, i), "unknown format " + describe(f[i]) + ", expected poly4d, compressed, csv, json or header");
+            error(f[i], index(fpath, i), "unknown format " + describe(f[i]) + ", expected poly4d, compressed, csv, json, header or report");
           } else if (std::find(formats.begin(), formats.end(), *parsed) != formats.end()) {
             error(f[i], index(fpath, i), "format '" + f[i].Scalar() + "' listed twice");
           } else {

@@ -572,6 +572,7 @@ Plan planMission(const Mission& mission, const PlanOptions& options) {
     say("adding knots where the curve came too close (round " + std::to_string(plan.repair_rounds) + ")");
   }
   plan.knots = knots.size();
+  for (const solvers::Knot& k : knots) plan.route_W.push_back(k.position_W);
   if (!chosen.trajectory.empty()) {
     plan.time_scale = chosen.scale;
     plan.trajectory = chosen.trajectory;

@@ -41,6 +41,7 @@ struct Plan {
   std::string min_clearance_obstacle;
   std::size_t repair_rounds = 0;          ///< knots added where a curve came too close to an obstacle
   std::size_t knots = 0;
+  std::vector<Eigen::Vector3d> route_W;  ///< the knots' polyline: the route flown through
   std::size_t handover_stops = 0;         ///< knots made rests so that every blob hand-over is at rest
   std::vector<std::string> warnings;
   std::string optimiser;               ///< which path produced the trajectory, one line

@@ -177,6 +177,7 @@ struct OutputSettings {
   std::string directory = "out";
   std::vector<OutputFormat> formats = allOutputFormats();
   std::size_t memory_bytes = 4096;     ///< trajectory memory per blob
+  bool report = true;                  ///< solve writes report.html (formats: [..., report])
 };
 
 struct Mission {

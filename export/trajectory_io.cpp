@@ -153,6 +153,7 @@ WriteResult writeTrajectoryFile(const std::string& path, const Trajectory& traje
   if (memory.source.empty()) memory.source = path;
   const MemoryPlan plan = planMemory(trajectory, format, memory, options.compressed);
   result.blobs = plan.blobs.size();
+  for (const auto& b : plan.blobs) result.blob_starts_s.push_back(b.start_time_s);
   if (format == OutputFormat::kCompressed) {
     result.position_deviation_bound_m = plan.positionDeviationBound_m();
     result.yaw_deviation_bound_rad = plan.yawDeviationBound_rad();

@@ -53,6 +53,7 @@ struct WriteResult {
   std::vector<WrittenFile> files;           ///< every data file, blobs in order
   std::optional<std::string> manifest_path;
   std::size_t blobs = 1;
+  std::vector<double> blob_starts_s;        ///< poly4d / compressed: each blob's start in the flight
   std::optional<double> position_deviation_bound_m;  ///< compressed only
   std::optional<double> yaw_deviation_bound_rad;
 };

@@ -10,6 +10,7 @@ PACKAGES=(
   libnlopt-dev libnlopt-cxx-dev coinor-libipopt-dev
   libfcl-dev libcgal-dev
   libgtest-dev libbenchmark-dev
+  libjs-three
 )
 
 missing=()

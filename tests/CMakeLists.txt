@@ -25,3 +25,12 @@ cfplan_add_test_folder(geometry cfplan_geometry)
 cfplan_add_test_folder(solvers cfplan_solvers)
 cfplan_add_test_folder(export cfplan_export)
 cfplan_add_test_folder(cli cfplan_app)
+cfplan_add_test_folder(report cfplan_report)
+
+# The HTML reports opened in Debian's headless Chromium (skipped where it is missing).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_FOUND)
+  add_test(NAME ReportInBrowser COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/report/browser_test.py
+           $<TARGET_FILE:cfplan> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(ReportInBrowser PROPERTIES SKIP_RETURN_CODE 77 LABELS report TIMEOUT 600)
+endif()

@@ -50,7 +50,7 @@ TEST_F(SolveCli, SolvesTheFigureEightIntoCertifiedOutputsOfEveryFormat) {
     EXPECT_TRUE(fs::exists(o["path"].get<std::string>()));
     EXPECT_EQ(fs::file_size(o["path"].get<std::string>()), o["bytes"].get<std::size_t>());
   }
-  EXPECT_EQ(formats, (std::set<std::string>{"poly4d", "compressed", "csv", "json", "header"}));
+  EXPECT_EQ(formats, (std::set<std::string>{"poly4d", "compressed", "csv", "json", "header", "report"}));
   // Every readable output passes the independent `cfplan check` against the same mission.
   for (const char* ext : {".csv", ".json", ".poly4d", ".compressed"}) {
     auto c = runCfplan("check --quiet --mission missions/figure8.yaml '" + path("out") + "/figure8" + ext + "'");
@@ -79,7 +79,17 @@ solver: {seed: 5}
     EXPECT_EQ(slurp(e.path().string()), slurp(other.string())) << e.path().filename();
     ++compared;
   }
-  EXPECT_EQ(compared, 5);
+  EXPECT_EQ(compared, 6);  // the five formats and report.html
+}
+
+TEST_F(SolveCli, ReportFollowsOutputFormatsAndNoReport) {
+  write("m.yaml", "cfplan: 1\nstart: {position: [0, 0, 1]}\nwaypoints: [{id: a, position: [1, 0, 1]}]\noutput: {formats: [csv]}\n");
+  ASSERT_EQ(runCfplan("solve --quiet '" + path("m.yaml") + "' -o '" + path("a") + "'").exit_code, 0);
+  EXPECT_FALSE(fs::exists(dir_ / "a" / "report.html"));
+  ASSERT_EQ(runCfplan("solve --quiet --formats csv,report '" + path("m.yaml") + "' -o '" + path("b") + "'").exit_code, 0);
+  EXPECT_TRUE(fs::exists(dir_ / "b" / "report.html"));
+  ASSERT_EQ(runCfplan("solve --quiet --no-report --formats csv,report '" + path("m.yaml") + "' -o '" + path("c") + "'").exit_code, 0);
+  EXPECT_FALSE(fs::exists(dir_ / "c" / "report.html"));
 }
 
 TEST_F(SolveCli, HoldsYawTargetsAndPrioritiesAreRespected) {

@@ -1,0 +1,92 @@
+// `cfplan plot TRAJ... -o FILE.html|FILE.svg`: pictures of any readable trajectories or
+// blob manifests, several at once, with the mission around them (`--mission`) and every
+// limit's profile against its certified peak.
+#include <CLI/CLI.hpp>
+
+#include <memory>
+#include <ostream>
+
+#include "cli/app.hpp"
+#include "cli/json_util.hpp"
+#include "cli/mission_reader.hpp"
+#include "cli/report_builder.hpp"
+#include "core/error.hpp"
+#include "export/trajectory_io.hpp"
+#include "geometry/clearance.hpp"
+
+namespace cfplan::cli {
+namespace {
+
+struct PlotOptions {
+  std::vector<std::string> files;
+  std::string mission;
+  std::string vehicle;
+  std::string heading;
+  std::string output;
+};
+
+int runPlot(const PlotOptions& o, const GlobalOptions& g, std::ostream& out) {
+  const std::string ext = std::filesystem::path(o.output).extension().string();
+  if (ext != ".html" && ext != ".svg") throw InputError("-o " + o.output + ": expected a file name ending in .html or .svg");
+  report::ReportInput in;
+  std::optional<Mission> mission;
+  std::optional<geometry::CollisionWorld> world;
+  if (!o.mission.empty()) {
+    mission = loadMissionOrThrow(o.mission);
+    in.scene = sceneOf(*mission);
+    if (!mission->obstacles.empty()) world = geometry::CollisionWorld::fromMission(*mission);
+  }
+  std::optional<Vehicle> vehicle = mission ? std::optional<Vehicle>(mission->vehicle) : std::nullopt;
+  if (!o.vehicle.empty()) {
+    vehicle = Vehicle::fromPreset(o.vehicle);
+    if (!vehicle) throw InputError("--vehicle " + o.vehicle + ": unknown preset, expected cf20, cf21 or cf21bl");
+  }
+  std::optional<HeadingConvention> heading;
+  if (!o.heading.empty()) {
+    heading = parseHeading(o.heading);
+    if (!heading) throw InputError("--heading " + o.heading + ": expected firmware (x_C, the default) or seed (y_C)");
+  }
+  for (const std::string& file : o.files) {
+    const firmware::LoadedTrajectory loaded = firmware::readTrajectoryFile(file);
+    Vehicle v = vehicle ? *vehicle : loaded.metadata.vehicle.value_or(*Vehicle::fromPreset("cf21"));
+    if (heading) v.heading = *heading;
+    const Limits limits = mission ? mission->limits : loaded.metadata.limits.value_or(Limits{});
+    const std::optional<FlightVolume> volume = mission ? mission->flightVolume() : std::nullopt;
+    FeasibilityReport checks = checkFeasibility(loaded.trajectory, v, limits, volume);
+    const double required = mission ? mission->requiredClearance_m() : 0.0;
+    if (world) checks.checks.push_back(geometry::certifyClearance(loaded.trajectory, *world, required));
+    std::vector<double> blob_starts;
+    if (loaded.manifest) {
+      for (const auto& b : loaded.manifest->blobs) blob_starts.push_back(b.start_time_s);
+    }
+    const char* status = checks.overall() == Verdict::kSatisfied ? "feasible" : checks.overall() == Verdict::kViolated ? "infeasible" : "indeterminate";
+    in.items.push_back(reportItem(file, status, loaded.trajectory, checks, loaded.metadata, v, world ? &*world : nullptr,
+                                  mission ? mission->clearance_m : 0.0, blob_starts));
+    in.items.back().limits = limits;
+    in.vehicle = v;
+    in.limits = limits;
+  }
+  in.title = mission ? "cfplan: " + mission->name : "cfplan plot: " + std::to_string(o.files.size()) + " trajector" + (o.files.size() == 1 ? "y" : "ies");
+  writeReport(o.output, in);
+  if (g.json) {
+    out << Json{{"output", o.output}, {"files", o.files.size()}}.dump(2) << "\n";
+  } else if (!g.quiet) {
+    out << "wrote " << o.output << " (" << o.files.size() << " trajector" << (o.files.size() == 1 ? "y" : "ies") << ")\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+void setupPlot(CLI::App& app, RunState& state, std::ostream& out, std::ostream& /*err*/) {
+  auto o = std::make_shared<PlotOptions>();
+  CLI::App* cmd = app.add_subcommand("plot", "draw trajectories: a self-contained HTML report (3-D scene, profiles) or an SVG");
+  cmd->add_option("TRAJ", o->files, "trajectory files or blob manifests (.csv, .poly4d, .compressed, .json, .manifest.json)")->required();
+  cmd->add_option("-o,--output", o->output, "FILE.html (interactive report) or FILE.svg (static picture)")->required();
+  cmd->add_option("--mission", o->mission, "draw the mission's workspace, waypoints and obstacles; its vehicle and limits");
+  cmd->add_option("--vehicle", o->vehicle, "vehicle preset: cf20, cf21 (default) or cf21bl");
+  cmd->add_option("--heading", o->heading, "attitude convention for the profiles: firmware (default) or seed");
+  cmd->callback([o, &state, &out] { state.exit_code = runPlot(*o, state.global, out); });
+}
+
+}  // namespace cfplan::cli

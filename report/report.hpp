@@ -1,0 +1,96 @@
+#pragma once
+// Pictures of trajectories for a person to judge: one self-contained HTML report (a 3-D
+// scene drawn with Debian's three.js, embedded at build time, and a profile of every
+// limited quantity against its limit, as inline SVG) and a static SVG (top and side views
+// and the profiles) for READMEs and CI artefacts. A report loads nothing when viewed.
+// Everything drawn is also in the page's data island,
+// <script type="application/json" id="cfplan-data">, for tools and tests.
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/feasibility.hpp"
+#include "core/limits.hpp"
+#include "core/mission.hpp"
+#include "core/trajectory.hpp"
+#include "core/vehicle.hpp"
+
+namespace cfplan::report {
+
+/// An obstacle as drawn: a primitive by its parameters, a mesh by its world triangles.
+struct SceneObstacle {
+  std::string id;
+  std::string kind;  ///< "box", "sphere", "cylinder" or "mesh"
+  Eigen::Vector3d center_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d size_m = Eigen::Vector3d::Zero();       ///< box edges
+  Eigen::Vector3d rotation_rpy = Eigen::Vector3d::Zero();  ///< box
+  double radius_m = 0.0;                                   ///< sphere, cylinder
+  double height_m = 0.0;                                   ///< cylinder (axis along world z)
+  std::vector<Eigen::Vector3d> vertices_W;                 ///< mesh
+  std::vector<std::array<int, 3>> triangles;               ///< mesh
+};
+
+struct SceneWaypoint {
+  std::string id;
+  Eigen::Vector3d position_W = Eigen::Vector3d::Zero();
+  int priority = 1;
+};
+
+/// The mission around the trajectories (all optional: a plot of bare files has none).
+struct Scene {
+  std::string mission_name;
+  std::optional<Workspace> workspace;
+  std::optional<Eigen::Vector3d> start_W, finish_W;
+  std::vector<SceneWaypoint> waypoints;
+  std::vector<SceneObstacle> obstacles;
+  std::vector<std::string> order;       ///< waypoint ids in flight order
+  std::vector<Eigen::Vector3d> route_W;  ///< the collision-free route polyline
+};
+
+/// A point to mark in the scene: the minimum clearance, a violation's witness.
+struct Marker {
+  std::string kind;   ///< "min_clearance", "violation", "blob"
+  std::string label;
+  double time_s = 0.0;
+  Eigen::Vector3d position_W = Eigen::Vector3d::Zero();
+};
+
+/// One trajectory drawn, with its certified checks.
+struct Item {
+  std::string label;            ///< the file or mission it came from
+  std::string status;           ///< feasible, infeasible, indeterminate, tracked, ...
+  Trajectory trajectory;
+  std::string trajectory_json;  ///< the cfplan trajectory object (export/json_trajectory.hpp)
+  FeasibilityReport report;     ///< its checks, clearance included when there are obstacles
+  std::vector<double> blob_starts_s;  ///< hand-over times of a blob sequence
+  std::vector<Marker> markers;  ///< beyond those the report derives from `report`
+  /// Vehicle surface to the nearest obstacle at sample times (t, m); empty without obstacles.
+  std::vector<std::pair<double, double>> clearance_profile;
+  double required_clearance_m = 0.0;  ///< the mission's clearance (surface to obstacle)
+  /// What this trajectory was checked against; the input's vehicle and limits when absent.
+  std::optional<Vehicle> vehicle;
+  std::optional<Limits> limits;
+};
+
+struct ReportInput {
+  std::string title;
+  Vehicle vehicle;
+  Limits limits;
+  Scene scene;
+  std::vector<Item> items;      ///< drawn in this order (a batch puts failing files first)
+};
+
+/// The self-contained HTML page.
+std::string htmlReport(const ReportInput& input);
+
+/// A static SVG: top (x-y) and side (x-z) views of the scene and the trajectories, and the
+/// profiles of the first trajectory against its limits.
+std::string svgPicture(const ReportInput& input);
+
+/// The data island's JSON text (what the page draws), as htmlReport embeds it.
+std::string dataIsland(const ReportInput& input);
+
+}  // namespace cfplan::report
