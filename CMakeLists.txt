@@ -49,6 +49,7 @@ add_subdirectory(core)
 add_subdirectory(geometry)
 add_subdirectory(solvers)
 add_subdirectory(export)
+add_subdirectory(sim)
 add_subdirectory(cli)
 
 if(CFPLAN_BUILD_TESTS)

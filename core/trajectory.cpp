@@ -105,4 +105,12 @@ Trajectory Trajectory::stretched(double scale) const {
   return Trajectory(std::move(out));
 }
 
+Trajectory Trajectory::translated(const Eigen::Vector3d& offset_W) const {
+  std::vector<Segment> out = segments_;
+  for (auto& s : out) {
+    for (int k = 0; k < 3; ++k) s.axes[static_cast<std::size_t>(k)].c[0] += offset_W[k];
+  }
+  return Trajectory(std::move(out));
+}
+
 }  // namespace cfplan

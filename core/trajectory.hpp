@@ -46,6 +46,9 @@ class Trajectory {
 
   /// Every segment stretched by `scale` (> 1 slower), as the firmware's timescale.
   Trajectory stretched(double scale) const;
+  /// The same curve moved by `offset_W` (metres; yaw unchanged), as the firmware's relative
+  /// start shifts a trajectory to where the vehicle is.
+  Trajectory translated(const Eigen::Vector3d& offset_W) const;
   /// The same curve with every piece longer than `max_piece_s` cut into equal parts no
   /// longer than it (formats with a bounded duration field, e.g. compressed: 65.535 s).
   Trajectory withPiecesAtMost(double max_piece_s) const;

@@ -25,3 +25,4 @@ cfplan_add_test_folder(geometry cfplan_geometry)
 cfplan_add_test_folder(solvers cfplan_solvers)
 cfplan_add_test_folder(export cfplan_export)
 cfplan_add_test_folder(cli cfplan_app)
+cfplan_add_test_folder(sim cfplan_sim cfplan_export)  # export only to read the test data
