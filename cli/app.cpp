@@ -30,6 +30,7 @@ int runMain(int argc, char** argv, std::ostream& out, std::ostream& err) {
   setupInfo(app, state, out, err);
   setupSolve(app, state, out, err);
   setupCheck(app, state, out, err);
+  setupSimulate(app, state, out, err);
 
   try {
     app.parse(argc, argv);

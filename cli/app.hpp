@@ -35,5 +35,6 @@ void setupExport(CLI::App& app, RunState& state, std::ostream& out, std::ostream
 void setupInfo(CLI::App& app, RunState& state, std::ostream& out, std::ostream& err);
 void setupSolve(CLI::App& app, RunState& state, std::ostream& out, std::ostream& err);
 void setupCheck(CLI::App& app, RunState& state, std::ostream& out, std::ostream& err);
+void setupSimulate(CLI::App& app, RunState& state, std::ostream& out, std::ostream& err);
 
 }  // namespace cfplan::cli

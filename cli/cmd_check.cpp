@@ -35,6 +35,8 @@ struct CheckOptions {
   std::string from;
   int jobs = 0;
   double timescale = 1.0;
+  std::string offset;  // X,Y,Z: check the trajectory as flown with a relative start there
+  Eigen::Vector3d offset_W = Eigen::Vector3d::Zero();
 };
 
 enum class FileStatus { kFeasible, kInfeasible, kIndeterminate, kError };
@@ -132,6 +134,27 @@ std::vector<LimitCheck> handoverChecks(const firmware::ManifestFlight& m, const 
   return {speed, accel};
 }
 
+Eigen::Vector3d parseOffset(const std::string& text) {
+  Eigen::Vector3d v;
+  std::stringstream ss(text);
+  std::string item;
+  int n = 0;
+  while (std::getline(ss, item, ',')) {
+    std::size_t used = 0;
+    double x = 0;
+    try {
+      x = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (n >= 3 || used == 0 || used != item.size() || !std::isfinite(x)) n = 4;
+    if (n >= 3) break;
+    v[n++] = x;
+  }
+  if (n != 3) throw InputError("--offset " + text + ": expected three numbers X,Y,Z in metres, e.g. --offset 0,0,1");
+  return v;
+}
+
 FileResult checkOne(const std::string& path, const Setting& setting, const CheckOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   FileResult r;
@@ -153,7 +176,8 @@ FileResult checkOne(const std::string& path, const Setting& setting, const Check
     if (setting.heading) vehicle.heading = *setting.heading;
     Limits limits = setting.limits ? *setting.limits : loaded.metadata.limits.value_or(Limits{});
     for (const auto& [k, v] : setting.limit_overrides) applyLimit(limits, k, v);
-    const Trajectory flown = o.timescale == 1.0 ? loaded.trajectory : loaded.trajectory.stretched(o.timescale);
+    Trajectory flown = o.timescale == 1.0 ? loaded.trajectory : loaded.trajectory.stretched(o.timescale);
+    if (!o.offset_W.isZero()) flown = flown.translated(o.offset_W);
     r.pieces = flown.size();
     r.duration_s = flown.duration_s();
     r.vehicle = vehicle.preset;
@@ -277,7 +301,9 @@ std::string junitXml(const std::vector<FileResult>& results) {
   return x.str();
 }
 
-int runCheck(const CheckOptions& o, const GlobalOptions& g, std::ostream& out, std::ostream& err) {
+int runCheck(const CheckOptions& options, const GlobalOptions& g, std::ostream& out, std::ostream& err) {
+  CheckOptions o = options;
+  if (!o.offset.empty()) o.offset_W = parseOffset(o.offset);
   Setting setting;
   if (!o.mission.empty()) {
     Mission m = loadMissionOrThrow(o.mission);
@@ -392,6 +418,7 @@ void setupCheck(CLI::App& app, RunState& state, std::ostream& out, std::ostream&
   cmd->add_option("--from", o->from, "read every file in this format: poly4d, compressed, csv or json");
   cmd->add_option("-j,--jobs", o->jobs, "files checked in parallel (default: all cores)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--timescale", o->timescale, "check as flown with the firmware's timescale (> 1 slower, < 1 faster)");
+  cmd->add_option("--offset", o->offset, "check the trajectory moved by X,Y,Z metres (the firmware's relative start)");
   cmd->callback([o, &state, &out, &err] { state.exit_code = runCheck(*o, state.global, out, err); });
 }
 

@@ -12,6 +12,7 @@
 #include "cli/json_util.hpp"
 #include "cli/mission_reader.hpp"
 #include "cli/pipeline.hpp"
+#include "cli/simulation_run.hpp"
 #include "core/error.hpp"
 #include "export/info.hpp"
 #include "export/trajectory_io.hpp"
@@ -24,7 +25,34 @@ struct SolveOptions {
   std::optional<std::uint64_t> seed;
   std::string output_dir;
   std::string formats;  // comma-separated, overrides output.formats
+  bool simulate = false;  // or output.simulate: fly the result in the simulator too
 };
+
+// The flight as the Crazyflie flies it (the first firmware table written, else the curve),
+// with Mellinger, Crazyswarm2's default, and no perturbation.
+struct SolveSimulation {
+  std::string table;
+  sim::SimulationResult result;
+};
+
+SolveSimulation simulatePlan(const Plan& plan, const Mission& mission) {
+  SolveSimulation s{"trajectory", {}};
+  Trajectory flown = plan.trajectory;
+  for (OutputFormat f : mission.output.formats) {
+    if (f != OutputFormat::kPoly4d && f != OutputFormat::kCompressed) continue;
+    flown = asFlown(plan.trajectory, f, mission);
+    s.table = formatName(f);
+    break;
+  }
+  sim::SimulationConfig config;
+  std::shared_ptr<const geometry::CollisionWorld> world;
+  if (!mission.obstacles.empty()) world = std::make_shared<const geometry::CollisionWorld>(geometry::CollisionWorld::fromMission(mission));
+  applyMission(config, mission, world, mission.vehicle.radius_m);
+  Vehicle v = mission.vehicle;
+  v.heading = HeadingConvention::kFirmware;  // what the controllers fly
+  s.result = sim::simulate(flown, v, config);
+  return s;
+}
 
 const char* extensionOf(OutputFormat f) {
   switch (f) {
@@ -115,6 +143,8 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
   // Says so when the flight fits one compressed blob but not one poly4d blob.
   const std::optional<std::string> advice = firmware::computeInfo(plan.trajectory, w.memory).format_advice;
   plan.times.export_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_export).count();
+  std::optional<SolveSimulation> simulation;
+  if (o.simulate || mission.output.simulate) simulation = simulatePlan(plan, mission);
   plan.times.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   if (g.json) {
@@ -158,6 +188,12 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
                 {"seed", o.seed.value_or(mission.solver.seed)},
                 {"optimiser", plan.optimiser},
                 {"time_scale", plan.time_scale}};
+    if (simulation) {
+      Json sim_json = simulationFigures(simulation->result);
+      sim_json["controller"] = "mellinger";
+      sim_json["table"] = simulation->table;
+      doc["simulation"] = sim_json;
+    }
     out << doc.dump(2) << "\n";
     return 0;
   }
@@ -187,6 +223,11 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
     if (r.manifest_path) out << " " << *r.manifest_path;
   }
   if (advice) out << "\n  choice     " << *advice;
+  if (simulation) {
+    out << "\n  simulation " << sim::flightStatusName(simulation->result.status) << " (mellinger, " << simulation->table << "): "
+        << simulationSummaryLine(simulation->result, 0.15);
+    if (!simulation->result.message.empty()) out << "; " << simulation->result.message;
+  }
   out << "\n  time       routes " << fmt(plan.times.routes_s, 3) << " s, order " << fmt(plan.times.order_s, 3) << " s, trajectory " << fmt(plan.times.trajectory_s, 3)
       << " s, verify " << fmt(plan.times.verify_s, 3) << " s, export " << fmt(plan.times.export_s, 3) << " s, total "
       << fmt(plan.times.total_s, 3) << " s\n";
@@ -202,6 +243,7 @@ void setupSolve(CLI::App& app, RunState& state, std::ostream& out, std::ostream&
   cmd->add_option("--seed", o->seed, "random seed (default: solver.seed)");
   cmd->add_option("-o,--output", o->output_dir, "output folder (default: output.directory)");
   cmd->add_option("--formats", o->formats, "comma-separated formats, e.g. poly4d,csv (default: output.formats)");
+  cmd->add_flag("--simulate", o->simulate, "also fly the result closed loop (Mellinger) and report it (or output.simulate: true)");
   cmd->callback([o, &state, &out, &err] { state.exit_code = runSolve(*o, state.global, out, err); });
 }
 

@@ -580,7 +580,15 @@ class Reader {
 
   void output(const YAML::Node& n, Mission& m) {
     const std::string path = "output";
-    if (!checkMapping(n, path, {"directory", "formats", "memory_bytes"})) return;
+    if (!checkMapping(n, path, {"directory", "formats", "memory_bytes", "simulate"})) return;
+    if (const YAML::Node sim = n["simulate"]) {
+      // true / false only: a quoted or numeric value is a mistake worth naming.
+      if (!sim.IsScalar() || sim.Tag() == "!" || (sim.Scalar() != "true" && sim.Scalar() != "false")) {
+        error(sim, child(path, "simulate"), "expected true or false, got " + describe(sim));
+      } else {
+        m.output.simulate = sim.Scalar() == "true";
+      }
+    }
     if (n["directory"]) {
       if (auto d = string(n["directory"], child(path, "directory"))) {
         if (d->empty()) error(n["directory"], child(path, "directory"), "expected a non-empty folder name");

@@ -177,6 +177,7 @@ struct OutputSettings {
   std::string directory = "out";
   std::vector<OutputFormat> formats = allOutputFormats();
   std::size_t memory_bytes = 4096;     ///< trajectory memory per blob
+  bool simulate = false;               ///< `solve` also flies the result in the simulator
 };
 
 struct Mission {

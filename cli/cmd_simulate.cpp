@@ -1,0 +1,256 @@
+// `cfplan simulate TRAJ...`: fly trajectory files closed loop, as the firmware would, before
+// any real flight: tracked, lost (the error exceeded the tolerance) or crashed.
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <memory>
+#include <ostream>
+#include <sstream>
+
+#include "cli/app.hpp"
+#include "cli/json_util.hpp"
+#include "cli/mission_reader.hpp"
+#include "cli/simulation_run.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "export/trajectory_io.hpp"
+#include "geometry/world.hpp"
+#include "sim/simulator.hpp"
+
+namespace cfplan::cli {
+namespace {
+
+struct SimulateOptions {
+  std::vector<std::string> files;
+  std::string mission, vehicle, controller = "mellinger", offset, log, from, wind, motor_model = "first";
+  double timescale = 1.0, tolerance = 0.15;
+  std::uint64_t seed = 1;
+  double initial_error = 0.0, mass_scale = 1.0, thrust_scale = 1.0, position_noise = 0.0, velocity_noise = 0.0, latency = 0.0;
+  std::optional<double> motor_tau;
+  bool ground_effect = false;
+};
+
+Eigen::Vector3d parseVector(const std::string& flag, const std::string& text) {
+  Eigen::Vector3d v;
+  std::stringstream ss(text);
+  std::string item;
+  int n = 0;
+  while (std::getline(ss, item, ',')) {
+    std::size_t used = 0;
+    double x = 0;
+    try {
+      x = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (n >= 3 || used == 0 || used != item.size() || !std::isfinite(x)) {
+      throw InputError(flag + " " + text + ": expected three numbers X,Y,Z in metres, e.g. " + flag + " 0,0,1");
+    }
+    v[n++] = x;
+  }
+  if (n != 3) throw InputError(flag + " " + text + ": expected three numbers X,Y,Z in metres, e.g. " + flag + " 0,0,1");
+  return v;
+}
+
+void requirePositive(const char* flag, double v) {
+  if (!std::isfinite(v) || v <= 0) throw InputError(std::string(flag) + ": expected a positive number");
+}
+void requireNonNegative(const char* flag, double v) {
+  if (!std::isfinite(v) || v < 0) throw InputError(std::string(flag) + ": expected a number >= 0");
+}
+
+struct FileRun {
+  std::string file;
+  bool error = false;
+  std::string message;
+  std::string vehicle;
+  std::size_t pieces = 0;
+  double duration_s = 0.0;
+  sim::SimulationResult result;
+};
+
+// `out.csv` for one file; `out-<k>.csv` for file k of several.
+std::string logPathFor(const std::string& log, std::size_t k, std::size_t n) {
+  if (n <= 1) return log;
+  const std::filesystem::path p(log);
+  return (p.parent_path() / (p.stem().string() + "-" + std::to_string(k) + p.extension().string())).string();
+}
+
+int runSimulate(const SimulateOptions& o, const GlobalOptions& g, std::ostream& out, std::ostream& err) {
+  const auto controller = sim::parseController(o.controller);
+  if (!controller) throw InputError("--controller " + o.controller + ": expected mellinger (Crazyswarm2's default) or lee");
+  const auto motor_model = sim::parseMotorModel(o.motor_model);
+  if (!motor_model) throw InputError("--motor-model " + o.motor_model + ": expected first or second");
+  requirePositive("--timescale", o.timescale);
+  requirePositive("--tolerance", o.tolerance);
+  requirePositive("--mass-scale", o.mass_scale);
+  requirePositive("--thrust-scale", o.thrust_scale);
+  requireNonNegative("--initial-error", o.initial_error);
+  requireNonNegative("--position-noise", o.position_noise);
+  requireNonNegative("--velocity-noise", o.velocity_noise);
+  requireNonNegative("--latency", o.latency);
+  if (o.motor_tau) requirePositive("--motor-tau", *o.motor_tau);
+  std::optional<OutputFormat> forced;
+  if (!o.from.empty()) {
+    forced = parseOutputFormat(o.from);
+    if (!forced) throw InputError("--from " + o.from + ": unknown format, expected poly4d, compressed, csv or json");
+  }
+  const Eigen::Vector3d offset = o.offset.empty() ? Eigen::Vector3d::Zero() : parseVector("--offset", o.offset);
+
+  sim::SimulationConfig config;
+  config.controller = *controller;
+  config.tolerance_m = o.tolerance;
+  config.record_log = !o.log.empty();
+  config.model.motor_model = *motor_model;
+  if (o.motor_tau) config.model.motor_tau_up_s = config.model.motor_tau_down_s = *o.motor_tau;
+  config.model.ground_effect = o.ground_effect;
+  config.model.mass_scale = o.mass_scale;
+  config.model.thrust_scale = o.thrust_scale;
+  if (!o.wind.empty()) config.model.wind_W_mps = parseVector("--wind", o.wind);
+  config.perturbations = {.seed = o.seed,
+                          .initial_position_error_m = o.initial_error,
+                          .position_noise_m = o.position_noise,
+                          .velocity_noise_mps = o.velocity_noise,
+                          .setpoint_latency_s = o.latency};
+
+  std::optional<Vehicle> vehicle;
+  if (!o.mission.empty()) {
+    const Mission m = loadMissionOrThrow(o.mission);
+    vehicle = m.vehicle;
+    std::shared_ptr<const geometry::CollisionWorld> world;
+    if (!m.obstacles.empty()) world = std::make_shared<const geometry::CollisionWorld>(geometry::CollisionWorld::fromMission(m));
+    applyMission(config, m, world, m.vehicle.radius_m);
+  }
+  if (!o.vehicle.empty()) {
+    vehicle = Vehicle::fromPreset(o.vehicle);
+    if (!vehicle) throw InputError("--vehicle " + o.vehicle + ": unknown preset, expected cf20, cf21 or cf21bl");
+  }
+
+  std::vector<FileRun> runs;
+  const bool progress = progressAllowed(g) && o.files.size() > 1;
+  for (std::size_t k = 0; k < o.files.size(); ++k) {
+    FileRun run;
+    run.file = o.files[k];
+    try {
+      firmware::LoadedTrajectory loaded = firmware::readTrajectoryFile(run.file, forced);
+      if (loaded.trajectory.empty()) throw InputError(run.file + ": the trajectory has no pieces");
+      if (loaded.format == OutputFormat::kCompressed && o.timescale != 1.0) {
+        throw InputError(run.file + ": --timescale: the firmware starts compressed trajectories only at timescale 1 (ENOEXEC otherwise)");
+      }
+      Vehicle v = vehicle ? *vehicle : loaded.metadata.vehicle.value_or(*Vehicle::fromPreset("cf21"));
+      // The controllers fly the firmware's heading whatever the file was planned in.
+      v.heading = HeadingConvention::kFirmware;
+      Trajectory flown = o.timescale == 1.0 ? loaded.trajectory : loaded.trajectory.stretched(o.timescale);
+      if (!offset.isZero()) flown = flown.translated(offset);
+      run.vehicle = v.preset;
+      run.pieces = flown.size();
+      run.duration_s = flown.duration_s();
+      run.result = sim::simulate(flown, v, config);
+      if (config.record_log) writeFileAtomically(logPathFor(o.log, k, o.files.size()), simulationLogCsv(run.result));
+    } catch (const InputError& e) {
+      run.error = true;
+      run.message = e.what();
+    }
+    if (progress) err << "\rsimulated " << k + 1 << "/" << o.files.size() << " files" << std::flush;
+    runs.push_back(std::move(run));
+  }
+  if (progress) err << "\r\033[K" << std::flush;
+
+  int tracked = 0, lost = 0, crashed = 0, errors = 0;
+  for (const auto& r : runs) {
+    if (r.error) ++errors;
+    else if (r.result.status == sim::FlightStatus::kTracked) ++tracked;
+    else if (r.result.status == sim::FlightStatus::kLost) ++lost;
+    else ++crashed;
+  }
+  if (g.json) {
+    Json files = Json::array();
+    for (const auto& r : runs) {
+      Json f = {{"file", r.file}};
+      if (r.error) {
+        f["status"] = "error";
+        f["message"] = r.message;
+      } else {
+        const Json figures = simulationFigures(r.result);
+        for (auto it = figures.begin(); it != figures.end(); ++it) f[it.key()] = *it;
+        f["vehicle"] = r.vehicle;
+        f["pieces"] = r.pieces;
+        f["duration_s"] = r.duration_s;
+      }
+      files.push_back(f);
+    }
+    Json doc = {{"files", files},
+                {"summary",
+                 {{"files", runs.size()},
+                  {"tracked", tracked},
+                  {"lost", lost},
+                  {"crashed", crashed},
+                  {"error", errors},
+                  {"controller", sim::controllerName(config.controller)},
+                  {"tolerance_m", o.tolerance},
+                  {"timescale", o.timescale},
+                  {"offset_m", toJson(offset)},
+                  {"seed", o.seed}}}};
+    out << doc.dump(2) << "\n";
+  } else {
+    for (const auto& r : runs) {
+      if (r.error) {
+        err << "cfplan simulate: error: " << r.message << "\n";
+        if (!g.quiet) out << r.file << ": error\n  " << r.message << "\n";
+        continue;
+      }
+      if (g.quiet) continue;
+      const sim::SimulationResult& s = r.result;
+      out << std::setprecision(4) << r.file << ": " << sim::flightStatusName(s.status) << " (" << sim::controllerName(config.controller)
+          << ", vehicle " << r.vehicle << ", " << r.pieces << " pieces, " << r.duration_s << " s)\n";
+      if (!s.message.empty()) out << "  why        " << s.message << "\n";
+      out << "  position   max " << s.max_position_error_m << " m at t = " << s.max_position_error_time_s << " s, rms "
+          << s.rms_position_error_m << " m, " << 100.0 * s.samples_over_tolerance_fraction << " % of samples above " << o.tolerance
+          << " m\n";
+      out << "  attitude   max " << s.max_attitude_error_rad << " rad, yaw " << s.max_yaw_error_rad << " rad\n";
+      out << "  motors     max " << s.max_motor_thrust_N << " N, at the cap for " << s.motor_capped_s << " s\n";
+      if (s.min_clearance_m) out << "  clearance  min " << *s.min_clearance_m << " m from the vehicle's surface to the nearest obstacle\n";
+      else out << "  clearance  no obstacles\n";
+      out << "  height     min " << s.min_height_m << " m above the floor\n";
+    }
+    if (!g.quiet && runs.size() > 1) {
+      out << runs.size() << " files: " << tracked << " tracked, " << lost << " lost, " << crashed << " crashed, " << errors << " error"
+          << (errors == 1 ? "" : "s") << "\n";
+    }
+  }
+  if (errors > 0) return static_cast<int>(ExitCode::kInvalidInput);
+  if (lost + crashed > 0) return static_cast<int>(ExitCode::kInfeasible);
+  return 0;
+}
+
+}  // namespace
+
+void setupSimulate(CLI::App& app, RunState& state, std::ostream& out, std::ostream& err) {
+  auto o = std::make_shared<SimulateOptions>();
+  CLI::App* cmd = app.add_subcommand("simulate", "fly trajectory files closed loop as the firmware would (Mellinger or Lee at 500 Hz)");
+  cmd->add_option("TRAJ", o->files, "trajectory files: .csv, .poly4d/.bin, .compressed/.cbin, .json, blob manifests (.manifest.json)")->required();
+  cmd->add_option("--mission", o->mission, "vehicle, floor and obstacles from this mission file");
+  cmd->add_option("--vehicle", o->vehicle, "vehicle preset: cf20, cf21 (default) or cf21bl");
+  cmd->add_option("--controller", o->controller, "mellinger (default, as Crazyswarm2) or lee");
+  cmd->add_option("--offset", o->offset, "fly the trajectory moved by X,Y,Z metres (the firmware's relative start)");
+  cmd->add_option("--timescale", o->timescale, "the firmware's timescale (> 1 slower, < 1 faster)");
+  cmd->add_option("--tolerance", o->tolerance, "lost when the position error exceeds this, m (default 0.15, Crazyswarm2's system tests)");
+  cmd->add_option("--log", o->log, "write states, setpoints and motor commands at 100 Hz to this CSV file");
+  cmd->add_option("--from", o->from, "read every file in this format: poly4d, compressed, csv or json");
+  cmd->add_option("--seed", o->seed, "seed of the perturbations (default 1)");
+  cmd->add_option("--initial-error", o->initial_error, "start this far (m) from the trajectory, in a seeded random direction");
+  cmd->add_option("--mass-scale", o->mass_scale, "true mass / the vehicle's (the controller keeps the vehicle's)");
+  cmd->add_option("--thrust-scale", o->thrust_scale, "true motor thrust / commanded");
+  cmd->add_option("--position-noise", o->position_noise, "standard deviation of the position estimate, m per axis");
+  cmd->add_option("--velocity-noise", o->velocity_noise, "standard deviation of the velocity estimate, m/s per axis");
+  cmd->add_option("--wind", o->wind, "constant wind X,Y,Z in m/s (acts through rotor drag)");
+  cmd->add_option("--latency", o->latency, "setpoint latency, s: the commander evaluates the trajectory this much late");
+  cmd->add_option("--motor-tau", o->motor_tau, "motor time constant, s, up and down (default 0.0125 up, 0.025 down)");
+  cmd->add_option("--motor-model", o->motor_model, "first (default) or second order motor thrust dynamics");
+  cmd->add_flag("--ground-effect", o->ground_effect, "model ground effect (+15 % thrust at 5 cm)");
+  cmd->callback([o, &state, &out, &err] { state.exit_code = runSimulate(*o, state.global, out, err); });
+}
+
+}  // namespace cfplan::cli
