@@ -27,8 +27,8 @@ struct ModelParameters {
   MotorModel motor_model = MotorModel::kFirstOrder;
   /// Spin-up and spin-down time constants. Sources differ 5-10x (simulation notes 2, 5):
   /// CrazyS 0.0125 / 0.025 s, rotorpy and rl-tools 0.072 s, drone-models 0.10-0.14 s. The
-  /// default is CrazyS's asymmetric pair, with which the firmware's default gains fly as
-  /// the real vehicle does (Crazyswarm: < 2 cm mean error); `--motor-tau` overrides it.
+  /// default is CrazyS's asymmetric pair; `--motor-tau` overrides it. Measured on the solved
+  /// figure8 mission: 0.072 s changes the largest error by under 3 mm under either controller.
   double motor_tau_up_s = 0.0125;
   double motor_tau_down_s = 0.025;
   /// Thrust per squared rotor speed, only to get the rotor speeds that Förster's drag
