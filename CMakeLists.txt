@@ -50,6 +50,7 @@ add_subdirectory(geometry)
 add_subdirectory(solvers)
 add_subdirectory(export)
 add_subdirectory(report)
+add_subdirectory(sim)
 add_subdirectory(cli)
 
 if(CFPLAN_BUILD_TESTS)

@@ -31,6 +31,7 @@ int runMain(int argc, char** argv, std::ostream& out, std::ostream& err) {
   setupSolve(app, state, out, err);
   setupCheck(app, state, out, err);
   setupPlot(app, state, out, err);
+  setupSimulate(app, state, out, err);
 
   try {
     app.parse(argc, argv);

@@ -36,5 +36,6 @@ void setupInfo(CLI::App& app, RunState& state, std::ostream& out, std::ostream& 
 void setupSolve(CLI::App& app, RunState& state, std::ostream& out, std::ostream& err);
 void setupCheck(CLI::App& app, RunState& state, std::ostream& out, std::ostream& err);
 void setupPlot(CLI::App& app, RunState& state, std::ostream& out, std::ostream& err);
+void setupSimulate(CLI::App& app, RunState& state, std::ostream& out, std::ostream& err);
 
 }  // namespace cfplan::cli

@@ -178,6 +178,7 @@ struct OutputSettings {
   std::vector<OutputFormat> formats = allOutputFormats();
   std::size_t memory_bytes = 4096;     ///< trajectory memory per blob
   bool report = true;                  ///< solve writes report.html (formats: [..., report])
+  bool simulate = false;               ///< `solve` also flies the result in the simulator
 };
 
 struct Mission {
