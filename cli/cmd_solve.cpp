@@ -47,6 +47,7 @@ SolveSimulation simulatePlan(const Plan& plan, const Mission& mission) {
     break;
   }
   sim::SimulationConfig config;
+  config.record_log = mission.output.report;  // the report draws the flown path
   std::shared_ptr<const geometry::CollisionWorld> world;
   if (!mission.obstacles.empty()) world = std::make_shared<const geometry::CollisionWorld>(geometry::CollisionWorld::fromMission(mission));
   applyMission(config, mission, world, mission.vehicle.radius_m);
@@ -148,7 +149,10 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
     const std::string path = (std::filesystem::path(dir) / (stemFor(mission) + extensionOf(f))).string();
     written.push_back(firmware::writeTrajectoryFile(path, plan.trajectory, f, w));
   }
-  // The pictures: the scene, the route and the profiles against the certified peaks.
+  std::optional<SolveSimulation> simulation;
+  if (o.simulate || mission.output.simulate) simulation = simulatePlan(plan, mission);
+  // The pictures: the scene, the route and the profiles against the certified peaks (and
+  // the simulated flight against the plan).
   std::optional<std::string> report_path;
   if (mission.output.report) {
     report_path = (std::filesystem::path(dir) / "report.html").string();
@@ -167,13 +171,25 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
     }
     in.items.push_back(reportItem(mission.name, "feasible", plan.trajectory, plan.report, w.metadata, mission.vehicle,
                                   world ? &*world : nullptr, mission.clearance_m, blob_starts));
+    if (simulation) {
+      report::SimulationTrace t;
+      t.controller = "mellinger";
+      t.status = sim::flightStatusName(simulation->result.status);
+      t.max_position_error_m = simulation->result.max_position_error_m;
+      t.rms_position_error_m = simulation->result.rms_position_error_m;
+      for (const sim::LogSample& l : simulation->result.log) {
+        t.t_s.push_back(l.t_s);
+        t.flown_W.push_back(l.state.p_W);
+        t.position_error_m.push_back((l.state.p_W - l.reference_W).norm());
+      }
+      in.simulation = std::move(t);
+    }
     writeReport(*report_path, in);
   }
   // Says so when the flight fits one compressed blob but not one poly4d blob.
   const std::optional<std::string> advice = firmware::computeInfo(plan.trajectory, w.memory).format_advice;
   plan.times.export_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_export).count();
-  std::optional<SolveSimulation> simulation;
-  if (o.simulate || mission.output.simulate) simulation = simulatePlan(plan, mission);
+
   plan.times.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   if (g.json) {

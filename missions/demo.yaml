@@ -63,5 +63,5 @@ solver:
   tsp: {time_limit: 2.0}
 output:
   directory: out/demo
-  formats: [poly4d, compressed, csv, json, header]
+  formats: [poly4d, compressed, csv, json, header, report]
   memory_bytes: 4096

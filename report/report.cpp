@@ -257,7 +257,21 @@ std::string dataIsland(const ReportInput& in) {
   }
   doc["trajectories"] = trajectories;
   doc["checks"] = checks;
-  doc["simulation"] = nullptr;
+  if (in.simulation) {
+    const SimulationTrace& sim = *in.simulation;
+    Json flown = Json::array();
+    for (const auto& p : sim.flown_W) flown.push_back(vec(p));
+    doc["simulation"] = {{"controller", sim.controller},
+                         {"status", sim.status},
+                         {"max_position_error_m", sim.max_position_error_m},
+                         {"rms_position_error_m", sim.rms_position_error_m},
+                         {"tolerance_m", sim.tolerance_m},
+                         {"t_s", sim.t_s},
+                         {"flown", flown},
+                         {"position_error_m", sim.position_error_m}};
+  } else {
+    doc["simulation"] = nullptr;
+  }
   std::string text = doc.dump();
   // Inside <script>, "</" could close the element; "<\/" is the same JSON string.
   for (std::size_t at = text.find("</"); at != std::string::npos; at = text.find("</", at + 3)) text.replace(at, 2, "<\\/");
@@ -298,6 +312,13 @@ std::string htmlReport(const ReportInput& in) {
     }
     o << "</table>\n<div class=\"profiles\">\n";
     for (const Chart& c : profiles(item, item.vehicle.value_or(in.vehicle), item.limits.value_or(in.limits))) o << chartSvg(c, 420, 190) << "\n";
+    if (i == 0 && in.simulation) {
+      const SimulationTrace& sim = *in.simulation;
+      Series e{"position error", "#d62728", {}};
+      for (std::size_t k = 0; k < sim.t_s.size() && k < sim.position_error_m.size(); ++k) e.points.emplace_back(sim.t_s[k], sim.position_error_m[k]);
+      Chart c{"tracking error, " + sim.controller + " (" + sim.status + ")", "m", {e}, sim.tolerance_m, std::nullopt, std::nullopt, ""};
+      o << chartSvg(c, 420, 190) << "\n";
+    }
     o << "</div>\n";
   }
   o << "<script type=\"application/json\" id=\"cfplan-data\">" << dataIsland(in) << "</script>\n";

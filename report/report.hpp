@@ -75,8 +75,21 @@ struct Item {
   std::optional<Limits> limits;
 };
 
+/// A closed-loop flight of the first trajectory (cfplan simulate): drawn against the plan.
+struct SimulationTrace {
+  std::string controller;
+  std::string status;           ///< tracked, lost, crashed
+  double max_position_error_m = 0.0;
+  double rms_position_error_m = 0.0;
+  double tolerance_m = 0.15;
+  std::vector<double> t_s;      ///< 100 Hz
+  std::vector<Eigen::Vector3d> flown_W;
+  std::vector<double> position_error_m;
+};
+
 struct ReportInput {
   std::string title;
+  std::optional<SimulationTrace> simulation;
   Vehicle vehicle;
   Limits limits;
   Scene scene;

@@ -143,6 +143,9 @@
       dot(mk.position, colour, mk.kind === "blob" ? 0.04 : 0.07, layer("markers"), mk.label);
     });
   });
+  if (data.simulation && data.simulation.flown && data.simulation.flown.length > 1) {
+    line(data.simulation.flown, 0x222222, layer("flown"));  // the simulated flight against the plan
+  }
   if (!isFinite(lo[0])) { lo = [-1, -1, 0]; hi = [1, 1, 1]; }
 
   scene.add(new THREE.AmbientLight(0xffffff, 0.6));
