@@ -2,9 +2,11 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <ostream>
+#include <sstream>
 
 #include <unistd.h>
 
@@ -51,5 +53,28 @@ int runMain(int argc, char** argv, std::ostream& out, std::ostream& err) {
   }
   return state.exit_code;
 }
+
+Eigen::Vector3d parseVector3(const std::string& flag, const std::string& text) {
+  Eigen::Vector3d v;
+  std::stringstream ss(text);
+  std::string item;
+  int n = 0;
+  while (std::getline(ss, item, ',')) {
+    std::size_t used = 0;
+    double x = 0;
+    try {
+      x = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (n >= 3 || used == 0 || used != item.size() || !std::isfinite(x)) {
+      throw InputError(flag + " " + text + ": expected three numbers X,Y,Z in metres, e.g. " + flag + " 0,0,1");
+    }
+    v[n++] = x;
+  }
+  if (n != 3) throw InputError(flag + " " + text + ": expected three numbers X,Y,Z in metres, e.g. " + flag + " 0,0,1");
+  return v;
+}
+
 
 }  // namespace cfplan::cli

@@ -3,6 +3,8 @@
 #include <iosfwd>
 #include <string>
 
+#include <Eigen/Core>
+
 namespace CLI {
 class App;
 }
@@ -26,6 +28,10 @@ bool progressAllowed(const GlobalOptions& g);
 
 /// Runs the whole program; returns the process exit code. Never throws.
 int runMain(int argc, char** argv, std::ostream& out, std::ostream& err);
+
+/// Three comma-separated numbers ("X,Y,Z", metres) of a flag such as --offset; InputError
+/// naming the flag otherwise.
+Eigen::Vector3d parseVector3(const std::string& flag, const std::string& text);
 
 // One setup function per subcommand (CLI11's "subcommands in files" shape): each adds its
 // subcommand, binds its options and registers a callback that sets state.exit_code.

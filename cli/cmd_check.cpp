@@ -142,27 +142,6 @@ std::vector<LimitCheck> handoverChecks(const firmware::ManifestFlight& m, const 
   return {speed, accel};
 }
 
-Eigen::Vector3d parseOffset(const std::string& text) {
-  Eigen::Vector3d v;
-  std::stringstream ss(text);
-  std::string item;
-  int n = 0;
-  while (std::getline(ss, item, ',')) {
-    std::size_t used = 0;
-    double x = 0;
-    try {
-      x = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (n >= 3 || used == 0 || used != item.size() || !std::isfinite(x)) n = 4;
-    if (n >= 3) break;
-    v[n++] = x;
-  }
-  if (n != 3) throw InputError("--offset " + text + ": expected three numbers X,Y,Z in metres, e.g. --offset 0,0,1");
-  return v;
-}
-
 FileResult checkOne(const std::string& path, const Setting& setting, const CheckOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   FileResult r;
@@ -354,7 +333,7 @@ void writeBatchReport(const std::string& path, const std::vector<FileResult>& re
 
 int runCheck(const CheckOptions& options, const GlobalOptions& g, std::ostream& out, std::ostream& err) {
   CheckOptions o = options;
-  if (!o.offset.empty()) o.offset_W = parseOffset(o.offset);
+  if (!o.offset.empty()) o.offset_W = parseVector3("--offset", o.offset);
   Setting setting;
   std::optional<Mission> mission;
   if (!o.mission.empty()) {

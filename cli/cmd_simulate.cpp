@@ -32,28 +32,6 @@ struct SimulateOptions {
   bool ground_effect = false;
 };
 
-Eigen::Vector3d parseVector(const std::string& flag, const std::string& text) {
-  Eigen::Vector3d v;
-  std::stringstream ss(text);
-  std::string item;
-  int n = 0;
-  while (std::getline(ss, item, ',')) {
-    std::size_t used = 0;
-    double x = 0;
-    try {
-      x = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (n >= 3 || used == 0 || used != item.size() || !std::isfinite(x)) {
-      throw InputError(flag + " " + text + ": expected three numbers X,Y,Z in metres, e.g. " + flag + " 0,0,1");
-    }
-    v[n++] = x;
-  }
-  if (n != 3) throw InputError(flag + " " + text + ": expected three numbers X,Y,Z in metres, e.g. " + flag + " 0,0,1");
-  return v;
-}
-
 void requirePositive(const char* flag, double v) {
   if (!std::isfinite(v) || v <= 0) throw InputError(std::string(flag) + ": expected a positive number");
 }
@@ -97,7 +75,7 @@ int runSimulate(const SimulateOptions& o, const GlobalOptions& g, std::ostream& 
     forced = parseOutputFormat(o.from);
     if (!forced) throw InputError("--from " + o.from + ": unknown format, expected poly4d, compressed, csv or json");
   }
-  const Eigen::Vector3d offset = o.offset.empty() ? Eigen::Vector3d::Zero() : parseVector("--offset", o.offset);
+  const Eigen::Vector3d offset = o.offset.empty() ? Eigen::Vector3d::Zero() : parseVector3("--offset", o.offset);
 
   sim::SimulationConfig config;
   config.controller = *controller;
@@ -108,7 +86,7 @@ int runSimulate(const SimulateOptions& o, const GlobalOptions& g, std::ostream& 
   config.model.ground_effect = o.ground_effect;
   config.model.mass_scale = o.mass_scale;
   config.model.thrust_scale = o.thrust_scale;
-  if (!o.wind.empty()) config.model.wind_W_mps = parseVector("--wind", o.wind);
+  if (!o.wind.empty()) config.model.wind_W_mps = parseVector3("--wind", o.wind);
   config.perturbations = {.seed = o.seed,
                           .initial_position_error_m = o.initial_error,
                           .position_noise_m = o.position_noise,
