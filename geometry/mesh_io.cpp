@@ -1,6 +1,5 @@
 // The one file that includes CGAL: mesh reading, repair and the self-intersection check.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/IO/polygon_soup_io.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
@@ -15,18 +14,13 @@
 
 #include "core/error.hpp"
 #include "geometry/mesh.hpp"
+#include "geometry/mesh_parse.hpp"
 
 namespace cfplan::geometry {
 namespace {
 
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = Kernel::Point_3;
-
-std::string lowerExtension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
-}
 
 // Only closed meshes: for them the inside test depends on it. Overlapping closed parts are
 // still a valid solid for the winding-number test (inside where any part is), so this is
@@ -63,21 +57,12 @@ Eigen::Vector3d TriangleMesh::boundsMax() const {
 }
 
 TriangleMesh readMesh(const std::string& path, MeshReport* report) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": mesh file not found or not a file");
-  const std::string ext = lowerExtension(path);
-  if (ext != ".stl" && ext != ".obj" && ext != ".off" && ext != ".ply") {
-    throw InputError(path + ": unknown mesh format '" + ext + "', expected .stl, .obj, .off or .ply");
-  }
+  // Our own parser, not CGAL::IO::read_polygon_soup: see mesh_parse.hpp.
+  PolygonSoup soup = readPolygonSoup(path);
   std::vector<Point> points;
-  std::vector<std::vector<std::size_t>> polygons;
-  bool ok = false;
-  try {
-    ok = CGAL::IO::read_polygon_soup(path, points, polygons, CGAL::parameters::verbose(false));
-  } catch (const std::exception& e) {
-    throw InputError(path + ": cannot read mesh: " + e.what());
-  }
-  if (!ok) throw InputError(path + ": cannot read mesh: the file is not a valid " + ext.substr(1) + " file");
+  points.reserve(soup.points.size());
+  for (const auto& p : soup.points) points.emplace_back(p.x(), p.y(), p.z());
+  std::vector<std::vector<std::size_t>> polygons = std::move(soup.polygons);
   MeshReport local;
   local.polygons_read = polygons.size();
   // Merges duplicate points (STL stores each triangle's corners apart) and drops
