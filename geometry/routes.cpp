@@ -86,14 +86,27 @@ class Roadmap {
   /// A sampled node, kept only where the inflated sphere fits and inside the workspace.
   void addSample(const Eigen::Vector3d& p) { addNode(p, false); }
 
-  void addBoundsNodes() {
+  /// Nodes along the edges of every obstacle's inflated bounds, clipped to the region the
+  /// routes may use (`region_lo` .. `region_hi`).
+  ///
+  /// Bounded work: one mesh vertex at -32769 m made an edge 32 km long, 82 000 nodes at
+  /// 0.4 m spacing and a roadmap that did not finish in a minute (connecting is quadratic in
+  /// the nodes). Clipping to the region (the workspace when given) drops what no route can
+  /// use, and at most kMaxNodesPerEdge nodes per edge keep a huge obstacle (or a region
+  /// spanned by it when there is no workspace) from outweighing the rest: the spacing grows
+  /// beyond bounds_spacing_m only on edges longer than 12.8 m, far beyond a room's
+  /// furniture, where the free samples and repair rounds still fill in.
+  void addBoundsNodes(const Eigen::Vector3d& region_lo, const Eigen::Vector3d& region_hi) {
+    constexpr int kMaxNodesPerEdge = 32;
     const double grow = inflation_ + o_.bounds_margin_m;
     for (std::size_t i = 0; i < world_.size(); ++i) {
       const ObstacleInfo& info = world_.info(i);
-      const Eigen::Vector3d lo = info.bounds_min_W - Eigen::Vector3d::Constant(grow);
-      const Eigen::Vector3d hi = info.bounds_max_W + Eigen::Vector3d::Constant(grow);
+      const Eigen::Vector3d lo = (info.bounds_min_W - Eigen::Vector3d::Constant(grow)).cwiseMax(region_lo);
+      const Eigen::Vector3d hi = (info.bounds_max_W + Eigen::Vector3d::Constant(grow)).cwiseMin(region_hi);
+      if (!(lo.array() <= hi.array()).all() || !lo.allFinite() || !hi.allFinite()) continue;  // outside the region
       for (int axis = 0; axis < 3; ++axis) {
-        const int n = std::max(1, static_cast<int>(std::ceil((hi[axis] - lo[axis]) / o_.bounds_spacing_m)));
+        const double steps = std::ceil((hi[axis] - lo[axis]) / o_.bounds_spacing_m);
+        const int n = std::clamp(static_cast<int>(std::min(steps, 1e6)), 1, kMaxNodesPerEdge);
         for (int corner = 0; corner < 4; ++corner) {  // the four box edges along `axis`
           Eigen::Vector3d p;
           const int a = (axis + 1) % 3, b = (axis + 2) % 3;
@@ -356,18 +369,26 @@ RouteMap buildRoutes(const CollisionWorld& world, std::vector<Eigen::Vector3d> p
     lo = workspace->min_W;
     hi = workspace->max_W;
   } else {
-    lo = world.boundsMin();
-    hi = world.boundsMax();
+    Eigen::Vector3d plo = Eigen::Vector3d::Constant(kInf), phi = Eigen::Vector3d::Constant(-kInf);
     for (const auto& p : points) {
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
+      plo = plo.cwiseMin(p);
+      phi = phi.cwiseMax(p);
     }
+    lo = world.boundsMin().cwiseMin(plo);
+    hi = world.boundsMax().cwiseMax(phi);
     const Eigen::Vector3d pad = Eigen::Vector3d::Constant(inflation_m + 0.5);
     lo -= pad;
     hi += pad;
+    if (!points.empty()) {
+      // No route detours further than this from the mission's points: a far-off obstacle
+      // (a stray vertex at -32769 m) must not spread the samples over kilometres.
+      const double reach = std::max(10.0, (phi - plo).maxCoeff());
+      lo = lo.cwiseMax(plo - Eigen::Vector3d::Constant(reach));
+      hi = hi.cwiseMin(phi + Eigen::Vector3d::Constant(reach));
+    }
   }
   if (!world.empty()) {
-    map.addBoundsNodes();
+    map.addBoundsNodes(lo, hi);
     map.addFreeSamples(lo, hi, options.free_samples, 0);
   }
   map.connect(0, n);

@@ -193,3 +193,25 @@ TEST(SegmentFree, IsFalseThroughAnObstacleAndWhenGrazingTooClose) {
 
 }  // namespace
 }  // namespace cfplan::geometry
+
+namespace cfplan::geometry {
+namespace {
+
+// One stray vertex at -32769 m (a mesh exported in the wrong units, or a typo) made the
+// obstacle's bounds 32 km long: 82 000 bounds nodes and a roadmap that ran for over a minute.
+TEST(Routes, AStrayFarVertexDoesNotBlowUpTheRoadmap) {
+  TriangleMesh mesh;
+  mesh.vertices = {{0, 0, 0}, {0.5, 0, 0}, {0, 0.5, 0}, {0, 0, 0.5}, {-32769, 0.1, 0.1}};
+  mesh.triangles = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}, {0, 1, 4}};
+  CollisionWorld world;
+  world.addMesh(mesh, "stray");
+  const std::vector<Eigen::Vector3d> points = {{-1, -1, 1}, {1, 1, 1}, {1.5, -1, 0.5}};
+  for (const std::optional<Workspace>& ws : {std::optional<Workspace>{}, std::optional<Workspace>{Workspace{{-3, -3, 0}, {3, 3, 2.5}}}}) {
+    const RouteMap routes = buildRoutes(world, points, kInflation, ws);
+    EXPECT_LT(routes.stats().nodes, 3000u) << (ws ? "with" : "without") << " a workspace";
+    EXPECT_TRUE(routes.unreachableFrom(0).empty());
+  }
+}
+
+}  // namespace
+}  // namespace cfplan::geometry
