@@ -359,7 +359,7 @@ int runCheck(const CheckOptions& o, const GlobalOptions& g, std::ostream& out, s
                   {"indeterminate", indeterminate},
                   {"error", errors},
                   {"timescale", o.timescale}}}};
-    out << doc.dump(2) << "\n";
+    out << doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else {
     for (const auto& r : results) {
       if (r.status == FileStatus::kError) {

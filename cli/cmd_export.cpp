@@ -76,7 +76,7 @@ int runExport(const ExportOptions& o, const GlobalOptions& g, std::ostream& out)
                            {"position_tolerance_m", w.compressed.position_tolerance_m},
                            {"yaw_tolerance_rad", w.compressed.yaw_tolerance_rad}};
     }
-    out << doc.dump(2) << "\n";
+    out << doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else if (!g.quiet) {
     out << o.input << " (" << formatName(in.format) << ", " << in.trajectory.size() << " pieces, "
         << number(in.trajectory.duration_s()) << " s) -> " << formatName(to) << "\n";

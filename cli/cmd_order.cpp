@@ -93,7 +93,7 @@ int runOrder(const OrderOptions& o, const GlobalOptions& g, std::ostream& out, s
       doc["generations"] = s.generations;
       doc["termination"] = solvers::terminationName(s.termination);
     }
-    out << doc.dump(2) << "\n";
+    out << doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     return 0;
   }
   if (g.quiet) return 0;

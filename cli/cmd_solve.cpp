@@ -158,7 +158,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
                 {"seed", o.seed.value_or(mission.solver.seed)},
                 {"optimiser", plan.optimiser},
                 {"time_scale", plan.time_scale}};
-    out << doc.dump(2) << "\n";
+    out << doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     return 0;
   }
   if (g.quiet) return 0;

@@ -123,7 +123,7 @@ int runValidate(const ValidateOptions& o, const GlobalOptions& g, std::ostream& 
   }
   if (g.json) {
     Json doc = {{"files", files}, {"summary", {{"valid", valid}, {"invalid", invalid}}}};
-    out << doc.dump(2) << "\n";
+    out << doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   }
   return invalid > 0 ? static_cast<int>(ExitCode::kInvalidInput) : 0;
 }

@@ -4,7 +4,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <numbers>
@@ -12,12 +14,14 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/utf8.hpp"
 #include "geometry/mesh.hpp"
 
 namespace cfplan::cli {
 namespace {
 
 namespace fs = std::filesystem;
+
 
 std::string describe(const YAML::Node& n) {
   switch (n.Type()) {
@@ -722,6 +726,17 @@ class Reader {
 
 MissionReadResult parseMission(const std::string& text, const std::string& path) {
   MissionReadResult result;
+  // YAML is UTF-8 text; yaml-cpp passes invalid bytes through to names, ids and keys, where
+  // they broke every JSON document that echoes them (nlohmann type_error.316, exit 70).
+  if (const auto bad = firstInvalidUtf8(text)) {
+    const std::size_t line_start = text.rfind('\n', *bad);  // text[*bad] >= 0x80 is no newline
+    const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(*bad), '\n');
+    const std::size_t column = line_start == std::string::npos ? *bad + 1 : *bad - line_start;
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned>(static_cast<unsigned char>(text[*bad])));
+    result.diagnostics.error({path, static_cast<int>(line), static_cast<int>(column)}, "", std::string("invalid UTF-8 (byte ") + hex + "): a mission file must be UTF-8 text");
+    return result;
+  }
   YAML::Node root;
   try {
     root = YAML::Load(text);

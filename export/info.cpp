@@ -190,7 +190,7 @@ std::string infoJson(const TrajectoryInfo& info, const std::string& file) {
     mj["handovers"] = handovers;
     doc["manifest"] = mj;
   }
-  return doc.dump(1) + "\n";
+  return doc.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 std::string infoText(const TrajectoryInfo& info, const std::string& file) {

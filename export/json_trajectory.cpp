@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
+#include "core/utf8.hpp"
 
 namespace cfplan::firmware {
 namespace {
@@ -120,10 +121,15 @@ std::string writeJsonTrajectory(const Trajectory& trajectory, const TrajectoryMe
     pieces.push_back(piece);
   }
   doc["pieces"] = pieces;
-  return doc.dump(1) + "\n";
+  return doc.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 JsonTrajectory readJsonTrajectory(std::string_view text, const std::string& source) {
+  // Checked first: the parser's own message would quote the bad bytes, and a message with
+  // invalid UTF-8 cannot go into check --json's document.
+  if (const auto bad = firstInvalidUtf8(text)) {
+    throw InputError(source + ": byte offset " + std::to_string(*bad) + ": invalid UTF-8: a JSON trajectory must be UTF-8 text");
+  }
   ordered_json doc;
   try {
     doc = ordered_json::parse(text);

@@ -299,7 +299,7 @@ std::string manifestJson(const MemoryPlan& plan, const std::vector<std::string>&
     blobs.push_back(e);
   }
   doc["blobs"] = blobs;
-  return doc.dump(1) + "\n";
+  return doc.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 }  // namespace cfplan::firmware

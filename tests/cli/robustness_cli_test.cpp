@@ -1,0 +1,79 @@
+// Hostile and careless input through the built binary: each is a clear error with the
+// documented exit code (2 invalid input, 3 planning failed, 4 output), never exit 70.
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "support/run_binary.hpp"
+
+namespace cfplan {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::runCfplan;
+using testing::slurp;
+
+class RobustnessCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("cfplan-robust-" + std::to_string(::getpid()) + "-" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string write(const std::string& name, const std::string& bytes) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p, std::ios::binary) << bytes;
+    return p.string();
+  }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+
+const std::string kMissionTail = "cfplan: 1\nstart: {position: [0, 0, 0.5]}\nwaypoints:\n  - {id: a, position: [1, 0, 1]}\n";
+
+TEST_F(RobustnessCli, InvalidUtf8InAMissionIsInvalidInputForEveryCommand) {
+  for (const std::string& bad : std::vector<std::string>{std::string("name: caf\xff\n") + kMissionTail,
+                                 "cfplan: 1\nstart: {position: [0, 0, 0.5]}\nwaypoints:\n  - {id: \"\xc3\x28\", position: [1, 0, 1]}\n",
+                                 "cfplan: 1\n\xfe\xff: 3\nstart: {position: [0, 0, 0.5]}\nwaypoints:\n  - {id: a, position: [1, 0, 1]}\n"}) {
+    const std::string m = write("bad.yaml", bad);
+    auto v = runCfplan("validate --json '" + m + "'");
+    EXPECT_EQ(v.exit_code, 2) << v.err;
+    const auto doc = nlohmann::json::parse(v.out);  // throws (fails) on anything but JSON
+    EXPECT_NE(doc["files"][0]["diagnostics"][0]["message"].get<std::string>().find("invalid UTF-8"), std::string::npos);
+    auto s = runCfplan("solve '" + m + "' -o '" + path("out") + "'");
+    EXPECT_EQ(s.exit_code, 2) << s.err;
+    EXPECT_NE(s.err.find(m + ":"), std::string::npos) << s.err;
+    EXPECT_FALSE(fs::exists(path("out"))) << "solve wrote files for an invalid mission";
+    auto c = runCfplan("check --json --mission '" + m + "' tests/data/figure8_cfplan.csv");
+    EXPECT_EQ(c.exit_code, 2) << c.err;
+    EXPECT_NE(c.err.find("invalid UTF-8"), std::string::npos) << c.err;
+  }
+}
+
+TEST_F(RobustnessCli, InvalidUtf8InAJsonTrajectoryIsAnErrorEntryInCheckJson) {
+  const std::string json = path("t.json");
+  auto e = runCfplan("export tests/data/figure8_cfplan.csv --to json -o '" + json + "'");
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  std::string text = slurp(json);
+  text.insert(text.find('{') + 1, "\"mission\": \"x\xff\xfey\",");
+  write("t.json", text);
+  auto c = runCfplan("check --json '" + json + "'");
+  EXPECT_EQ(c.exit_code, 2) << c.err;
+  const auto doc = nlohmann::json::parse(c.out);
+  EXPECT_EQ(doc["files"][0]["status"], "error");
+  EXPECT_NE(doc["files"][0]["message"].get<std::string>().find("invalid UTF-8"), std::string::npos);
+  auto i = runCfplan("info '" + json + "'");
+  EXPECT_EQ(i.exit_code, 2) << i.err;
+}
+
+}  // namespace
+}  // namespace cfplan
