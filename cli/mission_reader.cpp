@@ -22,6 +22,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The smallest limits and durations a mission may give (README, mission format).
+constexpr double kMinVelocityLimit_mps = 1e-3;
+constexpr double kMinAccelerationLimit_mps2 = 1e-2;
+constexpr double kMinRateLimit_radps = 1e-3;
+constexpr double kMinTiltLimit_rad = 1e-3;
+constexpr double kMinHold_s = 1e-3;
+constexpr double kMinTimeLimit_s = 1e-3;
+constexpr double kMaxDuration_s = 86400.0;
 
 std::string describe(const YAML::Node& n) {
   switch (n.Type()) {
@@ -165,11 +173,11 @@ class Reader {
     return v;
   }
 
+  // Six significant digits: std::to_string printed 1e-300 as 0 and 1e300 with 300 digits.
   static std::string trim(double v) {
-    std::string s = std::to_string(v);
-    while (!s.empty() && s.back() == '0') s.pop_back();
-    if (!s.empty() && s.back() == '.') s.pop_back();
-    return s;
+    char b[32];
+    std::snprintf(b, sizeof b, "%.6g", v);
+    return b;
   }
 
   // ---- sections ----
@@ -236,17 +244,20 @@ class Reader {
     if (!checkMapping(n, path, {"velocity", "acceleration", "roll_pitch_rate", "yaw_rate", "tilt", "motor_thrust_fraction"})) {
       return;
     }
-    auto positive = [&](const char* key, double& target, const char* unit) {
+    // Physical lower bounds, not just > 0: 1e-300 m/s broke the min-snap factorisation,
+    // 1e-12 the compressed export and 1e-5 ran for minutes. Below these the flight is
+    // days long or the vehicle cannot move at all (README, mission format).
+    auto positive = [&](const char* key, double& target, double minimum, const char* unit) {
       if (const YAML::Node x = n[key]) {
-        if (auto v = numberAtLeast(x, child(path, key), 0.0, true, unit)) target = *v;
+        if (auto v = numberAtLeast(x, child(path, key), minimum, false, unit)) target = *v;
       }
     };
-    positive("velocity", m.limits.velocity_mps, " m/s");
-    positive("acceleration", m.limits.acceleration_mps2, " m/s^2");
-    positive("roll_pitch_rate", m.limits.roll_pitch_rate_radps, " rad/s");
-    positive("yaw_rate", m.limits.yaw_rate_radps, " rad/s");
+    positive("velocity", m.limits.velocity_mps, kMinVelocityLimit_mps, " m/s");
+    positive("acceleration", m.limits.acceleration_mps2, kMinAccelerationLimit_mps2, " m/s^2");
+    positive("roll_pitch_rate", m.limits.roll_pitch_rate_radps, kMinRateLimit_radps, " rad/s");
+    positive("yaw_rate", m.limits.yaw_rate_radps, kMinRateLimit_radps, " rad/s");
     if (const YAML::Node x = n["tilt"]) {
-      if (auto v = numberAtLeast(x, child(path, "tilt"), 0.0, true, " rad")) {
+      if (auto v = numberAtLeast(x, child(path, "tilt"), kMinTiltLimit_rad, false, " rad")) {
         if (*v >= std::numbers::pi / 2) error(x, child(path, "tilt"), "expected a tilt below pi/2 rad (90 degrees), got " + x.Scalar());
         else m.limits.tilt_rad = *v;
       }
@@ -362,7 +373,19 @@ class Reader {
         if (auto y = number(w["yaw"], child(path, "yaw"))) wp.yaw_rad = *y; else ok = false;
       }
       if (w["hold"]) {
-        if (auto h = numberAtLeast(w["hold"], child(path, "hold"), 0.0, false, " s")) wp.hold_s = *h; else ok = false;
+        // 0 or at least 1 ms: the firmware tables store milliseconds (compressed) and float32
+        // seconds, so a shorter hover piece is 0 there; at most a day.
+        if (auto h = numberAtLeast(w["hold"], child(path, "hold"), 0.0, false, " s")) {
+          if (*h != 0.0 && (*h < kMinHold_s || *h > kMaxDuration_s)) {
+            error(w["hold"], child(path, "hold"), "expected 0 or a hold of " + trim(kMinHold_s) + " .. " + trim(kMaxDuration_s) +
+                                                      " s, got " + w["hold"].Scalar());
+            ok = false;
+          } else {
+            wp.hold_s = *h;
+          }
+        } else {
+          ok = false;
+        }
       }
       if (ok) m.waypoints.push_back(wp);
     }
@@ -527,7 +550,10 @@ class Reader {
       const std::string tpath = child(path, "tsp");
       if (checkMapping(t, tpath, {"time_limit", "population", "max_generations", "stagnation_generations"})) {
         if (t["time_limit"]) {
-          if (auto v = numberAtLeast(t["time_limit"], child(tpath, "time_limit"), 0.0, true, " s")) m.solver.tsp.time_limit_s = *v;
+          if (auto v = numberAtLeast(t["time_limit"], child(tpath, "time_limit"), kMinTimeLimit_s, false, " s")) {
+            if (*v > kMaxDuration_s) error(t["time_limit"], child(tpath, "time_limit"), "expected at most " + trim(kMaxDuration_s) + " s (a day), got " + t["time_limit"].Scalar());
+            else m.solver.tsp.time_limit_s = *v;
+          }
         }
         auto count = [&](const char* key, int& target, long long minimum) {
           if (!t[key]) return;
@@ -558,7 +584,10 @@ class Reader {
           if (auto v = numberAtLeast(t["time_weight"], child(tpath, "time_weight"), 0.0, true)) m.solver.trajectory.time_weight = *v;
         }
         if (t["time_limit"]) {
-          if (auto v = numberAtLeast(t["time_limit"], child(tpath, "time_limit"), 0.0, true, " s")) m.solver.trajectory.time_limit_s = *v;
+          if (auto v = numberAtLeast(t["time_limit"], child(tpath, "time_limit"), kMinTimeLimit_s, false, " s")) {
+            if (*v > kMaxDuration_s) error(t["time_limit"], child(tpath, "time_limit"), "expected at most " + trim(kMaxDuration_s) + " s (a day), got " + t["time_limit"].Scalar());
+            else m.solver.trajectory.time_limit_s = *v;
+          }
         }
         if (t["max_iterations"]) {
           if (auto v = integer(t["max_iterations"], child(tpath, "max_iterations"))) {

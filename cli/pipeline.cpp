@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -27,6 +28,8 @@ using Clock = std::chrono::steady_clock;
 constexpr double kRouteMargin_m = 0.05;
 // Rounds of knot insertion where a curve comes too close to an obstacle.
 constexpr std::size_t kMaxRepairRounds = 8;
+// Longer flights are refused up front (exit 3): no battery lasts a day.
+constexpr double kMaxFlight_s = 86400.0;
 // Candidates by name: the segment-wise refined min-snap, and the floor that stops at
 // every knot.
 constexpr const char* kRefinedMinSnap = "min-snap with segment-wise time refinement";
@@ -395,6 +398,21 @@ Plan planMission(const Mission& mission, const PlanOptions& options) {
       m << mission.file << ": motor_thrust_max: hovering needs " << f_hover << " N per motor, but the limits allow "
         << mission.vehicle.motor_thrust_min_N << " .. " << f_max << " N (motor_thrust_fraction " << mission.limits.motor_thrust_fraction
         << " x motor_thrust_max " << mission.vehicle.motor_thrust_max_N << " N): no trajectory can be feasible";
+      throw PlanningError(m.str());
+    }
+  }
+
+  // A flight that cannot take less than a day is a mistake in the limits (or units), and
+  // planning it only runs for minutes before failing in the tables' number formats.
+  {
+    double holds_s = 0.0;
+    for (const Waypoint& w : mission.waypoints) holds_s += w.hold_s;
+    const double lower_bound_s = plan.length_m / mission.limits.velocity_mps + holds_s;
+    if (lower_bound_s > kMaxFlight_s) {
+      std::ostringstream m;
+      m << std::setprecision(6) << mission.file << ": limits.velocity: the route of " << plan.length_m << " m at "
+        << mission.limits.velocity_mps << " m/s plus " << holds_s << " s of holds takes at least " << lower_bound_s / 3600.0
+        << " h, more than the " << kMaxFlight_s / 3600.0 << " h cfplan plans (a battery lasts minutes)";
       throw PlanningError(m.str());
     }
   }

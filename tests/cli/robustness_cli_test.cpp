@@ -75,5 +75,16 @@ TEST_F(RobustnessCli, InvalidUtf8InAJsonTrajectoryIsAnErrorEntryInCheckJson) {
   EXPECT_EQ(i.exit_code, 2) << i.err;
 }
 
+TEST_F(RobustnessCli, AFlightThatCannotTakeLessThanADayIsRefusedUpFront) {
+  // 100 m there and back at 1 mm/s is 28 h: refused at once (it ran 37 s, then failed in export).
+  const std::string m = write("far.yaml", "cfplan: 1\nlimits: {velocity: 0.001}\nstart: {position: [0, 0, 0.5]}\n"
+                                          "waypoints:\n  - {id: a, position: [50, 0, 1]}\n");
+  auto s = runCfplan("solve '" + m + "' -o '" + path("out") + "'");
+  EXPECT_EQ(s.exit_code, 3) << s.err;
+  EXPECT_NE(s.err.find(m + ": limits.velocity: the route of 100.005 m at 0.001 m/s"), std::string::npos) << s.err;
+  EXPECT_NE(s.err.find("more than the 24 h cfplan plans"), std::string::npos) << s.err;
+  EXPECT_FALSE(fs::exists(path("out")));
+}
+
 }  // namespace
 }  // namespace cfplan
