@@ -3,6 +3,8 @@
 #include <iosfwd>
 #include <string>
 
+#include "core/error.hpp"
+
 namespace CLI {
 class App;
 }
@@ -23,6 +25,21 @@ struct RunState {
 
 /// True when progress may be drawn: stderr is a terminal and neither --json nor --quiet.
 bool progressAllowed(const GlobalOptions& g);
+
+/// Runs `f`; an Error from it is thrown again (same exit code) as "INPUT: OUTPUT: message",
+/// so that an exporter's "piece 3: ..." names the file it came from and the one it was for.
+template <class F>
+auto withFileContext(const std::string& input, const std::string& output, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const Error& e) {
+    std::string m = e.what();
+    for (const std::string* name : {&input, &output}) {
+      if (m.rfind(*name + ": ", 0) == 0) m.erase(0, name->size() + 2);
+    }
+    throw Error(e.code(), input + ": " + output + ": " + m);
+  }
+}
 
 /// Runs the whole program; returns the process exit code. Never throws.
 int runMain(int argc, char** argv, std::ostream& out, std::ostream& err);

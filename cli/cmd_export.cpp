@@ -57,7 +57,8 @@ int runExport(const ExportOptions& o, const GlobalOptions& g, std::ostream& out)
   w.compressed.yaw_tolerance_rad = o.yaw_tolerance_deg * std::numbers::pi / 180.0;
   w.header_symbol = o.symbol.empty() ? std::filesystem::path(o.output).stem().string() : o.symbol;
   w.always_write_manifest = o.manifest;
-  const firmware::WriteResult r = firmware::writeTrajectoryFile(o.output, in.trajectory, to, w);
+  const firmware::WriteResult r =
+      withFileContext(o.input, o.output, [&] { return firmware::writeTrajectoryFile(o.output, in.trajectory, to, w); });
 
   if (g.json) {
     Json outputs = Json::array();

@@ -99,7 +99,9 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
     if (f != OutputFormat::kPoly4d && f != OutputFormat::kCompressed) continue;
     // (Clearance is a property of the path, which the rounding moves by the certified
     // quantisation bound at most; the dynamic limits are re-certified here.)
-    const FeasibilityReport r = checkFeasibility(asFlown(plan.trajectory, f, mission), mission.vehicle, mission.limits, mission.flightVolume());
+    const std::string path = (std::filesystem::path(dir) / (stemFor(mission) + extensionOf(f))).string();
+    const FeasibilityReport r = checkFeasibility(withFileContext(o.mission, path, [&] { return asFlown(plan.trajectory, f, mission); }),
+                                                 mission.vehicle, mission.limits, mission.flightVolume());
     exported_checks.push_back({{"format", formatName(f)}, {"feasible", r.feasible()}});
     if (!r.feasible()) {
       const std::string failed = r.failedNames();
@@ -110,7 +112,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
   std::vector<firmware::WriteResult> written;
   for (OutputFormat f : mission.output.formats) {
     const std::string path = (std::filesystem::path(dir) / (stemFor(mission) + extensionOf(f))).string();
-    written.push_back(firmware::writeTrajectoryFile(path, plan.trajectory, f, w));
+    written.push_back(withFileContext(o.mission, path, [&] { return firmware::writeTrajectoryFile(path, plan.trajectory, f, w); }));
   }
   // Says so when the flight fits one compressed blob but not one poly4d blob.
   const std::optional<std::string> advice = firmware::computeInfo(plan.trajectory, w.memory).format_advice;

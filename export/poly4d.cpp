@@ -1,6 +1,8 @@
 #include "export/poly4d.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "core/error.hpp"
 #include "export/detail/bytes.hpp"
@@ -8,10 +10,17 @@
 namespace cfplan::firmware {
 namespace {
 
+// Six significant digits: std::to_string printed 1e-300 s as 0.000000.
+std::string number(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
 float toFloat32(double value, std::size_t piece, const std::string& what) {
   const auto f = static_cast<float>(value);
   if (!std::isfinite(f)) {
-    throw InputError("piece " + std::to_string(piece) + ": " + what + " " + std::to_string(value) +
+    throw InputError("piece " + std::to_string(piece) + ": " + what + " " + number(value) +
                      " does not fit a float32");
   }
   return f;
@@ -31,7 +40,7 @@ std::vector<std::uint8_t> encodePoly4d(const Trajectory& trajectory) {
       }
     }
     const float duration = toFloat32(s.duration_s, i, "duration");
-    if (duration <= 0.0f) throw InputError("piece " + std::to_string(i) + ": duration " + std::to_string(s.duration_s) + " s is 0 in float32");
+    if (duration <= 0.0f) throw InputError("piece " + std::to_string(i) + ": duration " + number(s.duration_s) + " s is 0 in float32");
     detail::putF32(out, duration);
   }
   return out;
@@ -67,7 +76,7 @@ std::vector<FirmwarePiece> decodePoly4dPieces(const std::vector<std::uint8_t>& b
     const float duration = detail::getF32(bytes, offset);
     if (!std::isfinite(duration) || duration <= 0.0f) {
       throw InputError(source + ": piece " + std::to_string(i) + " at byte offset " + std::to_string(offset) +
-                       ": duration " + std::to_string(duration) + " must be a positive finite number");
+                       ": duration " + number(duration) + " must be a positive finite number");
     }
     p.duration_s = duration;
     pieces.push_back(p);

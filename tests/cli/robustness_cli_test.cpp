@@ -86,5 +86,21 @@ TEST_F(RobustnessCli, AFlightThatCannotTakeLessThanADayIsRefusedUpFront) {
   EXPECT_FALSE(fs::exists(path("out")));
 }
 
+TEST_F(RobustnessCli, ExportErrorsNameTheInputAndTheOutput) {
+  // A waypoint at 40 m does not fit the compressed format's int16 millimetres: the message
+  // was "piece 17: x control point ... is outside the int16 range", naming no file.
+  const std::string m = write("w40.yaml", "cfplan: 1\nstart: {position: [0, 0, 0.5]}\nwaypoints:\n  - {id: a, position: [40, 0, 1]}\n");
+  const std::string out = path("out");
+  auto s = runCfplan("solve '" + m + "' -o '" + out + "'");
+  EXPECT_EQ(s.exit_code, 2) << s.err;
+  EXPECT_NE(s.err.find(m + ": " + out + "/w40.compressed: piece "), std::string::npos) << s.err;
+  EXPECT_NE(s.err.find("outside the int16 range"), std::string::npos) << s.err;
+  const std::string target = path("x.compressed");
+  auto e = runCfplan("export tests/data/figure8_cfplan.csv --to compressed --tolerance-mm 0.001 -o '" + target + "'");
+  EXPECT_EQ(e.exit_code, 2) << e.err;
+  EXPECT_NE(e.err.find("tests/data/figure8_cfplan.csv: " + target + ": compressed: "), std::string::npos) << e.err;
+  EXPECT_FALSE(fs::exists(target));
+}
+
 }  // namespace
 }  // namespace cfplan
