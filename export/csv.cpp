@@ -64,6 +64,8 @@ std::string writeCsv(const Trajectory& trajectory) {
 }
 
 Trajectory readCsv(std::string_view text, const std::string& source) {
+  // Spreadsheet programs save "CSV UTF-8" with a byte-order mark; it is no part of the header.
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
   std::vector<Segment> segments;
   if (isBlank(text)) throw InputError(source + ": empty file, expected a header line and one row per piece");
   bool header_seen = false;

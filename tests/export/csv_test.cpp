@@ -69,6 +69,13 @@ TEST(Csv, AcceptsTrailingCommasCrlfBlankLinesAndComments) {
   EXPECT_EQ(t.duration_s(), 3.0);
 }
 
+TEST(Csv, ReadsAFileWithAUtf8ByteOrderMarkAndCrlf) {
+  // As spreadsheet programs save "CSV UTF-8": the mark made the header unrecognised.
+  const Trajectory t = readCsv("\xEF\xBB\xBF" "duration,x^0\r\n" + row(1.0) + "\r\n" + row(2.0) + "\r\n", "t.csv");
+  ASSERT_EQ(t.size(), 2u);
+  EXPECT_EQ(t.duration_s(), 3.0);
+}
+
 TEST(Csv, ReadsASingleRowFileWithoutATrailingNewline) {
   EXPECT_EQ(readCsv("duration\n" + row(0.25), "t.csv").size(), 1u);
 }
