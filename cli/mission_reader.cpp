@@ -30,6 +30,9 @@ constexpr double kMinTiltLimit_rad = 1e-3;
 constexpr double kMinHold_s = 1e-3;
 constexpr double kMinTimeLimit_s = 1e-3;
 constexpr double kMaxDuration_s = 86400.0;
+// Beyond these a value is probably in the wrong unit: a warning, not an error.
+constexpr double kRateLooksLikeDegrees_radps = 30.0;
+constexpr double kFarCoordinate_m = 100.0;
 
 std::string describe(const YAML::Node& n) {
   switch (n.Type()) {
@@ -180,6 +183,16 @@ class Reader {
     return b;
   }
 
+  // Degrees where radians are expected are a common slip (yaw: 90): a yaw beyond a full
+  // turn is still valid (the flight turns that far), so this warns rather than refuses.
+  double radiansOrWarn(const YAML::Node& n, const std::string& path, double v) {
+    if (std::abs(v) > 2 * std::numbers::pi) {
+      warning(n, path, "yaw " + trim(v) + " rad is more than a full turn: radians are expected (" + trim(v) + " degrees would be " +
+                           trim(v * std::numbers::pi / 180) + " rad)");
+    }
+    return v;
+  }
+
   // ---- sections ----
 
   void vehicle(const YAML::Node& n, Mission& m) {
@@ -256,6 +269,16 @@ class Reader {
     positive("acceleration", m.limits.acceleration_mps2, kMinAccelerationLimit_mps2, " m/s^2");
     positive("roll_pitch_rate", m.limits.roll_pitch_rate_radps, kMinRateLimit_radps, " rad/s");
     positive("yaw_rate", m.limits.yaw_rate_radps, kMinRateLimit_radps, " rad/s");
+    for (const char* key : {"roll_pitch_rate", "yaw_rate"}) {
+      const YAML::Node x = n[key];
+      double v = 0;
+      // 30 rad/s is five turns a second, beyond any Crazyflie: likely degrees per second.
+      if (x && x.IsScalar() && YAML::convert<double>::decode(x, v) && v > kRateLooksLikeDegrees_radps) {
+        warning(x, child(path, key), trim(v) + " rad/s is more than " + trim(kRateLooksLikeDegrees_radps) +
+                                         " rad/s: radians per second are expected (" + trim(v) + " deg/s would be " +
+                                         trim(v * std::numbers::pi / 180) + " rad/s)");
+      }
+    }
     if (const YAML::Node x = n["tilt"]) {
       if (auto v = numberAtLeast(x, child(path, "tilt"), kMinTiltLimit_rad, false, " rad")) {
         if (*v >= std::numbers::pi / 2) error(x, child(path, "tilt"), "expected a tilt below pi/2 rad (90 degrees), got " + x.Scalar());
@@ -299,7 +322,7 @@ class Reader {
       ok = false;
     }
     if (n["yaw"]) {
-      if (auto y = number(n["yaw"], child(path, "yaw"))) p.yaw_rad = *y; else ok = false;
+      if (auto y = number(n["yaw"], child(path, "yaw"))) p.yaw_rad = radiansOrWarn(n["yaw"], child(path, "yaw"), *y); else ok = false;
     }
     if (!ok) return std::nullopt;
     return p;
@@ -370,7 +393,7 @@ class Reader {
         }
       }
       if (w["yaw"]) {
-        if (auto y = number(w["yaw"], child(path, "yaw"))) wp.yaw_rad = *y; else ok = false;
+        if (auto y = number(w["yaw"], child(path, "yaw"))) wp.yaw_rad = radiansOrWarn(w["yaw"], child(path, "yaw"), *y); else ok = false;
       }
       if (w["hold"]) {
         // 0 or at least 1 ms: the firmware tables store milliseconds (compressed) and float32
@@ -652,7 +675,20 @@ class Reader {
 
   // Rules that need several sections at once.
   void crossChecks(Mission& m) {
-    if (!m.workspace) return;
+    if (!m.workspace) {
+      // No room to check against: a point this far out is more likely millimetres or
+      // centimetres than a flight of hundreds of metres.
+      auto far = [&](const YAML::Node& n, const std::string& path, const Eigen::Vector3d& p) {
+        if (p.cwiseAbs().maxCoeff() > kFarCoordinate_m) {
+          warning(n, path, "a coordinate beyond " + trim(kFarCoordinate_m) + " m (" + trim(p.cwiseAbs().maxCoeff()) +
+                               " m) and no workspace: positions are in metres (were these millimetres or centimetres?)");
+        }
+      };
+      if (start_node_) far(start_node_, "start.position", m.start.position_W);
+      if (finish_node_ && m.finish.mode == FinishMode::kFixed) far(finish_node_, "finish.position", m.finish.pose.position_W);
+      for (const auto& w : waypoint_nodes_) far(w.node, w.path, w.position);
+      return;
+    }
     auto outside = [&](const YAML::Node& n, const std::string& path, const Eigen::Vector3d& p, const std::string& what) {
       if (!m.workspace->contains(p)) {
         error(n, path, what + " at [" + trim(p.x()) + ", " + trim(p.y()) + ", " + trim(p.z()) + "] lies outside the workspace [" +

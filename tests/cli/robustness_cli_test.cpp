@@ -102,5 +102,17 @@ TEST_F(RobustnessCli, ExportErrorsNameTheInputAndTheOutput) {
   EXPECT_FALSE(fs::exists(target));
 }
 
+TEST_F(RobustnessCli, DegreesAndMillimetresGetAUnitsWarning) {
+  const std::string m = write("units.yaml", "cfplan: 1\nlimits: {yaw_rate: 180}\nstart: {position: [0, 0, 500]}\n"
+                                            "waypoints:\n  - {id: a, position: [1, 0, 1], yaw: 90}\n");
+  auto r = runCfplan("validate '" + m + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.err;  // valid, but probably not meant
+  EXPECT_NE(r.err.find(m + ":2:20: warning: limits.yaw_rate: 180 rad/s is more than 30 rad/s"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(m + ":5:39: warning: waypoints[0].yaw: yaw 90 rad is more than a full turn"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(m + ":3:19: warning: start.position: a coordinate beyond 100 m (500 m) and no workspace"), std::string::npos) << r.err;
+  auto quiet = runCfplan("validate '" + write("fine.yaml", kMissionTail) + "'");
+  EXPECT_EQ(quiet.err.find("warning"), std::string::npos) << quiet.err;
+}
+
 }  // namespace
 }  // namespace cfplan
