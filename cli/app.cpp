@@ -1,16 +1,32 @@
 #include "cli/app.hpp"
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <ostream>
+#include <string>
 
 #include <unistd.h>
 
 #include "core/error.hpp"
 
 namespace cfplan::cli {
+
+std::string checkNonNegativeInteger(std::string& value) {
+  const bool digits = !value.empty() && value.find_first_not_of("0123456789") == std::string::npos;
+  return digits ? std::string() : "expected an integer >= 0, got '" + value + "'";
+}
+
+std::string checkPositiveNumber(std::string& value) {
+  char* end = nullptr;
+  const double v = std::strtod(value.c_str(), &end);
+  const bool ok = !value.empty() && end == value.c_str() + value.size() && std::isfinite(v) && v > 0;
+  return ok ? std::string() : "expected a positive number, got '" + value + "'";
+}
 
 bool progressAllowed(const GlobalOptions& g) { return !g.json && !g.quiet && ::isatty(STDERR_FILENO) == 1; }
 
@@ -31,6 +47,42 @@ int runMain(int argc, char** argv, std::ostream& out, std::ostream& err) {
   setupSolve(app, state, out, err);
   setupCheck(app, state, out, err);
 
+  // Every subcommand's --help also names the global flags (CLI11 lists only its own).
+  for (CLI::App* sub : app.get_subcommands({})) {
+    sub->footer("Global flags (before or after the command): --json (machine-readable result on stdout, also for errors: "
+                "{\"error\": {\"code\", \"message\"}}), -q/--quiet.");
+  }
+
+  // --json is looked for by hand: a usage error stops CLI11 before it sets the flag.
+  bool json = false;
+  for (int i = 1; i < argc; ++i) json = json || std::string(argv[i]) == "--json";
+  // With --json, every failure is still one JSON document on stdout (and the message on stderr).
+  auto fail = [&](int code, const std::string& message) {
+    if (json) {
+      out << nlohmann::ordered_json{{"error", {{"code", code}, {"message", message}}}}.dump(2, ' ', false, nlohmann::json::error_handler_t::replace)
+          << "\n";
+    }
+    return code;
+  };
+  // The first word that is not a flag names the command: say so when it is not one
+  // (CLI11 said only "A subcommand is required").
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a.empty() || a[0] == '-') continue;
+    std::string names;
+    bool known = false;
+    for (CLI::App* sub : app.get_subcommands({})) {
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+      known = known || sub->get_name() == a;
+    }
+    if (!known) {
+      const std::string message = "unknown command '" + a + "'; the commands are " + names;
+      err << "cfplan: " << message << "\nRun 'cfplan --help' for usage.\n";
+      return fail(static_cast<int>(ExitCode::kInvalidInput), message);
+    }
+    break;
+  }
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
@@ -39,13 +91,13 @@ int runMain(int argc, char** argv, std::ostream& out, std::ostream& err) {
     // Usage errors: the message, then a pointer to --help; exit code 2 as for any bad input.
     err << "cfplan: " << e.what() << "\n";
     err << "Run 'cfplan --help' (or 'cfplan COMMAND --help') for usage.\n";
-    return static_cast<int>(ExitCode::kInvalidInput);
+    return fail(static_cast<int>(ExitCode::kInvalidInput), e.what());
   } catch (const Error& e) {
     err << "cfplan: error: " << e.what() << "\n";
-    return static_cast<int>(e.code());
+    return fail(static_cast<int>(e.code()), e.what());
   } catch (const std::exception& e) {
     err << "cfplan: internal error: " << e.what() << "\n";
-    return 70;  // EX_SOFTWARE: a bug in cfplan, never a verdict about the input
+    return fail(70, std::string("internal error: ") + e.what());  // EX_SOFTWARE: a bug in cfplan, never a verdict about the input
   }
   return state.exit_code;
 }

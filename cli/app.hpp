@@ -41,6 +41,11 @@ auto withFileContext(const std::string& input, const std::string& output, F&& f)
   }
 }
 
+/// CLI11 validators with readable messages: a non-negative integer (CLI11 wrapped "-1" to
+/// 2^64 - 1 for unsigned options) and a positive number (its own message printed DBL_MAX).
+std::string checkNonNegativeInteger(std::string& value);
+std::string checkPositiveNumber(std::string& value);
+
 /// Runs the whole program; returns the process exit code. Never throws.
 int runMain(int argc, char** argv, std::ostream& out, std::ostream& err);
 

@@ -387,7 +387,12 @@ void setupCheck(CLI::App& app, RunState& state, std::ostream& out, std::ostream&
   cmd->add_option("--vehicle", o->vehicle, "vehicle preset: cf20, cf21 (default) or cf21bl");
   cmd->add_option("--heading", o->heading,
                   "attitude convention: firmware (x_C, as pptraj.c and its controllers fly; default) or seed (y_C)");
-  cmd->add_option("--limit", o->limits, "override a limit, KEY=VALUE with keys as in the mission's limits: (repeatable)");
+  // One KEY=VALUE per --limit: CLI11 let a vector option swallow the trajectory files after it.
+  cmd->add_option("--limit", o->limits,
+                  "override a limit, KEY=VALUE, one per flag (repeatable); keys: velocity (m/s), acceleration (m/s^2), "
+                  "roll_pitch_rate (rad/s), yaw_rate (rad/s), tilt (rad), motor_thrust_fraction")
+      ->allow_extra_args(false)
+      ->take_all();
   cmd->add_option("--junit", o->junit, "also write a JUnit XML report (one testcase per file) to this file");
   cmd->add_option("--from", o->from, "read every file in this format: poly4d, compressed, csv or json");
   cmd->add_option("-j,--jobs", o->jobs, "files checked in parallel (default: all cores)")->check(CLI::NonNegativeNumber);

@@ -123,11 +123,12 @@ void setupOrder(CLI::App& app, RunState& state, std::ostream& out, std::ostream&
   auto options = std::make_shared<OrderOptions>();
   CLI::App* cmd = app.add_subcommand("order", "order the waypoints only (priority TSP; route lengths around the obstacles)");
   cmd->add_option("MISSION", options->mission, "mission file (YAML, cfplan: 1)")->required();
-  cmd->add_option("--seed", options->seed, "random seed of the genetic algorithm (default: solver.seed)");
+  cmd->add_option("--seed", options->seed, "random seed of the genetic algorithm, an integer >= 0 (default: solver.seed)")
+      ->check(CLI::Validator(checkNonNegativeInteger, "UINT"));
   cmd->add_option("--time-limit", options->time_limit_s,
                   "seconds for the genetic algorithm (default: solver.tsp.time_limit); a run cut by the "
                   "clock may differ between runs")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(checkPositiveNumber, "SECONDS"));
   cmd->callback([options, &state, &out, &err] { state.exit_code = runOrder(*options, state.global, out, err); });
 }
 

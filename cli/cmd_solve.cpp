@@ -49,6 +49,9 @@ std::vector<OutputFormat> parseFormats(const std::string& list) {
   std::stringstream ss(list);
   std::string item;
   while (std::getline(ss, item, ',')) {
+    // 'poly4d, csv' as a shell user types it: spaces around the names do not matter.
+    const auto first = item.find_first_not_of(" \t"), last = item.find_last_not_of(" \t");
+    item = first == std::string::npos ? std::string() : item.substr(first, last - first + 1);
     auto f = parseOutputFormat(item);
     if (!f) throw InputError("--formats: unknown format '" + item + "', expected poly4d, compressed, csv, json or header");
     if (std::find(out.begin(), out.end(), *f) == out.end()) out.push_back(*f);
@@ -201,7 +204,7 @@ void setupSolve(CLI::App& app, RunState& state, std::ostream& out, std::ostream&
   auto o = std::make_shared<SolveOptions>();
   CLI::App* cmd = app.add_subcommand("solve", "order + optimise + verify + export a mission");
   cmd->add_option("MISSION", o->mission, "mission file (YAML, cfplan: 1)")->required();
-  cmd->add_option("--seed", o->seed, "random seed (default: solver.seed)");
+  cmd->add_option("--seed", o->seed, "random seed, an integer >= 0 (default: solver.seed)")->check(CLI::Validator(checkNonNegativeInteger, "UINT"));
   cmd->add_option("-o,--output", o->output_dir, "output folder (default: output.directory)");
   cmd->add_option("--formats", o->formats, "comma-separated formats, e.g. poly4d,csv (default: output.formats)");
   cmd->callback([o, &state, &out, &err] { state.exit_code = runSolve(*o, state.global, out, err); });

@@ -102,6 +102,63 @@ TEST_F(RobustnessCli, ExportErrorsNameTheInputAndTheOutput) {
   EXPECT_FALSE(fs::exists(target));
 }
 
+TEST_F(RobustnessCli, FlagsTakeWhatAUserTypes) {
+  // One KEY=VALUE per --limit: the second file was read as a limit ("expected KEY=VALUE").
+  auto two = runCfplan("check --limit velocity=2 tests/data/figure8_cfplan.csv tests/data/figure8_cfplan.csv");
+  EXPECT_EQ(two.exit_code, 0) << two.err;
+  EXPECT_NE(two.out.find("2 files: 2 feasible"), std::string::npos) << two.out;
+  // A negative seed is an error, not 2^64 - 1.
+  auto seed = runCfplan("order missions/figure8.yaml --seed -1");
+  EXPECT_EQ(seed.exit_code, 2);
+  EXPECT_NE(seed.err.find("--seed: expected an integer >= 0, got '-1'"), std::string::npos) << seed.err;
+  // --time-limit 0: a readable message (it printed DBL_MAX with 300 digits).
+  auto t = runCfplan("order missions/figure8.yaml --time-limit 0");
+  EXPECT_EQ(t.exit_code, 2);
+  EXPECT_NE(t.err.find("--time-limit: expected a positive number, got '0'"), std::string::npos) << t.err;
+  EXPECT_LT(t.err.size(), 200u) << t.err;
+  // Spaces after the commas of --formats.
+  auto f = runCfplan("solve missions/figure8.yaml --formats 'poly4d, csv' -o '" + path("out") + "'");
+  EXPECT_EQ(f.exit_code, 0) << f.err;
+  EXPECT_TRUE(fs::exists(path("out") + "/figure8.csv"));
+}
+
+TEST_F(RobustnessCli, AnUnknownCommandIsNamed) {
+  auto r = runCfplan("bogus missions/demo.yaml");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("unknown command 'bogus'; the commands are validate, order"), std::string::npos) << r.err;
+}
+
+TEST_F(RobustnessCli, SubcommandHelpListsTheGlobalFlagsAndTheLimitKeys) {
+  auto h = runCfplan("check --help");
+  EXPECT_EQ(h.exit_code, 0);
+  EXPECT_NE(h.out.find("--json"), std::string::npos) << h.out;
+  for (const char* key : {"velocity", "acceleration", "roll_pitch_rate", "yaw_rate", "tilt", "motor_thrust_fraction"}) {
+    EXPECT_NE(h.out.find(key), std::string::npos) << key;
+  }
+  EXPECT_NE(runCfplan("solve --help").out.find("--json"), std::string::npos);
+}
+
+TEST_F(RobustnessCli, JsonErrorsAreAJsonDocumentOnStdout) {
+  // solve, info, export and check --junit to an unwritable path printed nothing on stdout.
+  const std::string cases[] = {
+      "--json info '" + path("missing.csv") + "'",
+      "solve --json '" + path("missing.yaml") + "'",
+      "export --json tests/data/figure8_cfplan.csv --to compressed --tolerance-mm 0.001 -o '" + path("x.compressed") + "'",
+      "check --json --junit /proc/no/such/x.xml tests/data/figure8_cfplan.csv",
+      "--json bogus",
+      "check --json --no-such-flag tests/data/figure8_cfplan.csv",
+  };
+  const int codes[] = {2, 2, 2, 4, 2, 2};
+  for (std::size_t i = 0; i < std::size(cases); ++i) {
+    auto r = runCfplan(cases[i]);
+    EXPECT_EQ(r.exit_code, codes[i]) << cases[i] << "\n" << r.err;
+    nlohmann::json doc;
+    ASSERT_NO_THROW(doc = nlohmann::json::parse(r.out)) << cases[i] << ": stdout is not JSON: " << r.out;
+    EXPECT_EQ(doc["error"]["code"], codes[i]) << cases[i];
+    EXPECT_FALSE(doc["error"]["message"].get<std::string>().empty());
+  }
+}
+
 TEST_F(RobustnessCli, DegreesAndMillimetresGetAUnitsWarning) {
   const std::string m = write("units.yaml", "cfplan: 1\nlimits: {yaw_rate: 180}\nstart: {position: [0, 0, 500]}\n"
                                             "waypoints:\n  - {id: a, position: [1, 0, 1], yaw: 90}\n");
