@@ -37,10 +37,18 @@ const char* extensionOf(OutputFormat f) {
   return "";
 }
 
-// File stem from the mission name: letters, digits, '-', '_' and '.' only.
+// File stem from the mission name: ASCII letters, digits, '-', '_' and '.' only, never a
+// leading '.' (name '../../x' gave the hidden '.._.._x') and at most 100 bytes, so that
+// NAME-<k>.compressed.manifest.json stays far below the 255-byte file name limit.
 std::string stemFor(const Mission& m) {
+  constexpr std::size_t kMaxStem = 100;
   std::string s;
-  for (char c : m.name) s += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.') ? c : '_';
+  for (char c : m.name) {
+    const auto u = static_cast<unsigned char>(c);
+    s += (u < 0x80 && (std::isalnum(u) || c == '-' || c == '_' || c == '.')) ? c : '_';
+  }
+  if (s.size() > kMaxStem) s.resize(kMaxStem);
+  if (!s.empty() && s[0] == '.') s[0] = '_';
   return s.empty() ? "trajectory" : s;
 }
 
@@ -71,6 +79,15 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
   Mission mission = loadMissionOrThrow(o.mission);
   if (!o.formats.empty()) mission.output.formats = parseFormats(o.formats);
   const std::string dir = o.output_dir.empty() ? mission.output.directory : o.output_dir;
+  // Refused before planning (exit 2, like any unusable argument): an existing file where the
+  // output folder should be would only fail at the end, after minutes of solving.
+  {
+    std::error_code ec;
+    if (std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec)) {
+      throw InputError((o.output_dir.empty() ? o.mission + ": output.directory " : std::string("-o ")) + dir +
+                       ": exists and is not a folder; solve writes several files into a folder");
+    }
+  }
 
   PlanOptions plan_options;
   plan_options.seed = o.seed;

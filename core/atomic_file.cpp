@@ -17,6 +17,31 @@ namespace {
 
 std::string temporaryFor(const std::string& path) { return path + ".tmp." + std::to_string(::getpid()); }
 
+/// Where `path` really is: through symlinks (renaming onto a symlink replaced the link, not
+/// the file it points to). An existing target that is not a regular file (a device such as
+/// /dev/full, a folder, a pipe) is refused: renaming over it would replace the node.
+std::string resolveTarget(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  // The link chain by hand first: weakly_canonical stops at a link whose target is missing.
+  fs::path p(path);
+  for (int hops = 0; fs::is_symlink(fs::symlink_status(p, ec)); ++hops) {
+    if (hops == 40) throw OutputError(path + ": too many levels of symbolic links");
+    const fs::path link = fs::read_symlink(p, ec);
+    if (ec) throw OutputError(path + ": cannot read the symbolic link: " + ec.message());
+    p = link.is_absolute() ? link : p.parent_path() / link;
+  }
+  const fs::path resolved = fs::weakly_canonical(p, ec);
+  if (ec) throw OutputError(path + ": cannot resolve the path: " + ec.message());
+  const fs::file_status st = fs::status(resolved, ec);
+  if (fs::exists(st) && !fs::is_regular_file(st)) {
+    throw OutputError(path + ": exists and is not a regular file (" +
+                      std::string(fs::is_directory(st) ? "a folder" : fs::is_character_file(st) || fs::is_block_file(st) ? "a device" : "a special file") +
+                      "); refusing to replace it");
+  }
+  return resolved.string();
+}
+
 /// Writes `bytes` to a temporary file beside `path` (creating missing folders) and
 /// returns its name.
 std::string writeTemporary(const std::string& path, std::string_view bytes) {
@@ -54,7 +79,10 @@ void renameIntoPlace(const std::string& tmp, const std::string& path) {
 
 }  // namespace
 
-void writeFileAtomically(const std::string& path, std::string_view bytes) { renameIntoPlace(writeTemporary(path, bytes), path); }
+void writeFileAtomically(const std::string& path, std::string_view bytes) {
+  const std::string target = resolveTarget(path);
+  renameIntoPlace(writeTemporary(target, bytes), target);
+}
 
 StagedFiles::~StagedFiles() {
   for (const auto& [tmp, target] : staged_) {
@@ -63,7 +91,10 @@ StagedFiles::~StagedFiles() {
   }
 }
 
-void StagedFiles::stage(const std::string& path, std::string_view bytes) { staged_.emplace_back(writeTemporary(path, bytes), path); }
+void StagedFiles::stage(const std::string& path, std::string_view bytes) {
+  const std::string target = resolveTarget(path);
+  staged_.emplace_back(writeTemporary(target, bytes), target);
+}
 
 void StagedFiles::commit() {
   while (!staged_.empty()) {

@@ -171,5 +171,37 @@ TEST_F(RobustnessCli, DegreesAndMillimetresGetAUnitsWarning) {
   EXPECT_EQ(quiet.err.find("warning"), std::string::npos) << quiet.err;
 }
 
+TEST_F(RobustnessCli, OutputsAreCheckedBeforeSolvingAndNeverReplaceLinksOrDevices) {
+  // -o naming a regular file: refused before planning, exit 2 (an unusable argument).
+  const std::string file = write("a-file", "keep me");
+  auto o = runCfplan("solve missions/figure8.yaml -o '" + file + "'");
+  EXPECT_EQ(o.exit_code, 2) << o.err;
+  EXPECT_NE(o.err.find("-o " + file + ": exists and is not a folder"), std::string::npos) << o.err;
+  EXPECT_EQ(slurp(file), "keep me");
+  // A symlink is written through: the link stays, its target gets the content.
+  fs::create_symlink("target.csv", dir_ / "link.csv");
+  auto l = runCfplan("export tests/data/figure8_cfplan.csv --to csv -o '" + path("link.csv") + "'");
+  EXPECT_EQ(l.exit_code, 0) << l.err;
+  EXPECT_TRUE(fs::is_symlink(dir_ / "link.csv"));
+  EXPECT_TRUE(fs::is_regular_file(dir_ / "target.csv"));
+  // A device is refused (exit 4) and stays a device (/dev/full was replaced by a file).
+  auto d = runCfplan("export tests/data/figure8_cfplan.csv --to csv -o /dev/null");
+  EXPECT_EQ(d.exit_code, 4) << d.err;
+  EXPECT_NE(d.err.find("/dev/null: exists and is not a regular file (a device)"), std::string::npos) << d.err;
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+}
+
+TEST_F(RobustnessCli, AMissionNameNeverMakesAHiddenOrTooLongFileName) {
+  const std::string m = write("n.yaml", "name: ../../" + std::string(300, 'x') + "\n" + kMissionTail);
+  auto r = runCfplan("solve '" + m + "' --formats csv -o '" + path("out") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(path("out"))) names.push_back(e.path().filename().string());
+  ASSERT_EQ(names.size(), 1u);
+  EXPECT_NE(names[0].front(), '.') << names[0];
+  EXPECT_LE(names[0].size(), 110u) << names[0];
+  EXPECT_EQ(names[0].rfind("_._.._", 0), 0u) << names[0];
+}
+
 }  // namespace
 }  // namespace cfplan
