@@ -108,7 +108,7 @@ TEST_F(ExportCli, HeaderJsonAndCsvExportsRoundTrip) {
 TEST_F(ExportCli, LongFlightsWithoutRestsAreRefusedNotCutWhileMoving) {
   const auto r = runCfplan("export '" + kFigure8 + "' --to poly4d --memory-bytes 600 -o '" + path("f8.bin") + "'");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find(kFigure8 + ": poly4d: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(kFigure8 + ": " + path("f8.bin") + ": poly4d: "), std::string::npos) << r.err;  // input, output, format
   EXPECT_NE(r.err.find("pieces 0..1 "), std::string::npos) << r.err;  // regions of 300 bytes: 2 pieces
   EXPECT_NE(r.err.find("velocity jump"), std::string::npos) << r.err;
   EXPECT_TRUE(fs::is_empty(dir_));
