@@ -12,6 +12,10 @@ PACKAGES=(
   libgtest-dev libbenchmark-dev
 )
 
+# Extra packages for one caller only (scripts/fuzz: clang libclang-rt-14-dev).
+read -r -a EXTRA <<< "${CFPLAN_EXTRA_PACKAGES:-}"
+PACKAGES+=("${EXTRA[@]}")
+
 missing=()
 for p in "${PACKAGES[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
@@ -30,5 +34,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="$1"
 shift
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+# CFPLAN_NO_BUILD=1: configure only (the caller builds the targets it needs).
+if [ "${CFPLAN_NO_BUILD:-0}" = "1" ]; then exit 0; fi
 # Two jobs: the machines this runs on have two cores; CGAL units need about 1 GiB each.
 cmake --build "$build" -j "${CFPLAN_JOBS:-2}"
