@@ -223,7 +223,10 @@ PolygonSoup parseStl(std::string_view bytes, const std::string& name) {
     if (84 + 50 * std::uint64_t{count} == bytes.size()) return parseBinaryStl(bytes, name);
   }
   Tokens probe(bytes, 0);
-  if (probe.next() == "solid") return parseAsciiStl(bytes, name);
+  // A NUL byte is binary: a binary header may begin with "solid" too, and its wrong count
+  // is the useful message, not a stray token of an ASCII parse.
+  const bool has_nul = bytes.find('\0') != std::string_view::npos;
+  if (probe.next() == "solid" && (!has_nul || bytes.size() < 84)) return parseAsciiStl(bytes, name);
   if (bytes.size() < 84) {
     fail(name, 0, "not an STL file: " + std::to_string(bytes.size()) + " bytes, shorter than a binary STL header (84 bytes), and no 'solid'");
   }

@@ -110,6 +110,18 @@ TEST(MeshParse, BinaryStlCountThatDisagreesWithTheSizeNamesBothNumbers) {
             std::string::npos) << e;
 }
 
+TEST(MeshParse, BinaryStlWhoseHeaderSaysSolidStillGetsTheCountMessage) {
+  std::string stl = "solid exported by a CAD tool";
+  stl.resize(80, ' ');
+  const std::uint32_t count = 7;
+  char b[4];
+  std::memcpy(b, &count, 4);
+  stl.append(b, 4);
+  stl.append(50, '\0');  // one triangle's worth
+  const std::string e = meshError("solid.stl", stl);
+  EXPECT_NE(e.find("header says 7 triangles, which take 434 bytes (84 + 50 per triangle), but the file has 134 bytes"), std::string::npos) << e;
+}
+
 TEST(MeshParse, ObjIndexOutOfRangeNamesTheLine) {
   const std::string e = meshError("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 9\n");
   EXPECT_NE(e.find(":5: f: vertex index 9 is out of range (the file has 3 vertices"), std::string::npos) << e;
