@@ -57,7 +57,8 @@ int runExport(const ExportOptions& o, const GlobalOptions& g, std::ostream& out)
   w.compressed.yaw_tolerance_rad = o.yaw_tolerance_deg * std::numbers::pi / 180.0;
   w.header_symbol = o.symbol.empty() ? std::filesystem::path(o.output).stem().string() : o.symbol;
   w.always_write_manifest = o.manifest;
-  const firmware::WriteResult r = firmware::writeTrajectoryFile(o.output, in.trajectory, to, w);
+  const firmware::WriteResult r =
+      withFileContext(o.input, o.output, [&] { return firmware::writeTrajectoryFile(o.output, in.trajectory, to, w); });
 
   if (g.json) {
     Json outputs = Json::array();
@@ -76,7 +77,7 @@ int runExport(const ExportOptions& o, const GlobalOptions& g, std::ostream& out)
                            {"position_tolerance_m", w.compressed.position_tolerance_m},
                            {"yaw_tolerance_rad", w.compressed.yaw_tolerance_rad}};
     }
-    out << doc.dump(2) << "\n";
+    out << doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else if (!g.quiet) {
     out << o.input << " (" << formatName(in.format) << ", " << in.trajectory.size() << " pieces, "
         << number(in.trajectory.duration_s()) << " s) -> " << formatName(to) << "\n";

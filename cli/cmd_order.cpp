@@ -93,7 +93,7 @@ int runOrder(const OrderOptions& o, const GlobalOptions& g, std::ostream& out, s
       doc["generations"] = s.generations;
       doc["termination"] = solvers::terminationName(s.termination);
     }
-    out << doc.dump(2) << "\n";
+    out << doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     return 0;
   }
   if (g.quiet) return 0;
@@ -123,11 +123,12 @@ void setupOrder(CLI::App& app, RunState& state, std::ostream& out, std::ostream&
   auto options = std::make_shared<OrderOptions>();
   CLI::App* cmd = app.add_subcommand("order", "order the waypoints only (priority TSP; route lengths around the obstacles)");
   cmd->add_option("MISSION", options->mission, "mission file (YAML, cfplan: 1)")->required();
-  cmd->add_option("--seed", options->seed, "random seed of the genetic algorithm (default: solver.seed)");
+  cmd->add_option("--seed", options->seed, "random seed of the genetic algorithm, an integer >= 0 (default: solver.seed)")
+      ->check(CLI::Validator(checkNonNegativeInteger, "UINT"));
   cmd->add_option("--time-limit", options->time_limit_s,
                   "seconds for the genetic algorithm (default: solver.tsp.time_limit); a run cut by the "
                   "clock may differ between runs")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(checkPositiveNumber, "SECONDS"));
   cmd->callback([options, &state, &out, &err] { state.exit_code = runOrder(*options, state.global, out, err); });
 }
 

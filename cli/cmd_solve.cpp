@@ -68,10 +68,18 @@ const char* extensionOf(OutputFormat f) {
   return "";
 }
 
-// File stem from the mission name: letters, digits, '-', '_' and '.' only.
+// File stem from the mission name: ASCII letters, digits, '-', '_' and '.' only, never a
+// leading '.' (name '../../x' gave the hidden '.._.._x') and at most 100 bytes, so that
+// NAME-<k>.compressed.manifest.json stays far below the 255-byte file name limit.
 std::string stemFor(const Mission& m) {
+  constexpr std::size_t kMaxStem = 100;
   std::string s;
-  for (char c : m.name) s += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.') ? c : '_';
+  for (char c : m.name) {
+    const auto u = static_cast<unsigned char>(c);
+    s += (u < 0x80 && (std::isalnum(u) || c == '-' || c == '_' || c == '.')) ? c : '_';
+  }
+  if (s.size() > kMaxStem) s.resize(kMaxStem);
+  if (!s.empty() && s[0] == '.') s[0] = '_';
   return s.empty() ? "trajectory" : s;
 }
 
@@ -81,6 +89,9 @@ std::vector<OutputFormat> parseFormats(const std::string& list, bool* report) {
   std::string item;
   *report = false;
   while (std::getline(ss, item, ',')) {
+    // 'poly4d, csv' as a shell user types it: spaces around the names do not matter.
+    const auto first = item.find_first_not_of(" \t"), last = item.find_last_not_of(" \t");
+    item = first == std::string::npos ? std::string() : item.substr(first, last - first + 1);
     if (item == "report") {
       *report = true;
       continue;
@@ -105,6 +116,15 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
   if (!o.formats.empty()) mission.output.formats = parseFormats(o.formats, &mission.output.report);
   if (o.no_report) mission.output.report = false;
   const std::string dir = o.output_dir.empty() ? mission.output.directory : o.output_dir;
+  // Refused before planning (exit 2, like any unusable argument): an existing file where the
+  // output folder should be would only fail at the end, after minutes of solving.
+  {
+    std::error_code ec;
+    if (std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec)) {
+      throw InputError((o.output_dir.empty() ? o.mission + ": output.directory " : std::string("-o ")) + dir +
+                       ": exists and is not a folder; solve writes several files into a folder");
+    }
+  }
 
   PlanOptions plan_options;
   plan_options.seed = o.seed;
@@ -136,7 +156,9 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
     if (f != OutputFormat::kPoly4d && f != OutputFormat::kCompressed) continue;
     // (Clearance is a property of the path, which the rounding moves by the certified
     // quantisation bound at most; the dynamic limits are re-certified here.)
-    const FeasibilityReport r = checkFeasibility(asFlown(plan.trajectory, f, mission), mission.vehicle, mission.limits, mission.flightVolume());
+    const std::string path = (std::filesystem::path(dir) / (stemFor(mission) + extensionOf(f))).string();
+    const FeasibilityReport r = checkFeasibility(withFileContext(o.mission, path, [&] { return asFlown(plan.trajectory, f, mission); }),
+                                                 mission.vehicle, mission.limits, mission.flightVolume());
     exported_checks.push_back({{"format", formatName(f)}, {"feasible", r.feasible()}});
     if (!r.feasible()) {
       const std::string failed = r.failedNames();
@@ -147,7 +169,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
   std::vector<firmware::WriteResult> written;
   for (OutputFormat f : mission.output.formats) {
     const std::string path = (std::filesystem::path(dir) / (stemFor(mission) + extensionOf(f))).string();
-    written.push_back(firmware::writeTrajectoryFile(path, plan.trajectory, f, w));
+    written.push_back(withFileContext(o.mission, path, [&] { return firmware::writeTrajectoryFile(path, plan.trajectory, f, w); }));
   }
   std::optional<SolveSimulation> simulation;
   if (o.simulate || mission.output.simulate) simulation = simulatePlan(plan, mission);
@@ -240,7 +262,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
       sim_json["table"] = simulation->table;
       doc["simulation"] = sim_json;
     }
-    out << doc.dump(2) << "\n";
+    out << doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     return 0;
   }
   if (g.quiet) return 0;
@@ -287,7 +309,7 @@ void setupSolve(CLI::App& app, RunState& state, std::ostream& out, std::ostream&
   auto o = std::make_shared<SolveOptions>();
   CLI::App* cmd = app.add_subcommand("solve", "order + optimise + verify + export a mission");
   cmd->add_option("MISSION", o->mission, "mission file (YAML, cfplan: 1)")->required();
-  cmd->add_option("--seed", o->seed, "random seed (default: solver.seed)");
+  cmd->add_option("--seed", o->seed, "random seed, an integer >= 0 (default: solver.seed)")->check(CLI::Validator(checkNonNegativeInteger, "UINT"));
   cmd->add_option("-o,--output", o->output_dir, "output folder (default: output.directory)");
   cmd->add_option("--formats", o->formats, "comma-separated formats, e.g. poly4d,csv,report (default: output.formats)");
   cmd->add_flag("--no-report", o->no_report, "do not write report.html (the HTML report of the flight)");

@@ -4,7 +4,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <numbers>
@@ -12,12 +14,25 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/utf8.hpp"
 #include "geometry/mesh.hpp"
 
 namespace cfplan::cli {
 namespace {
 
 namespace fs = std::filesystem;
+
+// The smallest limits and durations a mission may give (README, mission format).
+constexpr double kMinVelocityLimit_mps = 1e-3;
+constexpr double kMinAccelerationLimit_mps2 = 1e-2;
+constexpr double kMinRateLimit_radps = 1e-3;
+constexpr double kMinTiltLimit_rad = 1e-3;
+constexpr double kMinHold_s = 1e-3;
+constexpr double kMinTimeLimit_s = 1e-3;
+constexpr double kMaxDuration_s = 86400.0;
+// Beyond these a value is probably in the wrong unit: a warning, not an error.
+constexpr double kRateLooksLikeDegrees_radps = 30.0;
+constexpr double kFarCoordinate_m = 100.0;
 
 std::string describe(const YAML::Node& n) {
   switch (n.Type()) {
@@ -161,11 +176,21 @@ class Reader {
     return v;
   }
 
+  // Six significant digits: std::to_string printed 1e-300 as 0 and 1e300 with 300 digits.
   static std::string trim(double v) {
-    std::string s = std::to_string(v);
-    while (!s.empty() && s.back() == '0') s.pop_back();
-    if (!s.empty() && s.back() == '.') s.pop_back();
-    return s;
+    char b[32];
+    std::snprintf(b, sizeof b, "%.6g", v);
+    return b;
+  }
+
+  // Degrees where radians are expected are a common slip (yaw: 90): a yaw beyond a full
+  // turn is still valid (the flight turns that far), so this warns rather than refuses.
+  double radiansOrWarn(const YAML::Node& n, const std::string& path, double v) {
+    if (std::abs(v) > 2 * std::numbers::pi) {
+      warning(n, path, "yaw " + trim(v) + " rad is more than a full turn: radians are expected (" + trim(v) + " degrees would be " +
+                           trim(v * std::numbers::pi / 180) + " rad)");
+    }
+    return v;
   }
 
   // ---- sections ----
@@ -232,17 +257,30 @@ class Reader {
     if (!checkMapping(n, path, {"velocity", "acceleration", "roll_pitch_rate", "yaw_rate", "tilt", "motor_thrust_fraction"})) {
       return;
     }
-    auto positive = [&](const char* key, double& target, const char* unit) {
+    // Physical lower bounds, not just > 0: 1e-300 m/s broke the min-snap factorisation,
+    // 1e-12 the compressed export and 1e-5 ran for minutes. Below these the flight is
+    // days long or the vehicle cannot move at all (README, mission format).
+    auto positive = [&](const char* key, double& target, double minimum, const char* unit) {
       if (const YAML::Node x = n[key]) {
-        if (auto v = numberAtLeast(x, child(path, key), 0.0, true, unit)) target = *v;
+        if (auto v = numberAtLeast(x, child(path, key), minimum, false, unit)) target = *v;
       }
     };
-    positive("velocity", m.limits.velocity_mps, " m/s");
-    positive("acceleration", m.limits.acceleration_mps2, " m/s^2");
-    positive("roll_pitch_rate", m.limits.roll_pitch_rate_radps, " rad/s");
-    positive("yaw_rate", m.limits.yaw_rate_radps, " rad/s");
+    positive("velocity", m.limits.velocity_mps, kMinVelocityLimit_mps, " m/s");
+    positive("acceleration", m.limits.acceleration_mps2, kMinAccelerationLimit_mps2, " m/s^2");
+    positive("roll_pitch_rate", m.limits.roll_pitch_rate_radps, kMinRateLimit_radps, " rad/s");
+    positive("yaw_rate", m.limits.yaw_rate_radps, kMinRateLimit_radps, " rad/s");
+    for (const char* key : {"roll_pitch_rate", "yaw_rate"}) {
+      const YAML::Node x = n[key];
+      double v = 0;
+      // 30 rad/s is five turns a second, beyond any Crazyflie: likely degrees per second.
+      if (x && x.IsScalar() && YAML::convert<double>::decode(x, v) && v > kRateLooksLikeDegrees_radps) {
+        warning(x, child(path, key), trim(v) + " rad/s is more than " + trim(kRateLooksLikeDegrees_radps) +
+                                         " rad/s: radians per second are expected (" + trim(v) + " deg/s would be " +
+                                         trim(v * std::numbers::pi / 180) + " rad/s)");
+      }
+    }
     if (const YAML::Node x = n["tilt"]) {
-      if (auto v = numberAtLeast(x, child(path, "tilt"), 0.0, true, " rad")) {
+      if (auto v = numberAtLeast(x, child(path, "tilt"), kMinTiltLimit_rad, false, " rad")) {
         if (*v >= std::numbers::pi / 2) error(x, child(path, "tilt"), "expected a tilt below pi/2 rad (90 degrees), got " + x.Scalar());
         else m.limits.tilt_rad = *v;
       }
@@ -284,7 +322,7 @@ class Reader {
       ok = false;
     }
     if (n["yaw"]) {
-      if (auto y = number(n["yaw"], child(path, "yaw"))) p.yaw_rad = *y; else ok = false;
+      if (auto y = number(n["yaw"], child(path, "yaw"))) p.yaw_rad = radiansOrWarn(n["yaw"], child(path, "yaw"), *y); else ok = false;
     }
     if (!ok) return std::nullopt;
     return p;
@@ -355,10 +393,22 @@ class Reader {
         }
       }
       if (w["yaw"]) {
-        if (auto y = number(w["yaw"], child(path, "yaw"))) wp.yaw_rad = *y; else ok = false;
+        if (auto y = number(w["yaw"], child(path, "yaw"))) wp.yaw_rad = radiansOrWarn(w["yaw"], child(path, "yaw"), *y); else ok = false;
       }
       if (w["hold"]) {
-        if (auto h = numberAtLeast(w["hold"], child(path, "hold"), 0.0, false, " s")) wp.hold_s = *h; else ok = false;
+        // 0 or at least 1 ms: the firmware tables store milliseconds (compressed) and float32
+        // seconds, so a shorter hover piece is 0 there; at most a day.
+        if (auto h = numberAtLeast(w["hold"], child(path, "hold"), 0.0, false, " s")) {
+          if (*h != 0.0 && (*h < kMinHold_s || *h > kMaxDuration_s)) {
+            error(w["hold"], child(path, "hold"), "expected 0 or a hold of " + trim(kMinHold_s) + " .. " + trim(kMaxDuration_s) +
+                                                      " s, got " + w["hold"].Scalar());
+            ok = false;
+          } else {
+            wp.hold_s = *h;
+          }
+        } else {
+          ok = false;
+        }
       }
       if (ok) m.waypoints.push_back(wp);
     }
@@ -523,7 +573,10 @@ class Reader {
       const std::string tpath = child(path, "tsp");
       if (checkMapping(t, tpath, {"time_limit", "population", "max_generations", "stagnation_generations"})) {
         if (t["time_limit"]) {
-          if (auto v = numberAtLeast(t["time_limit"], child(tpath, "time_limit"), 0.0, true, " s")) m.solver.tsp.time_limit_s = *v;
+          if (auto v = numberAtLeast(t["time_limit"], child(tpath, "time_limit"), kMinTimeLimit_s, false, " s")) {
+            if (*v > kMaxDuration_s) error(t["time_limit"], child(tpath, "time_limit"), "expected at most " + trim(kMaxDuration_s) + " s (a day), got " + t["time_limit"].Scalar());
+            else m.solver.tsp.time_limit_s = *v;
+          }
         }
         auto count = [&](const char* key, int& target, long long minimum) {
           if (!t[key]) return;
@@ -554,7 +607,10 @@ class Reader {
           if (auto v = numberAtLeast(t["time_weight"], child(tpath, "time_weight"), 0.0, true)) m.solver.trajectory.time_weight = *v;
         }
         if (t["time_limit"]) {
-          if (auto v = numberAtLeast(t["time_limit"], child(tpath, "time_limit"), 0.0, true, " s")) m.solver.trajectory.time_limit_s = *v;
+          if (auto v = numberAtLeast(t["time_limit"], child(tpath, "time_limit"), kMinTimeLimit_s, false, " s")) {
+            if (*v > kMaxDuration_s) error(t["time_limit"], child(tpath, "time_limit"), "expected at most " + trim(kMaxDuration_s) + " s (a day), got " + t["time_limit"].Scalar());
+            else m.solver.trajectory.time_limit_s = *v;
+          }
         }
         if (t["max_iterations"]) {
           if (auto v = integer(t["max_iterations"], child(tpath, "max_iterations"))) {
@@ -633,7 +689,20 @@ class Reader {
 
   // Rules that need several sections at once.
   void crossChecks(Mission& m) {
-    if (!m.workspace) return;
+    if (!m.workspace) {
+      // No room to check against: a point this far out is more likely millimetres or
+      // centimetres than a flight of hundreds of metres.
+      auto far = [&](const YAML::Node& n, const std::string& path, const Eigen::Vector3d& p) {
+        if (p.cwiseAbs().maxCoeff() > kFarCoordinate_m) {
+          warning(n, path, "a coordinate beyond " + trim(kFarCoordinate_m) + " m (" + trim(p.cwiseAbs().maxCoeff()) +
+                               " m) and no workspace: positions are in metres (were these millimetres or centimetres?)");
+        }
+      };
+      if (start_node_) far(start_node_, "start.position", m.start.position_W);
+      if (finish_node_ && m.finish.mode == FinishMode::kFixed) far(finish_node_, "finish.position", m.finish.pose.position_W);
+      for (const auto& w : waypoint_nodes_) far(w.node, w.path, w.position);
+      return;
+    }
     auto outside = [&](const YAML::Node& n, const std::string& path, const Eigen::Vector3d& p, const std::string& what) {
       if (!m.workspace->contains(p)) {
         error(n, path, what + " at [" + trim(p.x()) + ", " + trim(p.y()) + ", " + trim(p.z()) + "] lies outside the workspace [" +
@@ -736,6 +805,17 @@ class Reader {
 
 MissionReadResult parseMission(const std::string& text, const std::string& path) {
   MissionReadResult result;
+  // YAML is UTF-8 text; yaml-cpp passes invalid bytes through to names, ids and keys, where
+  // they broke every JSON document that echoes them (nlohmann type_error.316, exit 70).
+  if (const auto bad = firstInvalidUtf8(text)) {
+    const std::size_t line_start = text.rfind('\n', *bad);  // text[*bad] >= 0x80 is no newline
+    const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(*bad), '\n');
+    const std::size_t column = line_start == std::string::npos ? *bad + 1 : *bad - line_start;
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned>(static_cast<unsigned char>(text[*bad])));
+    result.diagnostics.error({path, static_cast<int>(line), static_cast<int>(column)}, "", std::string("invalid UTF-8 (byte ") + hex + "): a mission file must be UTF-8 text");
+    return result;
+  }
   YAML::Node root;
   try {
     root = YAML::Load(text);
