@@ -254,7 +254,9 @@ TEST_F(BlobCli, SolvePlacesStopsForHandOversAtRestInALongFlightWithoutHolds) {
   EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
   const auto info = runCfplan("info --json " + q("out/mower.poly4d.manifest.json"));
   ASSERT_EQ(info.exit_code, 0) << info.err;
-  for (const auto& h : nlohmann::json::parse(info.out)["manifest"]["handovers"]) EXPECT_TRUE(h["at_rest"].get<bool>()) << h.dump();
+  const auto info_doc = nlohmann::json::parse(info.out);  // kept: the loop walks into it
+  ASSERT_FALSE(info_doc["manifest"]["handovers"].empty());
+  for (const auto& h : info_doc["manifest"]["handovers"]) EXPECT_TRUE(h["at_rest"].get<bool>()) << h.dump();
 }
 
 }  // namespace
