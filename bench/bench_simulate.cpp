@@ -8,7 +8,8 @@
 #include <string>
 
 #include "cli/mission_reader.hpp"
-#include "cli/pipeline.hpp"
+#include "planner/firmware_tables.hpp"
+#include "planner/pipeline.hpp"
 #include "cli/simulation_run.hpp"
 #include "core/error.hpp"
 #include "sim/simulator.hpp"
@@ -20,8 +21,8 @@ using namespace cfplan;
 void run(const std::string& path) {
   try {
     Mission mission = cli::loadMissionOrThrow(path);
-    const cli::Plan plan = cli::planMission(mission, {});
-    const Trajectory flown = cli::asFlown(plan.trajectory, OutputFormat::kPoly4d, mission);
+    const planner::Plan plan = planner::planMission(mission, {});
+    const Trajectory flown = planner::asFlown(plan.trajectory(), OutputFormat::kPoly4d, mission);
     std::shared_ptr<const geometry::CollisionWorld> world;
     if (!mission.obstacles.empty()) world = std::make_shared<const geometry::CollisionWorld>(geometry::CollisionWorld::fromMission(mission));
     for (sim::ControllerKind k : {sim::ControllerKind::kMellinger, sim::ControllerKind::kLee}) {

@@ -11,7 +11,7 @@
 #include <string>
 
 #include "cli/mission_reader.hpp"
-#include "cli/pipeline.hpp"
+#include "planner/pipeline.hpp"
 #include "core/error.hpp"
 #include "geometry/mesh.hpp"
 
@@ -67,18 +67,18 @@ double run(const std::string& path, bool csv_only = false) {
       mission.name += " (csv)";
     }
     const double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const cli::Plan plan = cli::planMission(mission, {});
+    const planner::Plan plan = planner::planMission(mission, {});
     const auto& t = plan.times;
-    const double ratio = plan.trajectory.duration_s() / (plan.length_m / mission.limits.velocity_mps);
+    const double ratio = plan.trajectory().duration_s() / (plan.ordering.length_m / mission.limits.velocity_mps);
     std::printf("%-16s %4zu %4zu %8.1f %7.2f %6.3f %6.3f %6.3f %7.3f %6.3f %7.3f  %s\n", mission.name.c_str(),
-                mission.waypoints.size(), plan.trajectory.size(), plan.trajectory.duration_s(), ratio, read_s, t.routes_s,
-                t.order_s - t.routes_s, t.trajectory_s, t.verify_s, read_s + t.total_s, plan.optimiser.c_str());
-    if (plan.handover_stops > 0) std::printf("%*s%zu stops added for blob hand-overs at rest\n", 22, "", plan.handover_stops);
-    for (const auto& c : plan.report.checks) {
+                mission.waypoints.size(), plan.trajectory().size(), plan.trajectory().duration_s(), ratio, read_s, t.routes_s,
+                t.order_s - t.routes_s, t.trajectory_s, t.verify_s, read_s + t.total_s, plan.optimised.optimiser.c_str());
+    if (plan.optimised.knots.handover_stops > 0) std::printf("%*s%zu stops added for blob hand-overs at rest\n", 22, "", plan.optimised.knots.handover_stops);
+    for (const auto& c : plan.certificate.report.checks) {
       if (c.name == "continuity" || c.name == "workspace") continue;
       std::printf("%*s%s %.4g %s %.4g %s\n", 22, "", c.name.c_str(), c.peak, c.lowerBound() ? ">=" : "<=", c.limit, c.unit.c_str());
     }
-    return plan.trajectory.duration_s();
+    return plan.trajectory().duration_s();
   } catch (const Error& e) {
     std::printf("%-16s failed: %s\n", path.c_str(), e.what());
   }

@@ -13,7 +13,8 @@
 #include "cli/app.hpp"
 #include "cli/json_util.hpp"
 #include "cli/mission_reader.hpp"
-#include "cli/pipeline.hpp"
+#include "planner/order.hpp"
+#include "planner/world.hpp"
 #include "core/error.hpp"
 #include "solvers/tsp.hpp"
 #include "solvers/tsp_mission.hpp"
@@ -38,11 +39,11 @@ int runOrder(const OrderOptions& o, const GlobalOptions& g, std::ostream& out, s
   solvers::TspOptions options = solvers::missionOptions(mission);
   if (o.seed) options.seed = *o.seed;
   // With obstacles the distances are the lengths of collision-free routes.
-  const MissionWorld world = prepareWorld(mission, options.seed);
+  const planner::MissionWorld world = planner::prepareWorld(mission, options.seed);
   if (!g.json && !g.quiet) {
     for (const auto& w : world.warnings) err << "cfplan: warning: " << w << "\n";
   }
-  const solvers::TspProblem problem = orderingProblem(mission, world);
+  const solvers::TspProblem problem = planner::orderingProblem(mission, world);
   if (o.time_limit_s) options.time_limit_s = *o.time_limit_s;
   // A Held-Karp bound tells the user how far from optimal the order can be; it costs
   // O(N^2) per iteration, negligible next to the GA for mission sizes.

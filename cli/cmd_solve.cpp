@@ -11,7 +11,8 @@
 #include "cli/app.hpp"
 #include "cli/json_util.hpp"
 #include "cli/mission_reader.hpp"
-#include "cli/pipeline.hpp"
+#include "planner/firmware_tables.hpp"
+#include "planner/pipeline.hpp"
 #include "cli/report_builder.hpp"
 #include "cli/simulation_run.hpp"
 #include "core/error.hpp"
@@ -20,6 +21,9 @@
 
 namespace cfplan::cli {
 namespace {
+
+using planner::asFlown;
+using planner::Plan;
 
 struct SolveOptions {
   std::string mission;
@@ -39,10 +43,10 @@ struct SolveSimulation {
 
 SolveSimulation simulatePlan(const Plan& plan, const Mission& mission) {
   SolveSimulation s{"trajectory", {}};
-  Trajectory flown = plan.trajectory;
+  Trajectory flown = plan.trajectory();
   for (OutputFormat f : mission.output.formats) {
     if (f != OutputFormat::kPoly4d && f != OutputFormat::kCompressed) continue;
-    flown = asFlown(plan.trajectory, f, mission);
+    flown = asFlown(plan.trajectory(), f, mission);
     s.table = formatName(f);
     break;
   }
@@ -126,11 +130,11 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
     }
   }
 
-  PlanOptions plan_options;
+  planner::PlanOptions plan_options;
   plan_options.seed = o.seed;
   const bool progress = progressAllowed(g);
   if (progress) plan_options.progress = [&err](const std::string& s) { err << "\r\033[K" << s << "..." << std::flush; };
-  Plan plan = planMission(mission, plan_options);
+  Plan plan = planner::planMission(mission, plan_options);
   if (progress) err << "\r\033[K" << std::flush;
   if (!g.json && !g.quiet) {
     for (const auto& warning : plan.warnings) err << "cfplan: warning: " << warning << "\n";
@@ -157,7 +161,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
     // (Clearance is a property of the path, which the rounding moves by the certified
     // quantisation bound at most; the dynamic limits are re-certified here.)
     const std::string path = (std::filesystem::path(dir) / (stemFor(mission) + extensionOf(f))).string();
-    const FeasibilityReport r = checkFeasibility(withFileContext(o.mission, path, [&] { return asFlown(plan.trajectory, f, mission); }),
+    const FeasibilityReport r = checkFeasibility(withFileContext(o.mission, path, [&] { return asFlown(plan.trajectory(), f, mission); }),
                                                  mission.vehicle, mission.limits, mission.flightVolume());
     exported_checks.push_back({{"format", formatName(f)}, {"feasible", r.feasible()}});
     if (!r.feasible()) {
@@ -169,7 +173,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
   std::vector<firmware::WriteResult> written;
   for (OutputFormat f : mission.output.formats) {
     const std::string path = (std::filesystem::path(dir) / (stemFor(mission) + extensionOf(f))).string();
-    written.push_back(withFileContext(o.mission, path, [&] { return firmware::writeTrajectoryFile(path, plan.trajectory, f, w); }));
+    written.push_back(withFileContext(o.mission, path, [&] { return firmware::writeTrajectoryFile(path, plan.trajectory(), f, w); }));
   }
   std::optional<SolveSimulation> simulation;
   if (o.simulate || mission.output.simulate) simulation = simulatePlan(plan, mission);
@@ -182,7 +186,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
     in.title = "cfplan: " + mission.name;
     in.vehicle = mission.vehicle;
     in.limits = mission.limits;
-    in.scene = sceneOf(mission, plan.order, plan.route_W);
+    in.scene = sceneOf(mission, plan.ordering.order, plan.routeW());
     std::optional<geometry::CollisionWorld> world;
     if (!mission.obstacles.empty()) world = geometry::CollisionWorld::fromMission(mission);
     std::vector<double> blob_starts;
@@ -191,7 +195,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
         for (const auto& b : r.blob_starts_s) blob_starts.push_back(b);
       }
     }
-    in.items.push_back(reportItem(mission.name, "feasible", plan.trajectory, plan.report, w.metadata, mission.vehicle,
+    in.items.push_back(reportItem(mission.name, "feasible", plan.trajectory(), plan.certificate.report, w.metadata, mission.vehicle,
                                   world ? &*world : nullptr, mission.clearance_m, blob_starts));
     if (simulation) {
       report::SimulationTrace t;
@@ -209,16 +213,16 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
     writeReport(*report_path, in);
   }
   // Says so when the flight fits one compressed blob but not one poly4d blob.
-  const std::optional<std::string> advice = firmware::computeInfo(plan.trajectory, w.memory).format_advice;
+  const std::optional<std::string> advice = firmware::computeInfo(plan.trajectory(), w.memory).format_advice;
   plan.times.export_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_export).count();
 
   plan.times.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   if (g.json) {
     Json order = Json::array();
-    for (std::size_t w_index : plan.order) order.push_back(mission.waypoints[w_index].id);
+    for (std::size_t w_index : plan.ordering.order) order.push_back(mission.waypoints[w_index].id);
     Json checks = Json::array();
-    for (const auto& c : plan.report.checks) checks.push_back(toJson(c));
+    for (const auto& c : plan.certificate.report.checks) checks.push_back(toJson(c));
     Json outputs = Json::array();
     for (std::size_t k = 0; k < written.size(); ++k) {
       for (const auto& f : written[k].files) {
@@ -231,17 +235,17 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
     if (report_path) outputs.push_back({{"format", "report"}, {"path", *report_path}, {"bytes", std::filesystem::file_size(*report_path)}});
     Json doc = {{"mission", mission.name},
                 {"order", order},
-                {"length_m", plan.length_m},
-                {"duration_s", plan.trajectory.duration_s()},
-                {"pieces", plan.trajectory.size()},
-                {"feasible", plan.report.feasible()},
+                {"length_m", plan.ordering.length_m},
+                {"duration_s", plan.trajectory().duration_s()},
+                {"pieces", plan.trajectory().size()},
+                {"feasible", plan.certificate.report.feasible()},
                 {"checks", checks},
-                {"min_clearance_m", plan.min_clearance_m ? Json(*plan.min_clearance_m) : Json(nullptr)},
-                {"min_clearance", plan.min_clearance_m ? Json{{"time_s", plan.min_clearance_time_s}, {"obstacle", plan.min_clearance_obstacle}}
+                {"min_clearance_m", plan.certificate.min_clearance_m ? Json(*plan.certificate.min_clearance_m) : Json(nullptr)},
+                {"min_clearance", plan.certificate.min_clearance_m ? Json{{"time_s", plan.certificate.min_clearance_time_s}, {"obstacle", plan.certificate.min_clearance_obstacle}}
                                                        : Json(nullptr)},
-                {"knots", plan.knots},
-                {"handover_stops", plan.handover_stops},
-                {"repair_rounds", plan.repair_rounds},
+                {"knots", plan.optimised.knots.knots.size()},
+                {"handover_stops", plan.optimised.knots.handover_stops},
+                {"repair_rounds", plan.optimised.repair_rounds},
                 {"warnings", plan.warnings},
                 {"timings_s",
                  {{"routes", plan.times.routes_s},
@@ -254,8 +258,8 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
                 {"exported_checks", exported_checks},
                 {"format_advice", advice ? Json(*advice) : Json(nullptr)},
                 {"seed", o.seed.value_or(mission.solver.seed)},
-                {"optimiser", plan.optimiser},
-                {"time_scale", plan.time_scale}};
+                {"optimiser", plan.optimised.optimiser},
+                {"time_scale", plan.optimised.time_scale}};
     if (simulation) {
       Json sim_json = simulationFigures(simulation->result);
       sim_json["controller"] = "mellinger";
@@ -268,22 +272,22 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
   if (g.quiet) return 0;
   out << o.mission << ": feasible, certified over the whole trajectory\n";
   out << "  order      ";
-  for (std::size_t i = 0; i < plan.order.size(); ++i) out << (i ? " " : "") << mission.waypoints[plan.order[i]].id;
-  out << "\n  route      " << fmt(plan.length_m) << " m" << (mission.obstacles.empty() ? "" : " (around the obstacles)") << "\n";
-  out << "  trajectory " << plan.trajectory.size() << " pieces, " << fmt(plan.trajectory.duration_s()) << " s";
-  if (plan.handover_stops > 0) out << " (" << plan.handover_stops << " stops added for blob hand-overs at rest)";
+  for (std::size_t i = 0; i < plan.ordering.order.size(); ++i) out << (i ? " " : "") << mission.waypoints[plan.ordering.order[i]].id;
+  out << "\n  route      " << fmt(plan.ordering.length_m) << " m" << (mission.obstacles.empty() ? "" : " (around the obstacles)") << "\n";
+  out << "  trajectory " << plan.trajectory().size() << " pieces, " << fmt(plan.trajectory().duration_s()) << " s";
+  if (plan.optimised.knots.handover_stops > 0) out << " (" << plan.optimised.knots.handover_stops << " stops added for blob hand-overs at rest)";
   out << "\n";
   out << "  peaks      ";
   const char* sep = "";
-  for (const auto& c : plan.report.checks) {
+  for (const auto& c : plan.certificate.report.checks) {
     if (c.name == "continuity" || c.name == "workspace") continue;
     const bool lower = c.lowerBound();
     out << sep << c.name << " " << fmt(c.peak) << (lower ? " >= " : " <= ") << fmt(c.limit) << " " << c.unit;
     sep = ", ";
   }
-  if (plan.min_clearance_m) {
-    out << "\n  clearance  " << fmt(*plan.min_clearance_m) << " m from the vehicle's surface to " << plan.min_clearance_obstacle
-        << " at t = " << fmt(plan.min_clearance_time_s) << " s (required " << fmt(mission.clearance_m) << " m, certified)";
+  if (plan.certificate.min_clearance_m) {
+    out << "\n  clearance  " << fmt(*plan.certificate.min_clearance_m) << " m from the vehicle's surface to " << plan.certificate.min_clearance_obstacle
+        << " at t = " << fmt(plan.certificate.min_clearance_time_s) << " s (required " << fmt(mission.clearance_m) << " m, certified)";
   }
   out << "\n  outputs   ";
   for (const auto& r : written) {

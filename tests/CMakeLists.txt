@@ -35,3 +35,4 @@ if(Python3_FOUND)
   set_tests_properties(ReportInBrowser PROPERTIES SKIP_RETURN_CODE 77 LABELS report TIMEOUT 600)
 endif()
 cfplan_add_test_folder(sim cfplan_sim cfplan_export)  # export only to read the test data
+cfplan_add_test_folder(planner cfplan_planner)

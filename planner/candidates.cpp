@@ -1,0 +1,128 @@
+#include "planner/candidates.hpp"
+
+#include <algorithm>
+
+#include "core/feasibility.hpp"
+#include "planner/detail/check_ratio.hpp"
+#include "solvers/time_refinement.hpp"
+
+namespace cfplan::planner {
+namespace {
+
+const char* backendName(TrajectoryBackend b) { return b == TrajectoryBackend::kIpopt ? "Ipopt" : "NLopt"; }
+
+// The options of the fastest NLP for a mission: its limits, the workspace shrunk by the
+// vehicle's radius and clearance, the backend and the iteration budget.
+solvers::FastestOptions fastestOptions(const Mission& mission) {
+  const TrajectorySettings& ts = mission.solver.trajectory;
+  solvers::FastestOptions fo;
+  fo.limits = solvers::DynamicLimits::from(mission.limits, mission.vehicle);
+  if (mission.workspace) {
+    // The faces are surfaces: the centre keeps radius + clearance from them. Take-off and
+    // landing pieces (an end outside) are on their chords and get no rows.
+    const Workspace interior = mission.workspace->shrunk(mission.requiredClearance_m());
+    fo.limits.workspace_min_W = interior.min_W;
+    fo.limits.workspace_max_W = interior.max_W;
+  }
+  fo.backend = ts.backend == TrajectoryBackend::kIpopt ? solvers::NlpBackend::kIpopt : solvers::NlpBackend::kNlopt;
+  fo.max_iterations = ts.maxIterations();
+  // The iteration count bounds the NLP, so that the same mission gives the same bytes on
+  // any machine; the time limit is only a safety net (a run cut by it may differ).
+  fo.time_limit_s = ts.time_limit_s;
+  return fo;
+}
+
+}  // namespace
+
+// The certified checker as the stretch search's oracle: the worst peak-to-limit ratio,
+// above 1 for anything not proven. Uses verdict-only checking (fast); peaks are refined
+// once at the end.
+solvers::FeasibilityOracle certifiedOracle(const Mission& m) {
+  // Aim inside the limits by the margin (see TrajectorySettings::limit_margin).
+  const double keep = 1.0 - m.solver.trajectory.limit_margin;
+  Limits limits = m.limits;
+  limits.velocity_mps *= keep;
+  limits.acceleration_mps2 *= keep;
+  limits.roll_pitch_rate_radps *= keep;
+  limits.yaw_rate_radps *= keep;
+  limits.tilt_rad *= keep;
+  limits.motor_thrust_fraction *= keep;
+  Vehicle vehicle = m.vehicle;
+  vehicle.motor_thrust_min_N += (1.0 - keep) * (vehicle.hoverMotorThrust_N() - vehicle.motor_thrust_min_N);
+  return [limits, vehicle, volume = m.flightVolume()](const Trajectory& t) {
+    FeasibilityOptions o;
+    o.refine_peaks = false;
+    const FeasibilityReport r = checkFeasibility(t, vehicle, limits, volume, o);
+    double worst = 0.0;
+    for (const auto& c : r.checks) worst = std::max(worst, detail::checkRatio(c, false));
+    return worst;
+  };
+}
+
+std::vector<Candidate> trajectoryCandidates(const Mission& mission, const solvers::MinSnapProblem& snap,
+                                            const solvers::FeasibilityOracle& oracle, const ProgressFn& progress,
+                                            std::vector<std::string>& warnings) {
+  auto say = [&](const std::string& s) {
+    if (progress) progress(s);
+  };
+  const Limits& L = mission.limits;
+  const TrajectorySettings& ts = mission.solver.trajectory;
+  const std::vector<double> initial =
+      solvers::heuristicDurations(snap.knots(), L.velocity_mps, L.acceleration_mps2, 0.1, L.yaw_rate_radps);
+  std::vector<Candidate> candidates;
+  auto certify = [&](const std::string& name, const std::vector<double>& durations, const std::vector<solvers::KnotState>& states) {
+    say("certifying " + name);
+    solvers::StretchResult s = solvers::stretchUntilFeasible(snap, durations, states, oracle);
+    if (s.feasible) candidates.push_back({name, std::move(s)});
+  };
+  if (ts.objective == TrajectoryObjective::kFastest) {
+    // Segment-wise refinement of min-snap times: milliseconds, a good start for the NLP.
+    say("refining segment times");
+    const solvers::RefineResult refined = solvers::refineTimesPerSegment(snap, initial, L, mission.vehicle);
+    certify(kRefinedMinSnap, refined.durations_s, refined.solution.knot_states);
+    // The floor: stop at every knot, each piece on its chord. Slow, but inside the
+    // workspace and on the routes' collision-free edges whatever min-snap does between
+    // very unequal pieces.
+    certify(kStopAtEveryKnot, initial, solvers::stopAtEveryKnot(snap, initial));
+    if (snap.knotCount() <= static_cast<std::size_t>(ts.nlp_max_knots)) {
+      // The constrained NLP (limits at collocation points, exact Jacobians) from two
+      // starts, the refined min-snap (certified and stretched, or as it is) and stopping at
+      // every knot (when certified): the NLP is local and each start wins on some missions
+      // (the first where min-snap is good, the second where it bulges out of the workspace
+      // between very unequal pieces).
+      const solvers::FastestOptions fo = fastestOptions(mission);
+      say(std::string("optimising times and derivatives (") + backendName(ts.backend) + ")");
+      std::vector<Candidate> starts = candidates;
+      if (starts.empty() || starts.front().name != kRefinedMinSnap) {
+        solvers::StretchResult r;
+        r.durations_s = refined.durations_s;
+        r.knot_states = refined.solution.knot_states;
+        starts.insert(starts.begin(), {kRefinedMinSnap, std::move(r)});
+      }
+      for (const Candidate& start : starts) {
+        const solvers::TimeAllocationResult nlp =
+            solvers::allocateTimeFastest(snap, start.result.durations_s, fo, &start.result.knot_states);
+        certify(std::string("fastest NLP, ") + backendName(ts.backend) + " (" + solvers::terminationName(nlp.summary.termination) +
+                    ") from " + start.name,
+                nlp.durations_s, nlp.knot_states);
+      }
+    } else {
+      warnings.push_back(mission.file + ": solver.trajectory.nlp_max_knots: the flight has " + std::to_string(snap.knotCount()) +
+                         " knots, more than " + std::to_string(ts.nlp_max_knots) +
+                         ": the time-optimal NLP was skipped and the flight uses the segment-wise refined min-snap or stops at every knot");
+    }
+  } else {
+    solvers::WeightedTimeOptions wo;
+    wo.time_weight = ts.time_weight;
+    wo.time_limit_s = ts.time_limit_s;
+    const solvers::TimeAllocationResult weighted = solvers::allocateTimeWeighted(snap, initial, wo);
+    certify("weighted snap + time (L-BFGS)", weighted.durations_s, weighted.knot_states);
+  }
+  if (candidates.empty()) certify("min-snap with heuristic times", initial, snap.solve(initial).knot_states);
+  std::stable_sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+    return a.result.trajectory.duration_s() < b.result.trajectory.duration_s();
+  });
+  return candidates;
+}
+
+}  // namespace cfplan::planner

@@ -1,0 +1,197 @@
+#include "planner/knots.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "export/memory_plan.hpp"
+#include "solvers/tsp_mission.hpp"
+
+namespace cfplan::planner {
+
+// Consecutive knots at the same place (a waypoint on the start, twins in the list) would
+// make zero-length pieces that any timing flies "feasibly", down to microseconds that no
+// firmware format holds. They become one knot: holds add up, a rest stays a rest, and a
+// yaw given later wins over a free one. Knots that differ only in yaw stay apart: a turn on
+// the spot is a real piece, timed by the yaw-rate limit.
+std::vector<solvers::Knot> mergeCoincident(const std::vector<solvers::Knot>& knots) {
+  constexpr double kSamePlace_m = 1e-6;
+  constexpr double kSameYaw_rad = 1e-9;
+  std::vector<solvers::Knot> out;
+  for (const solvers::Knot& k : knots) {
+    if (!out.empty() && (out.back().position_W - k.position_W).norm() < kSamePlace_m) {
+      solvers::Knot& prev = out.back();
+      const bool yaw_agrees = !k.yaw_rad || !prev.yaw_rad || std::abs(*k.yaw_rad - *prev.yaw_rad) < kSameYaw_rad;
+      if (yaw_agrees) {
+        if (k.yaw_rad) prev.yaw_rad = k.yaw_rad;
+        prev.hold_s += k.hold_s;
+        prev.rest = prev.rest || k.rest;
+        prev.mission_point = prev.mission_point || k.mission_point;
+        continue;
+      }
+    }
+    out.push_back(k);
+  }
+  return out;
+}
+
+// One degree-7 piece from rest to rest has a peak speed 35/16 of its mean, so a long
+// straight leg between two stops (a turn-around, the way to a hold) flies at under half the
+// speed limit. Pass-through knots on the chord (collision-free: it is a route edge) give the
+// optimiser pieces to accelerate, cruise and brake in. Legs longer than the distance flown
+// at the speed limit in kLegSeconds are split evenly, the longest first, as long as the
+// flight still fits one poly4d table in the trajectory memory (more pieces would cost the
+// user a blob sequence).
+constexpr double kLegSeconds = 2.0;
+std::vector<solvers::Knot> splitLongLegs(const std::vector<solvers::Knot>& knots, const Mission& m) {
+  if (knots.size() < 2) return knots;
+  const double longest_m = std::max(0.25, m.limits.velocity_mps * kLegSeconds);
+  std::size_t pieces = knots.size() - 1;
+  for (const auto& k : knots) pieces += k.hold_s > 0.0 ? 1 : 0;
+  const std::size_t capacity = firmware::poly4dPiecesPerBlob(m.output.memory_bytes);
+  std::size_t spare = capacity > pieces ? capacity - pieces : 0;
+  std::vector<std::size_t> legs(knots.size() - 1);
+  for (std::size_t i = 0; i < legs.size(); ++i) legs[i] = i;
+  auto length = [&](std::size_t leg) { return (knots[leg + 1].position_W - knots[leg].position_W).norm(); };
+  std::stable_sort(legs.begin(), legs.end(), [&](std::size_t a, std::size_t b) { return length(a) > length(b); });
+  std::vector<std::size_t> extra(legs.size(), 0);
+  for (std::size_t leg : legs) {
+    const auto wanted = static_cast<std::size_t>(std::ceil(length(leg) / longest_m));
+    if (wanted < 2 || spare == 0) continue;
+    extra[leg] = std::min(wanted - 1, spare);
+    spare -= extra[leg];
+  }
+  std::vector<solvers::Knot> out{knots.front()};
+  for (std::size_t leg = 0; leg < extra.size(); ++leg) {
+    const Eigen::Vector3d a = knots[leg].position_W, b = knots[leg + 1].position_W;
+    for (std::size_t k = 1; k <= extra[leg]; ++k) {
+      solvers::Knot mid;
+      mid.position_W = a + (b - a) * (static_cast<double>(k) / static_cast<double>(extra[leg] + 1));
+      out.push_back(mid);
+    }
+    out.push_back(knots[leg + 1]);
+  }
+  return out;
+}
+
+// Flights longer than one table are flown blob by blob (export/memory_plan), and every
+// hand-over must be at rest, so that a start late by radio latency adds a hover, never a
+// jump. Walking along the flight, each blob ends at the furthest stop within one region:
+// an existing rest or hold in the region's second half if there is one (free), else the
+// furthest waypoint (a turn, where the flight is slow anyway), else the furthest knot.
+// Regions hold `region_pieces` pieces; nothing changes when all of them fit `whole_pieces`.
+std::size_t addHandOverStops(std::vector<solvers::Knot>& knots, std::size_t region_pieces, std::size_t whole_pieces) {
+  // first[k]: the index of the piece that leaves knot k (a hold's hover piece comes first).
+  std::vector<std::size_t> first(knots.size(), 0);
+  std::size_t pieces = 0;
+  for (std::size_t k = 0; k < knots.size(); ++k) {
+    first[k] = pieces;
+    if (k + 1 < knots.size()) pieces += 1 + (knots[k].hold_s > 0.0 ? 1 : 0);
+  }
+  if (pieces <= whole_pieces || region_pieces == 0) return 0;
+  std::size_t added = 0, blob_start = 0;
+  while (pieces - blob_start > region_pieces) {
+    // A cut at knot k ends the blob before the piece leaving k (after its hover, if any).
+    auto cutAt = [&](std::size_t k) { return first[k] + (knots[k].hold_s > 0.0 ? 1 : 0); };
+    std::size_t best_stop = 0, best_waypoint = 0, best_any = 0;
+    for (std::size_t k = 1; k + 1 < knots.size(); ++k) {
+      const std::size_t at = knots[k].hold_s > 0.0 ? cutAt(k) : first[k];
+      if (first[k] <= blob_start || at - blob_start > region_pieces) continue;
+      if (knots[k].stops() && 2 * (at - blob_start) >= region_pieces) best_stop = k;
+      if (knots[k].mission_point) best_waypoint = k;
+      best_any = k;
+    }
+    const std::size_t k = best_stop ? best_stop : best_waypoint ? best_waypoint : best_any;
+    if (k == 0) break;  // cannot happen: every piece ends at a knot
+    if (!knots[k].stops()) {
+      knots[k].rest = true;
+      ++added;
+    }
+    blob_start = knots[k].hold_s > 0.0 ? cutAt(k) : first[k];
+  }
+  return added;
+}
+
+// Pieces per region and in the whole memory for the firmware tables the mission writes
+// (poly4d when it writes poly4d or a header, which also serves compressed; compressed alone
+// at its largest piece, 59 bytes); zeros when it writes neither.
+std::pair<std::size_t, std::size_t> tablePieceBudget(const Mission& m) {
+  const auto wants = [&](OutputFormat f) {
+    return std::find(m.output.formats.begin(), m.output.formats.end(), f) != m.output.formats.end();
+  };
+  const std::size_t memory = m.output.memory_bytes;
+  if (wants(OutputFormat::kPoly4d) || wants(OutputFormat::kHeader)) {
+    return {firmware::poly4dPiecesPerRegion(memory), firmware::poly4dPiecesPerBlob(memory)};
+  }
+  if (wants(OutputFormat::kCompressed)) {
+    constexpr std::size_t kLargestPiece = firmware::kCompressedPieceHeaderBytes + 4 * 7 * 2;
+    constexpr std::size_t kOverhead = firmware::kCompressedStartBytes + firmware::kCompressedTerminatorBytes;
+    auto fit = [&](std::size_t bytes) { return bytes > kOverhead ? (bytes - kOverhead) / kLargestPiece : 0; };
+    return {fit((memory / 2) / 4 * 4), fit(memory)};
+  }
+  return {0, 0};
+}
+
+// Knots through the mission points in flight order; with obstacles, the interior vertices
+// of each leg's collision-free route become pass-through knots.
+std::vector<solvers::Knot> flightKnots(const Mission& m, const std::vector<std::size_t>& order, const geometry::RouteMap* routes) {
+  std::vector<solvers::Knot> knots;
+  solvers::Knot start;
+  start.position_W = m.start.position_W;
+  start.yaw_rad = m.start.yaw_rad;
+  start.rest = true;
+  start.mission_point = true;
+  knots.push_back(start);
+  // A start in the workspace's margin (a pad on the floor) is left along the face's
+  // normal: a rest at the first point with room makes that piece a straight line (rest to
+  // rest, so on its chord whatever the timing). Coincident when the start has room.
+  start.position_W = m.padExit(m.start.position_W);
+  knots.push_back(start);
+  std::size_t previous_node = 0;  // route nodes: 0 start, 1..N waypoints, N + 1 fixed finish
+  auto via = [&](std::size_t node) {
+    if (!routes) return;
+    const std::vector<Eigen::Vector3d> path = routes->path(previous_node, node);
+    for (std::size_t k = 1; k + 1 < path.size(); ++k) {
+      solvers::Knot v;
+      v.position_W = path[k];
+      knots.push_back(v);
+    }
+    previous_node = node;
+  };
+  for (std::size_t w : order) {
+    via(w + 1);
+    const Waypoint& wp = m.waypoints[w];
+    solvers::Knot k;
+    k.position_W = wp.position_W;
+    k.yaw_rad = wp.yaw_rad;
+    k.hold_s = wp.hold_s;
+    k.mission_point = true;
+    knots.push_back(k);
+  }
+  if (m.finish.mode != FinishMode::kLast || order.empty()) {
+    const bool fixed = m.finish.mode == FinishMode::kFixed;
+    via(fixed ? m.waypoints.size() + 1 : 0);
+    const Pose end = fixed ? m.finish.pose : m.start;
+    solvers::Knot k;
+    k.position_W = m.padExit(end.position_W);  // the landing, along the face's normal
+    k.yaw_rad = end.yaw_rad;
+    k.rest = true;
+    k.mission_point = true;
+    knots.push_back(k);
+    k.position_W = end.position_W;
+    knots.push_back(k);
+  } else if (knots.back().hold_s > 0.0) {
+    // Ends with a hold at the last waypoint: the hover piece is the end of the flight.
+    knots.back().rest = true;
+  }
+  return splitLongLegs(mergeCoincident(knots), m);
+}
+
+KnotPlan planKnots(const Mission& mission, const Ordering& ordering, const MissionWorld& world) {
+  KnotPlan plan;
+  plan.knots = flightKnots(mission, ordering.order, world.routes ? &*world.routes : nullptr);
+  const auto [region_pieces, whole_pieces] = tablePieceBudget(mission);
+  plan.handover_stops = addHandOverStops(plan.knots, region_pieces, whole_pieces);
+  return plan;
+}
+
+}  // namespace cfplan::planner

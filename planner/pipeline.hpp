@@ -1,0 +1,14 @@
+#pragma once
+// The planning pipeline behind `cfplan solve`: the stages of planner/ in order. Printing
+// and files stay with the caller.
+#include "core/mission.hpp"
+#include "planner/plan.hpp"
+
+namespace cfplan::planner {
+
+/// World and routes, order, knots, optimised trajectory, certificate. Throws InputError
+/// (exit 2) for mission points in obstacles and PlanningError (exit 3) when no certified
+/// feasible trajectory is found within the budget, naming the limits that failed.
+Plan planMission(const Mission& mission, const PlanOptions& options);
+
+}  // namespace cfplan::planner

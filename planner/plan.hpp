@@ -1,0 +1,95 @@
+#pragma once
+// What the planning pipeline produces, stage by stage. Each stage's result is a value of
+// its own, so that a stage can be run, tested and printed alone (planner/stages.hpp).
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/feasibility.hpp"
+#include "core/trajectory.hpp"
+#include "geometry/routes.hpp"
+#include "geometry/world.hpp"
+#include "solvers/minsnap.hpp"
+#include "solvers/time_allocation.hpp"
+
+namespace cfplan::planner {
+
+/// Called with a short status line while a stage runs (for a TTY progress display).
+using ProgressFn = std::function<void(const std::string&)>;
+
+struct PlanOptions {
+  std::optional<std::uint64_t> seed;  ///< overrides solver.seed
+  ProgressFn progress;
+};
+
+struct StageTimes {
+  double routes_s = 0.0;   ///< obstacle-aware distances (part of order_s)
+  double order_s = 0.0;
+  double trajectory_s = 0.0;
+  double verify_s = 0.0;
+  double export_s = 0.0;   ///< filled in by whoever writes the files
+  double total_s = 0.0;
+};
+
+/// Stage 1: the obstacles of a mission as a collision world with routes between its points
+/// (start = 0, waypoints 1..N, fixed finish N + 1), or nothing without obstacles.
+struct MissionWorld {
+  std::optional<geometry::CollisionWorld> world;
+  std::optional<geometry::RouteMap> routes;
+  std::vector<std::string> warnings;
+};
+
+/// Stage 2: the flight order.
+struct Ordering {
+  std::vector<std::size_t> order;  ///< indices into mission.waypoints, in flight order
+  double length_m = 0.0;           ///< route length start -> order -> finish
+};
+
+/// Stage 3: the knots the trajectory passes through.
+struct KnotPlan {
+  std::vector<solvers::Knot> knots;
+  std::size_t handover_stops = 0;  ///< knots made rests so that every blob hand-over is at rest
+};
+
+/// One certified candidate of stage 4: a name and its stretched trajectory.
+struct Candidate {
+  std::string name;
+  solvers::StretchResult result;
+};
+
+/// Stages 4 and 5: the chosen trajectory, collision-free after repair and playable from the
+/// firmware tables.
+struct OptimisedTrajectory {
+  Trajectory trajectory;
+  std::string optimiser;      ///< which path produced the trajectory, one line
+  double time_scale = 1.0;    ///< stretch applied after optimisation to certify it
+  std::size_t repair_rounds = 0;  ///< rounds of knots added where a curve came too close
+  KnotPlan knots;             ///< the knots after repair and hand-over stops
+  std::vector<std::string> warnings;  ///< fallbacks taken, and why
+};
+
+/// Stage 6: the certificate of the whole curve.
+struct Certificate {
+  FeasibilityReport report;               ///< certified, peaks refined, clearance included
+  std::optional<double> min_clearance_m;  ///< vehicle surface to the nearest obstacle; none without obstacles
+  double min_clearance_time_s = 0.0;
+  std::string min_clearance_obstacle;
+};
+
+struct Plan {
+  Ordering ordering;
+  OptimisedTrajectory optimised;
+  Certificate certificate;
+  std::vector<std::string> warnings;  ///< every stage's
+  StageTimes times;
+
+  const Trajectory& trajectory() const { return optimised.trajectory; }
+  /// The knots' polyline: the route flown through.
+  std::vector<Eigen::Vector3d> routeW() const;
+};
+
+}  // namespace cfplan::planner

@@ -1,0 +1,16 @@
+#pragma once
+// Stage 5: the fastest certified candidate that keeps its clearance, with knots added on
+// the routes where a curve came too close, then slowed where the firmware tables' rounding
+// breaks a limit.
+#include "core/mission.hpp"
+#include "planner/plan.hpp"
+
+namespace cfplan::planner {
+
+/// Runs the candidates (stage 4) on the knots, repairing collisions by knot insertion for
+/// up to 8 rounds. The result may be uncertified when nothing is feasible: the
+/// verification stage says why.
+OptimisedTrajectory optimiseTrajectory(const Mission& mission, KnotPlan knots, const MissionWorld& world,
+                                       const ProgressFn& progress);
+
+}  // namespace cfplan::planner

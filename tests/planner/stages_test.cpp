@@ -1,0 +1,216 @@
+// Each stage of planner/ on its own, on missions built in code (no YAML).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/error.hpp"
+#include "export/memory_plan.hpp"
+#include "planner/candidates.hpp"
+#include "planner/firmware_tables.hpp"
+#include "planner/knots.hpp"
+#include "planner/order.hpp"
+#include "planner/pipeline.hpp"
+#include "planner/repair.hpp"
+#include "planner/verify.hpp"
+#include "planner/world.hpp"
+
+namespace cfplan::planner {
+namespace {
+
+Waypoint at(const std::string& id, double x, double y, double z, int priority = 1) {
+  Waypoint w;
+  w.id = id;
+  w.position_W = {x, y, z};
+  w.priority = priority;
+  return w;
+}
+
+// Six points in a 4 x 3 m room, two priority classes, no obstacles.
+Mission room() {
+  Mission m;
+  m.vehicle = *Vehicle::fromPreset("cf21");
+  m.file = "room.yaml";
+  m.name = "room";
+  m.workspace = Workspace{{-1, -1, 0}, {4, 3, 2.5}};
+  m.start.position_W = {0, 0, 0};  // on the floor: a pad
+  m.waypoints = {at("a", 3, 2, 1, 1), at("b", 0, 2, 1.5, 2), at("c", 3, 0, 1, 1),
+                 at("d", 1.5, 1, 2, 2), at("e", 0.5, 0.5, 1, 1), at("f", 2, 2.5, 1.2, 2)};
+  m.solver.tsp.time_limit_s = 0.5;
+  return m;
+}
+
+TEST(Order, VisitsEveryPriorityClassBeforeTheNext) {
+  const Mission m = room();
+  const Ordering o = orderWaypoints(m, prepareWorld(m, 1), std::nullopt);
+  ASSERT_EQ(o.order.size(), m.waypoints.size());
+  for (std::size_t i = 1; i < o.order.size(); ++i) {
+    EXPECT_LE(m.waypoints[o.order[i - 1]].priority, m.waypoints[o.order[i]].priority);
+  }
+  // The length is that of the straight route start -> order -> start.
+  double length = 0.0;
+  Eigen::Vector3d p = m.start.position_W;
+  for (std::size_t w : o.order) {
+    length += (m.waypoints[w].position_W - p).norm();
+    p = m.waypoints[w].position_W;
+  }
+  length += (m.start.position_W - p).norm();
+  EXPECT_NEAR(o.length_m, length, 1e-9);
+}
+
+TEST(Order, RefusesAFlightLongerThanADay) {
+  Mission m = room();
+  m.limits.velocity_mps = 1e-5;
+  const Ordering o = orderWaypoints(m, prepareWorld(m, 1), std::nullopt);
+  EXPECT_THROW(refuseImpossibleFlight(m, o), PlanningError);
+  m.limits.velocity_mps = 1.0;
+  EXPECT_NO_THROW(refuseImpossibleFlight(m, o));
+}
+
+TEST(Knots, TakeOffAlongThePadNormalAndRestAtBothEnds) {
+  const Mission m = room();
+  const Ordering o = orderWaypoints(m, prepareWorld(m, 1), std::nullopt);
+  const KnotPlan k = planKnots(m, o, prepareWorld(m, 1));
+  ASSERT_GE(k.knots.size(), m.waypoints.size() + 4);
+  EXPECT_TRUE(k.knots.front().rest);
+  EXPECT_TRUE(k.knots.back().rest);
+  // The second knot is straight above the pad, at the first height with room.
+  const Eigen::Vector3d exit = k.knots[1].position_W;
+  EXPECT_DOUBLE_EQ(exit.x(), 0.0);
+  EXPECT_DOUBLE_EQ(exit.y(), 0.0);
+  EXPECT_NEAR(exit.z(), m.requiredClearance_m(), 1e-12);
+  EXPECT_TRUE(k.knots[1].rest);
+  EXPECT_EQ(k.handover_stops, 0u);  // one table holds it
+}
+
+TEST(Knots, MergeCoincidentAddsHoldsAndKeepsRests) {
+  std::vector<solvers::Knot> knots(4);
+  knots[0].position_W = {0, 0, 1};
+  knots[1].position_W = {1, 0, 1};
+  knots[1].hold_s = 2.0;
+  knots[2].position_W = {1, 0, 1 + 1e-9};
+  knots[2].hold_s = 1.5;
+  knots[2].rest = true;
+  knots[3].position_W = {2, 0, 1};
+  const std::vector<solvers::Knot> merged = mergeCoincident(knots);
+  ASSERT_EQ(merged.size(), 3u);
+  EXPECT_DOUBLE_EQ(merged[1].hold_s, 3.5);
+  EXPECT_TRUE(merged[1].rest);
+}
+
+TEST(Knots, HandOverStopsCutEveryBlobWithinARegion) {
+  std::vector<solvers::Knot> knots;
+  for (int i = 0; i < 100; ++i) {
+    solvers::Knot k;
+    k.position_W = {0.3 * i, (i % 2) * 0.3, 1.0};
+    k.mission_point = i % 3 == 0;
+    knots.push_back(k);
+  }
+  knots.front().rest = knots.back().rest = true;
+  const std::size_t region = 15;
+  const std::size_t added = addHandOverStops(knots, region, 31);
+  EXPECT_GT(added, 0u);
+  // Walk the rests: no stretch between consecutive stops is longer than a region.
+  std::size_t last = 0;
+  for (std::size_t i = 1; i < knots.size(); ++i) {
+    if (!knots[i].stops()) continue;
+    EXPECT_LE(i - last, region) << "between knots " << last << " and " << i;
+    last = i;
+  }
+  // Fewer pieces than the whole memory holds: nothing changes.
+  std::vector<solvers::Knot> few(knots.begin(), knots.begin() + 20);
+  for (auto& k : few) k.rest = false;
+  EXPECT_EQ(addHandOverStops(few, region, 31), 0u);
+}
+
+TEST(Knots, LongLegsGetPassThroughKnotsOnTheirChord) {
+  Mission m = room();
+  std::vector<solvers::Knot> knots(2);
+  knots[0].position_W = {0, 0, 1};
+  knots[1].position_W = {10, 0, 1};
+  knots[0].rest = knots[1].rest = true;
+  const std::vector<solvers::Knot> split = splitLongLegs(knots, m);
+  ASSERT_GT(split.size(), 2u);
+  for (const auto& k : split) EXPECT_NEAR(k.position_W.y(), 0.0, 1e-12);
+  for (std::size_t i = 1; i < split.size(); ++i) {
+    EXPECT_LE((split[i].position_W - split[i - 1].position_W).norm(), m.limits.velocity_mps * 2.0 + 1e-9);
+  }
+}
+
+TEST(Candidates, ShortestFirstAndEachCertified) {
+  const Mission m = room();
+  const MissionWorld world = prepareWorld(m, 1);
+  const KnotPlan k = planKnots(m, orderWaypoints(m, world, std::nullopt), world);
+  const solvers::MinSnapProblem snap(k.knots);
+  std::vector<std::string> warnings;
+  const std::vector<Candidate> c = trajectoryCandidates(m, snap, certifiedOracle(m), {}, warnings);
+  ASSERT_GE(c.size(), 3u);  // refined min-snap, stop at every knot, NLP
+  for (std::size_t i = 1; i < c.size(); ++i) {
+    EXPECT_LE(c[i - 1].result.trajectory.duration_s(), c[i].result.trajectory.duration_s());
+  }
+  for (const Candidate& candidate : c) {
+    EXPECT_TRUE(checkFeasibility(candidate.result.trajectory, m.vehicle, m.limits, m.flightVolume()).feasible()) << candidate.name;
+  }
+  EXPECT_TRUE(warnings.empty());
+}
+
+TEST(Candidates, SkippingTheNlpIsAWarning) {
+  Mission m = room();
+  m.solver.trajectory.nlp_max_knots = 3;
+  const MissionWorld world = prepareWorld(m, 1);
+  const KnotPlan k = planKnots(m, orderWaypoints(m, world, std::nullopt), world);
+  std::vector<std::string> warnings;
+  trajectoryCandidates(m, solvers::MinSnapProblem(k.knots), certifiedOracle(m), {}, warnings);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("nlp_max_knots"), std::string::npos) << warnings[0];
+}
+
+TEST(Repair, AddsKnotsUntilTheCurveClearsAnObstacle) {
+  // A pillar between two points: the route bends around it, and the certificate holds.
+  Mission m;
+  m.vehicle = *Vehicle::fromPreset("cf21");
+  m.file = "pillar.yaml";
+  m.workspace = Workspace{{-1, -2, 0}, {5, 2, 2.5}};
+  m.start.position_W = {0, 0, 1};
+  m.waypoints = {at("far", 4, 0, 1)};
+  m.finish.mode = FinishMode::kLast;
+  Obstacle pillar;
+  pillar.id = "pillar";
+  pillar.shape = CylinderShape{{2, 0, 1.25}, 0.3, 2.5};
+  m.obstacles = {pillar};
+  const MissionWorld world = prepareWorld(m, 1);
+  ASSERT_TRUE(world.world);
+  const OptimisedTrajectory t = optimiseTrajectory(m, planKnots(m, orderWaypoints(m, world, std::nullopt), world), world, {});
+  const Certificate c = certifyPlan(m, t.trajectory, world);
+  EXPECT_TRUE(c.report.feasible()) << failedChecks(c.report);
+  ASSERT_TRUE(c.min_clearance_m);
+  EXPECT_GE(*c.min_clearance_m, m.clearance_m);
+  EXPECT_EQ(c.min_clearance_obstacle, "pillar");
+}
+
+TEST(FirmwareTables, DecodedPoly4dIsTheCurveToFloat32) {
+  const Mission m = room();
+  const Plan plan = planMission(m, {});
+  const Trajectory flown = asFlown(plan.trajectory(), OutputFormat::kPoly4d, m);
+  ASSERT_EQ(flown.size(), plan.trajectory().size());
+  for (double t = 0.0; t < plan.trajectory().duration_s(); t += 0.05) {
+    EXPECT_LT((flown.state(t).position_W - plan.trajectory().state(t).position_W).norm(), 1e-4) << t;
+  }
+  EXPECT_LE(firmwareOracle(m)(plan.trajectory()), 1.0);
+}
+
+TEST(Pipeline, SameMissionAndSeedGiveTheSameTrajectory) {
+  const Mission m = room();
+  const Plan a = planMission(m, {}), b = planMission(m, {});
+  ASSERT_EQ(a.trajectory().size(), b.trajectory().size());
+  for (std::size_t i = 0; i < a.trajectory().size(); ++i) {
+    EXPECT_EQ(a.trajectory().segments()[i].duration_s, b.trajectory().segments()[i].duration_s);
+    for (std::size_t ax = 0; ax < 4; ++ax) {
+      EXPECT_EQ(a.trajectory().segments()[i].axes[ax].c, b.trajectory().segments()[i].axes[ax].c);
+    }
+  }
+  EXPECT_EQ(a.ordering.order, b.ordering.order);
+  EXPECT_TRUE(a.certificate.report.feasible());
+}
+
+}  // namespace
+}  // namespace cfplan::planner
