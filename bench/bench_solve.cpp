@@ -8,7 +8,9 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "cli/mission_reader.hpp"
 #include "planner/pipeline.hpp"
@@ -56,6 +58,29 @@ std::string stressMission(const std::filesystem::path& dir) {
   return (dir / "stress.yaml").string();
 }
 
+// A warehouse of `n` waypoints: six shelf rows of 18 x 0.8 x 3 m in a 24 x 16 x 4 m hall,
+// waypoints in the aisles at three heights, three priority classes, a take-off pad on the
+// floor. Routes go round the rows' ends or over them (1 m below the ceiling).
+std::string warehouseMission(const std::filesystem::path& dir, int n) {
+  std::filesystem::create_directories(dir);
+  std::mt19937 rng(static_cast<unsigned>(n));
+  std::uniform_real_distribution<double> along(3.5, 20.5), unit(0.0, 1.0);
+  const std::string name = "warehouse" + std::to_string(n);
+  std::ofstream m(dir / (name + ".yaml"));
+  m << "cfplan: 1\nname: " << name << "\nvehicle: cf21\nlimits: {velocity: 1.5, acceleration: 2.5}\n"
+    << "workspace: {min: [0, 0, 0], max: [24, 16, 4]}\nstart: {position: [1, 1, 0]}\nwaypoints:\n";
+  for (int k = 0; k < n; ++k) {
+    const int aisle = static_cast<int>(unit(rng) * 7.0);  // 7 aisles around and between 6 rows
+    const double y = 1.4 + 2.2 * aisle + 0.3 * (unit(rng) - 0.5);
+    const double z = 0.8 + 0.8 * static_cast<int>(unit(rng) * 3.0);
+    m << "  - {id: p" << k << ", position: [" << along(rng) << ", " << y << ", " << z << "], priority: " << 1 + k % 3 << "}\n";
+  }
+  m << "obstacles:\n";
+  for (int r = 0; r < 6; ++r) m << "  - {id: row" << r << ", box: {center: [12, " << 2.5 + 2.2 * r << ", 1.5], size: [18, 0.8, 3]}}\n";
+  m << "solver: {seed: 1}\n";
+  return (dir / (name + ".yaml")).string();
+}
+
 // With `csv_only`, the mission writes no firmware table, so no blob needs a hand-over at
 // rest: the same knots without the stops, which shows what those cost.
 double run(const std::string& path, bool csv_only = false) {
@@ -88,11 +113,32 @@ double run(const std::string& path, bool csv_only = false) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool stress = true;
-  for (int i = 1; i < argc; ++i) stress &= std::string(argv[i]) != "--skip-stress";
+  bool stress = true, bundled = true;
+  std::vector<int> warehouses{50, 100, 200, 500, 1000};
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    stress &= a != "--skip-stress";
+    if (a == "--warehouse" && i + 1 < argc) {
+      // Only these sizes (comma-separated), nothing else; e.g. --warehouse 200
+      warehouses.clear();
+      std::stringstream list(argv[++i]);
+      for (std::string item; std::getline(list, item, ',');) warehouses.push_back(std::stoi(item));
+      stress = bundled = false;
+    }
+    if (a == "--emit" && i + 1 < argc) {
+      // Writes the warehouse missions into a folder and exits (for `cfplan solve`).
+      const std::string out = argv[++i];
+      for (int n : warehouses) std::printf("%s\n", warehouseMission(out, n).c_str());
+      return 0;
+    }
+  }
   std::printf("%-16s %4s %4s %8s %7s %6s %6s %6s %7s %6s %7s  %s\n", "mission", "wps", "pcs", "flight s", "ratio", "read", "routes",
               "order", "traj", "verify", "total s", "optimiser");
   std::printf("(ratio = flight time / (route length / speed limit); holds included in the flight time)\n");
+  const auto dir = std::filesystem::temp_directory_path() / "cfplan-bench-warehouse";
+  for (int n : warehouses) run(warehouseMission(dir, n));
+  std::filesystem::remove_all(dir);
+  if (!bundled) return 0;
   for (const char* name : {"figure8", "photo_tour", "narrow_gap", "demo"}) {
     run(std::string(CFPLAN_SOURCE_DIR) + "/missions/" + name + ".yaml");
   }

@@ -32,6 +32,10 @@ solvers::FastestOptions fastestOptions(const Mission& mission) {
   return fo;
 }
 
+// Pieces per NLP when the flight is longer than solver.trajectory.nlp_max_knots: small
+// enough that each window converges within its budget in well under a second.
+constexpr std::size_t kWindowPieces = 40;
+
 }  // namespace
 
 // The certified checker as the stretch search's oracle: the worst peak-to-limit ratio,
@@ -72,7 +76,8 @@ std::vector<Candidate> trajectoryCandidates(const Mission& mission, const solver
   std::vector<Candidate> candidates;
   auto certify = [&](const std::string& name, const std::vector<double>& durations, const std::vector<solvers::KnotState>& states) {
     say("certifying " + name);
-    solvers::StretchResult s = solvers::stretchUntilFeasible(snap, durations, states, oracle);
+    // Run by run: one hard corner slows the stretch between its rests, not the flight.
+    solvers::StretchResult s = solvers::stretchEachRunUntilFeasible(snap, durations, states, oracle);
     if (s.feasible) candidates.push_back({name, std::move(s)});
   };
   if (ts.objective == TrajectoryObjective::kFastest) {
@@ -106,10 +111,23 @@ std::vector<Candidate> trajectoryCandidates(const Mission& mission, const solver
                     ") from " + start.name,
                 nlp.durations_s, nlp.knot_states);
       }
-    } else {
-      warnings.push_back(mission.file + ": solver.trajectory.nlp_max_knots: the flight has " + std::to_string(snap.knotCount()) +
-                         " knots, more than " + std::to_string(ts.nlp_max_knots) +
-                         ": the time-optimal NLP was skipped and the flight uses the segment-wise refined min-snap or stops at every knot");
+    } else if (ts.nlp_max_knots > 0 && !candidates.empty()) {
+      // Too large for one NLP: windows of pieces with pinned ends, from the shortest
+      // certified candidate (every window starts feasible and is kept only if faster).
+      solvers::WindowedOptions wo;
+      wo.fastest = fastestOptions(mission);
+      wo.window_pieces = kWindowPieces;
+      const Candidate start = *std::min_element(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+        return a.result.trajectory.duration_s() < b.result.trajectory.duration_s();
+      });
+      say(std::string("optimising times and derivatives in windows of ") + std::to_string(kWindowPieces) + " pieces (" +
+          backendName(ts.backend) + ")");
+      const solvers::TimeAllocationResult nlp =
+          solvers::allocateTimeFastestWindowed(snap, start.result.durations_s, start.result.knot_states, wo);
+      certify(std::string("fastest NLP in windows, ") + backendName(ts.backend) + " (" + nlp.summary.message + ") from " + start.name,
+              nlp.durations_s, nlp.knot_states);
+    } else if (ts.nlp_max_knots == 0) {
+      warnings.push_back(mission.file + ": solver.trajectory.nlp_max_knots is 0: the time-optimal NLP was skipped");
     }
   } else {
     solvers::WeightedTimeOptions wo;

@@ -45,4 +45,19 @@ solvers::FeasibilityOracle firmwareOracle(const Mission& m) {
   };
 }
 
+std::vector<double> firmwareFailureTimes(const Trajectory& trajectory, const Mission& mission) {
+  std::vector<double> times;
+  const std::optional<FlightVolume> volume = mission.flightVolume();
+  for (OutputFormat f : mission.output.formats) {
+    if (f != OutputFormat::kPoly4d && f != OutputFormat::kCompressed) continue;
+    FeasibilityOptions o;
+    o.refine_peaks = false;
+    const FeasibilityReport r = checkFeasibility(asFlown(trajectory, f, mission), mission.vehicle, mission.limits, volume, o);
+    for (const LimitCheck& c : r.per_segment) {
+      if (!c.ok()) times.push_back(c.time_s);
+    }
+  }
+  return times;
+}
+
 }  // namespace cfplan::planner

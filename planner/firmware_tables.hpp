@@ -1,6 +1,8 @@
 #pragma once
 // What the Crazyflie flies: the firmware tables of a trajectory, decoded as its firmware
 // decodes them, and the oracle that certifies them.
+#include <vector>
+
 #include "core/mission.hpp"
 #include "core/trajectory.hpp"
 #include "solvers/time_allocation.hpp"
@@ -14,5 +16,10 @@ Trajectory asFlown(const Trajectory& trajectory, OutputFormat format, const Miss
 /// The worst peak-to-limit ratio of the decoded tables of every firmware format the
 /// mission writes (1e6 when a format cannot hold the trajectory); 0 when it writes none.
 solvers::FeasibilityOracle firmwareOracle(const Mission& mission);
+
+/// Where the decoded tables of every firmware format the mission writes break a limit:
+/// the witness times (s) of the failing segments and joins, in flight time; empty when
+/// they all certify. Throws InputError when a format cannot hold the trajectory.
+std::vector<double> firmwareFailureTimes(const Trajectory& trajectory, const Mission& mission);
 
 }  // namespace cfplan::planner

@@ -1,6 +1,8 @@
 #include "planner/repair.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include "core/error.hpp"
 
 #include "geometry/clearance.hpp"
 #include "planner/candidates.hpp"
@@ -57,21 +59,76 @@ void splitPieces(std::vector<solvers::Knot>& knots, std::vector<std::size_t> pie
   }
 }
 
-// The firmware tables are what flies: where their rounding breaks a limit (short pieces),
-// the chosen trajectory is played slower until the decoded tables certify too.
+// The runs between rests (solvers::restDelimitedRuns) that hold one of `times`, by the
+// flight time their pieces span; a time on a join between runs names both.
+std::vector<std::size_t> runsAt(const std::vector<double>& times, const std::vector<solvers::PieceRange>& runs,
+                                const Trajectory& trajectory, const std::vector<std::size_t>& segment_of_piece) {
+  std::vector<std::size_t> hit;
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    const double t0 = trajectory.startTime(segment_of_piece[runs[r].first]);
+    const double t1 = trajectory.startTime(segment_of_piece[runs[r].end - 1] + 1);
+    if (std::any_of(times.begin(), times.end(), [&](double t) { return t >= t0 - 1e-9 && t <= t1 + 1e-9; })) hit.push_back(r);
+  }
+  return hit;
+}
+
+// The firmware tables are what flies: where their rounding breaks a limit (short pieces:
+// compressed millimetres move derivatives by amounts that grow as 1/T^k), the runs that
+// hold a failure are played slower, each on its own, until the decoded tables certify;
+// a uniform stretch of the whole flight is the fallback.
 void slowForFirmwareTables(const Mission& mission, const solvers::MinSnapProblem& snap, const solvers::FeasibilityOracle& oracle,
                            solvers::StretchResult& chosen, std::string& optimiser, const ProgressFn& progress) {
+  constexpr int kRounds = 60;
+  constexpr double kStep = 1.03;
+  std::vector<double> failures;
+  try {
+    failures = firmwareFailureTimes(chosen.trajectory, mission);
+  } catch (const InputError&) {
+    return;  // a format cannot hold it (range, piece length): the export will say why
+  }
+  if (failures.empty()) return;
+  if (progress) progress("slowing where the firmware tables' rounding breaks a limit");
+  const std::vector<solvers::PieceRange> runs = solvers::restDelimitedRuns(snap);
+  std::vector<double> scale(runs.size(), 1.0);
+  std::vector<double> durations = chosen.durations_s;
+  std::vector<solvers::KnotState> states = chosen.knot_states;
+  std::vector<std::size_t> segment_of_piece;
+  Trajectory t = snap.buildTrajectory(durations, states, &segment_of_piece);
+  for (int round = 0; round < kRounds && !failures.empty(); ++round) {
+    for (std::size_t r : runsAt(failures, runs, t, segment_of_piece)) {
+      scale[r] *= kStep;
+      for (std::size_t i = runs[r].first; i < runs[r].end; ++i) durations[i] = scale[r] * chosen.durations_s[i];
+      for (std::size_t k = runs[r].first + 1; k < runs[r].end; ++k) {
+        for (int d = 0; d < 4; ++d) states[k].col(d) = chosen.knot_states[k].col(d) / std::pow(scale[r], d);
+      }
+    }
+    t = snap.buildTrajectory(durations, states, &segment_of_piece);
+    failures = firmwareFailureTimes(t, mission);
+  }
+  solvers::StretchResult by_runs;
+  if (failures.empty() && oracle(t) <= 1.0) {
+    by_runs.feasible = true;
+    by_runs.durations_s = std::move(durations);
+    by_runs.knot_states = std::move(states);
+    by_runs.trajectory = std::move(t);
+    by_runs.scale = chosen.scale * (by_runs.trajectory.duration_s() - snap.holdDuration_s()) /
+                    (chosen.trajectory.duration_s() - snap.holdDuration_s());
+  }
+  // The uniform stretch finds its scale by bisection, so on a short flight with one run it
+  // is the tighter of the two: the shorter flight wins.
   const solvers::FeasibilityOracle flown = firmwareOracle(mission);
-  if (flown(chosen.trajectory) <= 1.0) return;
-  if (progress) progress("stretching until the firmware tables certify");
   solvers::StretchOptions so;
   so.allow_shrink = false;
-  const solvers::FeasibilityOracle both = [&](const Trajectory& t) { return std::max(oracle(t), flown(t)); };
-  solvers::StretchResult slower = solvers::stretchUntilFeasible(snap, chosen.durations_s, chosen.knot_states, both, so);
-  if (!slower.feasible) return;
-  slower.scale *= chosen.scale;
-  chosen = std::move(slower);
-  optimiser += ", slowed for the firmware tables' rounding";
+  const solvers::FeasibilityOracle both = [&](const Trajectory& x) { return std::max(oracle(x), flown(x)); };
+  solvers::StretchResult uniform = solvers::stretchUntilFeasible(snap, chosen.durations_s, chosen.knot_states, both, so);
+  uniform.scale *= chosen.scale;
+  if (by_runs.feasible && (!uniform.feasible || by_runs.trajectory.duration_s() < uniform.trajectory.duration_s())) {
+    chosen = std::move(by_runs);
+    optimiser += ", slowed where the firmware tables' rounding needed it";
+  } else if (uniform.feasible) {
+    chosen = std::move(uniform);
+    optimiser += ", slowed for the firmware tables' rounding";
+  }
 }
 
 }  // namespace

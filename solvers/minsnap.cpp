@@ -182,7 +182,10 @@ MinSnapProblem::MinSnapProblem(std::vector<Knot> knots, MinSnapOptions options)
       throw InputError(knotName(k) + ": hold must be finite and >= 0 s, got " + std::to_string(knot.hold_s));
     }
   }
-  const std::vector<std::optional<double>> yaws = unwrappedYaws(knots_);
+  std::vector<std::optional<double>> yaws = unwrappedYaws(knots_);
+  if (options_.yaws_unwrapped) {
+    for (std::size_t k = 0; k < knots_.size(); ++k) yaws[k] = knots_[k].yaw_rad;
+  }
   const std::size_t last = knots_.size() - 1;
   fixed_.assign(knots_.size(), KnotState::Zero());
   free_.assign(knots_.size(), Eigen::Matrix4d::Zero());

@@ -65,6 +65,9 @@ struct MinSnapOptions {
   /// there, a short piece between long ones sets the yaw rate and the long piece, where snap
   /// is cheap, carries it on: measured swings of 9 turns between two given yaws 1 rad apart.
   bool yaw_rests_at_given = true;
+  /// The given yaws are already unwrapped (a window of a longer flight, whose first knot
+  /// need not have a yaw): they are used as they are.
+  bool yaws_unwrapped = false;
 };
 
 /// Derivatives 0..3 of every axis at every knot: row = axis (x, y, z, yaw), column = order.

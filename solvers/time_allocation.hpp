@@ -99,6 +99,9 @@ struct FastestOptions {
   int max_iterations = 300;         ///< Ipopt iterations, or NLopt evaluations (augmented Lagrangian)
   double tolerance = 1e-6;          ///< Ipopt's tol; NLopt's relative tolerance of the subproblems
   double time_limit_s = 10.0;
+  /// Hold the first and the last knot state of the initial states entirely (the ends of a
+  /// window of a longer flight, see allocateTimeFastestWindowed); the start is not stretched.
+  bool pin_end_states = false;
 };
 
 /// The fastest trajectory through the knots within `limits`, plus a small snap term:
@@ -164,5 +167,46 @@ struct StretchResult {
 StretchResult stretchUntilFeasible(const MinSnapProblem& problem, std::span<const double> durations_s,
                                    const std::vector<KnotState>& knot_states, const FeasibilityOracle& oracle,
                                    const StretchOptions& options = {});
+
+/// Moving pieces [first, end), between knots [first, end].
+struct PieceRange {
+  std::size_t first = 0;
+  std::size_t end = 0;
+  std::size_t size() const { return end - first; }
+};
+
+/// The flight cut at its rests: maximal runs of pieces whose inner knots are not rests.
+/// At a rest every derivative of every axis is fixed at zero, so each run can be played
+/// slower or re-optimised on its own without touching its neighbours (only yaw's value
+/// couples them, and it is kept).
+std::vector<PieceRange> restDelimitedRuns(const MinSnapProblem& problem);
+
+/// The knots of `range` as a problem of their own, resting at both ends: given yaws keep
+/// their unwrapped values, a hold at an end belongs to the whole flight and is dropped.
+/// Its first and last knot states are those of the flight (pin them).
+MinSnapProblem windowProblem(const MinSnapProblem& problem, PieceRange range);
+
+/// stretchUntilFeasible run by run (restDelimitedRuns): each run is played at the smallest
+/// scale the oracle accepts for it, so that one hard corner slows its own run and not the
+/// whole flight. `scale` of the result is the moving duration's ratio to the input's.
+StretchResult stretchEachRunUntilFeasible(const MinSnapProblem& problem, std::span<const double> durations_s,
+                                          const std::vector<KnotState>& knot_states, const FeasibilityOracle& oracle,
+                                          const StretchOptions& options = {});
+
+struct WindowedOptions {
+  FastestOptions fastest;
+  /// Pieces per NLP. Runs between rests that fit are solved whole; longer ones in windows
+  /// of this many pieces overlapping by half, one after the other.
+  std::size_t window_pieces = 40;
+};
+
+/// The fastest NLP of allocateTimeFastest for a flight of any length: a sequence of small
+/// NLPs over windows of pieces with pinned end states, each started from the current
+/// flight (which should be feasible on the samples: a certified candidate) and kept only
+/// where it is faster and no less feasible on the samples. O(pieces) work and memory;
+/// where a run fits one window its result is that window's optimum. The summary counts
+/// the windows (`evaluations`) and says how many were kept.
+TimeAllocationResult allocateTimeFastestWindowed(const MinSnapProblem& problem, std::span<const double> durations_s,
+                                                 const std::vector<KnotState>& knot_states, const WindowedOptions& options);
 
 }  // namespace cfplan::solvers

@@ -32,11 +32,20 @@ struct Row {
 // x = [T_0 .. T_{M-1}, free x/y/z/yaw knot values and derivatives]; see allocateTimeFastest.
 class FastestNlp {
  public:
-  FastestNlp(const MinSnapProblem& problem, const FastestOptions& options, const DynamicLimits& enforced)
-      : problem_(problem), options_(options), limits_(enforced), m_(problem.pieceCount()) {
+  // `pinned` (optional): the end states of a window of a longer flight, held entirely
+  // (yaw's value included) so that the window joins its neighbours as it did.
+  FastestNlp(const MinSnapProblem& problem, const FastestOptions& options, const DynamicLimits& enforced,
+             const std::vector<KnotState>* pinned = nullptr)
+      : problem_(problem), options_(options), limits_(enforced), m_(problem.pieceCount()), base_(problem.fixedStates()) {
     variables_ = static_cast<int>(m_);
     var_of_.assign(problem.knotCount(), Eigen::Matrix4i::Constant(-1));
+    const std::size_t last = problem.knotCount() - 1;
+    if (pinned) {
+      base_.front() = pinned->front();
+      base_.back() = pinned->back();
+    }
     for (std::size_t k = 0; k < problem.knotCount(); ++k) {
+      if (pinned && (k == 0 || k == last)) continue;
       for (int a = 0; a < 4; ++a) {
         for (int d = 0; d < 4; ++d) {
           if (problem.freeMasks()[k](a, d) != 0.0) var_of_[k](a, d) = variables_++;
@@ -88,7 +97,7 @@ class FastestNlp {
 
   void unpack(const double* x, std::vector<double>& durations, std::vector<KnotState>& states) const {
     durations.assign(x, x + m_);
-    states = problem_.fixedStates();
+    states = base_;
     for (std::size_t k = 0; k < var_of_.size(); ++k) {
       for (int a = 0; a < 4; ++a) {
         for (int d = 0; d < 4; ++d) {
@@ -176,7 +185,7 @@ class FastestNlp {
           // The last sample is the knot itself, fixed and inside: no row there.
           if (row.sample + 1 == options_.samples_per_piece) break;
           const int a = static_cast<int>(row.kind) - static_cast<int>(Kind::kWorkspaceX);
-          const double p0 = problem_.fixedStates()[row.piece](a, 0), p1 = problem_.fixedStates()[row.piece + 1](a, 0);
+          const double p0 = base_[row.piece](a, 0), p1 = base_[row.piece + 1](a, 0);
           const double lo = limits_.workspace_min_W[a], hi = limits_.workspace_max_W[a];
           // A piece with an end outside (a take-off from or landing on a pad in the
           // workspace's margin) rests at both ends and so stays on its chord: no rows.
@@ -393,6 +402,7 @@ class FastestNlp {
   FastestOptions options_;
   DynamicLimits limits_;
   std::size_t m_;
+  std::vector<KnotState> base_;  // fixed entries: the problem's, or the pinned end states
   int variables_ = 0;
   std::vector<Eigen::Matrix4i> var_of_;  // per knot: variable of (axis, order), -1 when fixed
   std::vector<std::array<hermite::Row8, 4>> weights_;  // per sample θ = j / K, derivative 0..3
@@ -450,10 +460,19 @@ TimeAllocationResult allocateTimeFastest(const MinSnapProblem& problem, std::spa
     throw InputError("fastest time allocation: " + std::to_string(initial_states->size()) + " initial knot states for " +
                      std::to_string(problem.knotCount()) + " knots");
   }
-  const StretchResult s0 = stretchUntilFeasible(problem, start, initial_states ? *initial_states : problem.knotStates(start),
-                                                sampledOracle(enforced, options.samples_per_piece), stretch);
+  if (options.pin_end_states && !initial_states) throw LogicError("fastest time allocation: pinned end states need initial states");
+  // A window keeps its start as it is: stretching it would change the pinned end states.
+  StretchResult s0;
+  if (options.pin_end_states) {
+    s0.durations_s = start;
+    s0.knot_states = *initial_states;
+  } else {
+    s0 = stretchUntilFeasible(problem, start, initial_states ? *initial_states : problem.knotStates(start),
+                              sampledOracle(enforced, options.samples_per_piece), stretch);
+  }
 
-  const auto formulation = std::make_shared<const FastestNlp>(problem, options, enforced);
+  const auto formulation =
+      std::make_shared<const FastestNlp>(problem, options, enforced, options.pin_end_states ? initial_states : nullptr);
   const FastestNlp& fastest = *formulation;
   const std::vector<double> x0 = fastest.pack(s0.durations_s, s0.knot_states);
   const double time0 = fastest.objective(x0.data(), nullptr, 0.0);

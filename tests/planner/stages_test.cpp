@@ -155,7 +155,7 @@ TEST(Candidates, ShortestFirstAndEachCertified) {
 
 TEST(Candidates, SkippingTheNlpIsAWarning) {
   Mission m = room();
-  m.solver.trajectory.nlp_max_knots = 3;
+  m.solver.trajectory.nlp_max_knots = 0;
   const MissionWorld world = prepareWorld(m, 1);
   const KnotPlan k = planKnots(m, orderWaypoints(m, world, std::nullopt), world);
   std::vector<std::string> warnings;
