@@ -35,6 +35,13 @@ solvers::FastestOptions fastestOptions(const Mission& mission) {
 // Pieces per NLP when the flight is longer than solver.trajectory.nlp_max_knots: small
 // enough that each window converges within its budget in well under a second.
 constexpr std::size_t kWindowPieces = 40;
+// The compressed table stores control points in millimetres, so a piece of T seconds has
+// its jerk rounded by about 0.2 m / T^3 per millimetre: below half a second that breaks
+// the certificate's 5 m/s^3 join tolerance, and slowing the runs afterwards costs more
+// than never making such pieces (warehouse of 500 points: 1.89 against 1.47 x route / v).
+// The whole-flight NLP keeps its floor: on the bundled missions this one made two of five
+// flights longer.
+constexpr double kCompressedPieceFloor_s = 0.5;
 
 }  // namespace
 
@@ -117,6 +124,10 @@ std::vector<Candidate> trajectoryCandidates(const Mission& mission, const solver
       solvers::WindowedOptions wo;
       wo.fastest = fastestOptions(mission);
       wo.window_pieces = kWindowPieces;
+      if (std::find(mission.output.formats.begin(), mission.output.formats.end(), OutputFormat::kCompressed) !=
+          mission.output.formats.end()) {
+        wo.fastest.min_duration_s = kCompressedPieceFloor_s;
+      }
       const Candidate start = *std::min_element(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
         return a.result.trajectory.duration_s() < b.result.trajectory.duration_s();
       });
