@@ -164,6 +164,23 @@ TEST(Candidates, SkippingTheNlpIsAWarning) {
   EXPECT_NE(warnings[0].find("nlp_max_knots"), std::string::npos) << warnings[0];
 }
 
+TEST(Candidates, AboveNlpMaxKnotsTheNlpRunsInWindowsCloseToTheWholeNlp) {
+  Mission m = room();
+  m.solver.trajectory.nlp_max_knots = 4;
+  const MissionWorld world = prepareWorld(m, 1);
+  const KnotPlan k = planKnots(m, orderWaypoints(m, world, std::nullopt), world);
+  ASSERT_GT(k.knots.size(), 4u);
+  std::vector<std::string> warnings;
+  const std::vector<Candidate> c = trajectoryCandidates(m, solvers::MinSnapProblem(k.knots), certifiedOracle(m), {}, warnings);
+  ASSERT_FALSE(c.empty());
+  EXPECT_NE(c.front().name.find("in windows"), std::string::npos) << c.front().name;
+  EXPECT_TRUE(checkFeasibility(c.front().result.trajectory, m.vehicle, m.limits, m.flightVolume()).feasible());
+  // The whole-flight plan of the same mission is a little faster or equal, never much.
+  Mission whole = room();
+  const Plan plan = planMission(whole, {});
+  EXPECT_LT(c.front().result.trajectory.duration_s(), 1.15 * plan.trajectory().duration_s());
+}
+
 TEST(Repair, AddsKnotsUntilTheCurveClearsAnObstacle) {
   // A pillar between two points: the route bends around it, and the certificate holds.
   Mission m;
