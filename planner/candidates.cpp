@@ -81,10 +81,15 @@ std::vector<Candidate> trajectoryCandidates(const Mission& mission, const solver
   const std::vector<double> initial =
       solvers::heuristicDurations(snap.knots(), L.velocity_mps, L.acceleration_mps2, 0.1, L.yaw_rate_radps);
   std::vector<Candidate> candidates;
-  auto certify = [&](const std::string& name, const std::vector<double>& durations, const std::vector<solvers::KnotState>& states) {
+  // Whole flights are stretched as a whole; above nlp_max_knots run by run, so that one
+  // hard corner slows the stretch between its rests and not the flight, and a run of the
+  // windowed NLP that leaves the workspace between its samples is taken from its start.
+  const bool windowed = snap.knotCount() > static_cast<std::size_t>(ts.nlp_max_knots);
+  auto certify = [&](const std::string& name, const std::vector<double>& durations, const std::vector<solvers::KnotState>& states,
+                     const solvers::StretchResult* fallback = nullptr) {
     say("certifying " + name);
-    // Run by run: one hard corner slows the stretch between its rests, not the flight.
-    solvers::StretchResult s = solvers::stretchEachRunUntilFeasible(snap, durations, states, oracle);
+    solvers::StretchResult s = windowed ? solvers::stretchEachRunUntilFeasible(snap, durations, states, oracle, {}, fallback)
+                                        : solvers::stretchUntilFeasible(snap, durations, states, oracle);
     if (s.feasible) candidates.push_back({name, std::move(s)});
   };
   if (ts.objective == TrajectoryObjective::kFastest) {
@@ -136,7 +141,7 @@ std::vector<Candidate> trajectoryCandidates(const Mission& mission, const solver
       const solvers::TimeAllocationResult nlp =
           solvers::allocateTimeFastestWindowed(snap, start.result.durations_s, start.result.knot_states, wo);
       certify(std::string("fastest NLP in windows, ") + backendName(ts.backend) + " (" + nlp.summary.message + ") from " + start.name,
-              nlp.durations_s, nlp.knot_states);
+              nlp.durations_s, nlp.knot_states, &start.result);
     } else if (ts.nlp_max_knots == 0) {
       warnings.push_back(mission.file + ": solver.trajectory.nlp_max_knots is 0: the time-optimal NLP was skipped");
     }

@@ -189,9 +189,12 @@ MinSnapProblem windowProblem(const MinSnapProblem& problem, PieceRange range);
 /// stretchUntilFeasible run by run (restDelimitedRuns): each run is played at the smallest
 /// scale the oracle accepts for it, so that one hard corner slows its own run and not the
 /// whole flight. `scale` of the result is the moving duration's ratio to the input's.
+/// With `fallback` (a feasible result through the same knots with the same states at the
+/// rests, e.g. the start of a windowed NLP), a run that no scale makes feasible is taken
+/// from it instead.
 StretchResult stretchEachRunUntilFeasible(const MinSnapProblem& problem, std::span<const double> durations_s,
                                           const std::vector<KnotState>& knot_states, const FeasibilityOracle& oracle,
-                                          const StretchOptions& options = {});
+                                          const StretchOptions& options = {}, const StretchResult* fallback = nullptr);
 
 struct WindowedOptions {
   FastestOptions fastest;

@@ -43,6 +43,12 @@ std::vector<PieceRange> windowsOf(const std::vector<PieceRange>& runs, std::size
   return out;
 }
 
+// The fallback joins the flight at both ends of the run exactly.
+bool sameRests(const StretchResult& fallback, const std::vector<KnotState>& states, PieceRange run) {
+  if (fallback.knot_states.size() != states.size()) return false;
+  return fallback.knot_states[run.first] == states[run.first] && fallback.knot_states[run.end] == states[run.end];
+}
+
 }  // namespace
 
 std::vector<PieceRange> restDelimitedRuns(const MinSnapProblem& problem) {
@@ -72,7 +78,7 @@ MinSnapProblem windowProblem(const MinSnapProblem& problem, PieceRange range) {
 
 StretchResult stretchEachRunUntilFeasible(const MinSnapProblem& problem, std::span<const double> durations_s,
                                           const std::vector<KnotState>& knot_states, const FeasibilityOracle& oracle,
-                                          const StretchOptions& options) {
+                                          const StretchOptions& options, const StretchResult* fallback) {
   const std::vector<double> input(durations_s.begin(), durations_s.end());
   StretchResult result;
   result.feasible = true;
@@ -80,8 +86,14 @@ StretchResult stretchEachRunUntilFeasible(const MinSnapProblem& problem, std::sp
   result.knot_states = knot_states;
   for (const PieceRange& run : restDelimitedRuns(problem)) {
     const MinSnapProblem sub = windowProblem(problem, run);
-    const StretchResult s = stretchUntilFeasible(sub, slice(input, run.first, run.end),
-                                                 slice(knot_states, run.first, run.end + 1), oracle, options);
+    StretchResult s = stretchUntilFeasible(sub, slice(input, run.first, run.end),
+                                           slice(knot_states, run.first, run.end + 1), oracle, options);
+    if (!s.feasible && fallback && fallback->feasible && sameRests(*fallback, knot_states, run)) {
+      s.feasible = true;
+      s.worst_ratio = 1.0;
+      s.durations_s = slice(fallback->durations_s, run.first, run.end);
+      s.knot_states = slice(fallback->knot_states, run.first, run.end + 1);
+    }
     result.feasible = result.feasible && s.feasible;
     result.worst_ratio = std::max(result.worst_ratio, s.worst_ratio);
     result.evaluations += s.evaluations;
