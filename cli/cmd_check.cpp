@@ -39,7 +39,48 @@ struct CheckOptions {
   double timescale = 1.0;
   std::string offset;  // X,Y,Z: check the trajectory as flown with a relative start there
   Eigen::Vector3d offset_W = Eigen::Vector3d::Zero();
+  std::string shard;   // K/N: check only this CI job's share of the files
 };
+
+/// Shard K of N (K 1-based, as CI matrices count).
+struct Shard {
+  std::size_t index = 1;
+  std::size_t count = 1;
+};
+
+Shard parseShard(const std::string& text) {
+  const std::string usage = "--shard " + text + ": expected K/N with whole numbers 1 <= K <= N (K counts from 1, as CI matrices do), e.g. --shard 2/4";
+  const auto slash = text.find('/');
+  auto number = [&](const std::string& digits) {
+    // Digits only: stoul would take "+2", " 2" and "-1" (as a huge number).
+    if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) throw InputError(usage);
+    return static_cast<std::size_t>(std::stoul(digits));
+  };
+  if (slash == std::string::npos) throw InputError(usage);
+  const Shard s{number(text.substr(0, slash)), number(text.substr(slash + 1))};
+  if (s.index < 1 || s.index > s.count) throw InputError(usage);
+  return s;
+}
+
+// Which files shard K/N checks: the given paths sorted byte-wise, then every index i with
+// i mod N == K - 1, returned in the order given. Sorting makes the split independent of
+// how the shell ordered the glob (locale, file system) and of the machine, as long as
+// every job is given the same paths; round-robin over the sorted list gives every shard
+// floor or ceil of files/N. A hash of the path would keep a file's shard when others are
+// added, but its shard sizes vary binomially (several files apart for small fleets), and
+// a CI matrix reruns every shard anyway.
+std::vector<std::string> shardOf(const std::vector<std::string>& files, const Shard& shard) {
+  std::vector<std::size_t> order(files.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return files[a] < files[b]; });
+  std::vector<bool> mine(files.size(), false);
+  for (std::size_t rank = 0; rank < order.size(); ++rank) mine[order[rank]] = rank % shard.count == shard.index - 1;
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (mine[i]) out.push_back(files[i]);
+  }
+  return out;
+}
 
 enum class FileStatus { kFeasible, kInfeasible, kIndeterminate, kError };
 
@@ -334,6 +375,12 @@ void writeBatchReport(const std::string& path, const std::vector<FileResult>& re
 int runCheck(const CheckOptions& options, const GlobalOptions& g, std::ostream& out, std::ostream& err) {
   CheckOptions o = options;
   if (!o.offset.empty()) o.offset_W = parseVector3("--offset", o.offset);
+  std::optional<Shard> shard;
+  const std::size_t files_given = o.files.size();
+  if (!o.shard.empty()) {
+    shard = parseShard(o.shard);
+    o.files = shardOf(o.files, *shard);
+  }
   Setting setting;
   std::optional<Mission> mission;
   if (!o.mission.empty()) {
@@ -418,6 +465,10 @@ int runCheck(const CheckOptions& options, const GlobalOptions& g, std::ostream& 
                   {"indeterminate", indeterminate},
                   {"error", errors},
                   {"timescale", o.timescale}}}};
+    if (shard) {
+      doc["summary"]["shard"] = {{"index", shard->index}, {"count", shard->count}, {"files_given", files_given},
+                                 {"skipped", files_given - results.size()}};
+    }
     out << doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else {
     for (const auto& r : results) {
@@ -429,6 +480,10 @@ int runCheck(const CheckOptions& options, const GlobalOptions& g, std::ostream& 
     if (!g.quiet && results.size() > 1) {
       out << results.size() << " files: " << feasible << " feasible, " << infeasible << " infeasible, " << indeterminate
           << " indeterminate, " << errors << " error" << (errors == 1 ? "" : "s") << "\n";
+    }
+    if (!g.quiet && shard) {
+      out << "shard " << shard->index << "/" << shard->count << ": checked " << results.size() << " of " << files_given
+          << " files given (" << files_given - results.size() << " left to the other shards)\n";
     }
   }
   if (errors > 0) return static_cast<int>(ExitCode::kInvalidInput);
@@ -458,6 +513,9 @@ void setupCheck(CLI::App& app, RunState& state, std::ostream& out, std::ostream&
   cmd->add_option("-j,--jobs", o->jobs, "files checked in parallel (default: all cores)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--timescale", o->timescale, "check as flown with the firmware's timescale (> 1 slower, < 1 faster)");
   cmd->add_option("--offset", o->offset, "check the trajectory moved by X,Y,Z metres (the firmware's relative start)");
+  cmd->add_option("--shard", o->shard,
+                  "K/N: check only shard K (1..N) of N, so that N CI jobs given the same files check each exactly once "
+                  "(the files sorted byte-wise, every N-th from the K-th)");
   cmd->callback([o, &state, &out, &err] { state.exit_code = runCheck(*o, state.global, out, err); });
 }
 

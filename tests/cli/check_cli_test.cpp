@@ -1,7 +1,9 @@
 // End-to-end `cfplan check`: verdicts, exit codes, JSON and JUnit XML.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -210,6 +212,66 @@ TEST_F(CheckCli, CertifiesTheFirmwaresHeadingByDefaultAndTheSeedsOnRequest) {
   EXPECT_EQ(at_mid_fw.exit_code, p_fw > p_seed ? 1 : 0) << at_mid_fw.err;
   EXPECT_EQ(at_mid_seed.exit_code, p_seed > p_fw ? 1 : 0) << at_mid_seed.err;
   EXPECT_EQ(runCfplan("check --heading zyx '" + path("turn.csv") + "'").exit_code, 2);
+}
+
+// A CI matrix of N jobs, each given the same files (here in a different order per job, as
+// different shells may expand a glob), must check every file exactly once.
+TEST_F(CheckCli, ShardsOfOneFleetCoverEveryFileExactlyOnce) {
+  std::vector<std::string> names;
+  for (const char* n : {"b.csv", "a10.csv", "a2.csv", "C.csv", "a1.csv", "z.csv", "m.csv"}) {
+    write(n, lineCsv(2.0, 6.0));
+    names.push_back(path(n));
+  }
+  for (std::size_t count : {1u, 2u, 3u, 4u, 7u, 9u}) {
+    std::map<std::string, int> seen;
+    for (std::size_t index = 1; index <= count; ++index) {
+      std::vector<std::string> given = names;
+      std::rotate(given.begin(), given.begin() + static_cast<std::ptrdiff_t>(index % given.size()), given.end());
+      std::string args = "check --json --shard " + std::to_string(index) + "/" + std::to_string(count);
+      for (const auto& g : given) args += " '" + g + "'";
+      const auto r = runCfplan(args);
+      ASSERT_EQ(r.exit_code, 0) << args << "\n" << r.out << r.err;
+      const nlohmann::json doc = nlohmann::json::parse(r.out);
+      const nlohmann::json& files = doc["files"];
+      // Round-robin over the sorted paths: every shard has floor or ceil of 7 / N files.
+      EXPECT_LE(files.size(), (names.size() + count - 1) / count) << args;
+      EXPECT_GE(files.size(), names.size() / count) << args;
+      for (const auto& f : files) ++seen[f["file"].get<std::string>()];
+      const nlohmann::json& shard = doc["summary"]["shard"];
+      EXPECT_EQ(shard["index"], index);
+      EXPECT_EQ(shard["count"], count);
+      EXPECT_EQ(shard["files_given"], names.size());
+      EXPECT_EQ(shard["skipped"].get<std::size_t>() + files.size(), names.size());
+      EXPECT_EQ(doc["summary"]["files"], files.size());
+    }
+    ASSERT_EQ(seen.size(), names.size()) << "N = " << count;
+    for (const auto& [file, times] : seen) EXPECT_EQ(times, 1) << file << " with N = " << count;
+  }
+}
+
+TEST_F(CheckCli, ShardCombinesWithJunitAndTellsInText) {
+  const std::string xml_path = path("shard.xml");
+  const auto r = runCfplan("check --shard 2/2 -j 1 --junit '" + xml_path + "' '" + path("slow.csv") + "' '" + path("fast.csv") + "'");
+  // Sorted, fast.csv is shard 1's and slow.csv shard 2's.
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("slow.csv: feasible"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("fast.csv"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("shard 2/2: checked 1 of 2 files given (1 left to the other shards)"), std::string::npos) << r.out;
+  const std::string xml = testing::slurp(xml_path);
+  EXPECT_NE(xml.find("tests=\"1\""), std::string::npos) << xml;
+  EXPECT_NE(xml.find("slow.csv"), std::string::npos) << xml;
+  EXPECT_EQ(xml.find("fast.csv"), std::string::npos) << xml;
+}
+
+TEST_F(CheckCli, MalformedShardIsAUsageErrorBeforeAnyCheck) {
+  for (const char* spec : {"0/3", "4/3", "a/b", "3", "1/0", "/3", "1/", "-1/3", "+1/3", " 1/3", "1/3/4", "99999999999/99999999999"}) {
+    const auto r = runCfplan(std::string("check --json --shard '") + spec + "' '" + path("slow.csv") + "'");
+    EXPECT_EQ(r.exit_code, 2) << spec << "\n" << r.out << r.err;
+    const nlohmann::json doc = nlohmann::json::parse(r.out);
+    const std::string message = doc["error"]["message"];
+    EXPECT_NE(message.find("--shard"), std::string::npos) << message;
+    EXPECT_NE(message.find("1 <= K <= N"), std::string::npos) << message;
+  }
 }
 
 }  // namespace
