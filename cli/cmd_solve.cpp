@@ -166,10 +166,14 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
                           "); raise solver.trajectory.limit_margin");
     }
   }
+  // All outputs or none: every file (formats, blobs, manifests, the report) is staged
+  // beside its target first and renamed only when all are staged; a failure on any
+  // leaves the previous run's outputs as they were.
+  StagedFiles staged;
   std::vector<firmware::WriteResult> written;
   for (OutputFormat f : mission.output.formats) {
     const std::string path = (std::filesystem::path(dir) / (stemFor(mission) + extensionOf(f))).string();
-    written.push_back(withFileContext(o.mission, path, [&] { return firmware::writeTrajectoryFile(path, plan.trajectory, f, w); }));
+    written.push_back(withFileContext(o.mission, path, [&] { return firmware::stageTrajectoryFile(staged, path, plan.trajectory, f, w); }));
   }
   std::optional<SolveSimulation> simulation;
   if (o.simulate || mission.output.simulate) simulation = simulatePlan(plan, mission);
@@ -206,7 +210,12 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
       }
       in.simulation = std::move(t);
     }
-    writeReport(*report_path, in);
+    withFileContext(o.mission, *report_path, [&] { stageReport(staged, *report_path, in); });
+  }
+  try {
+    staged.commit();
+  } catch (const Error& e) {
+    throw Error(e.code(), o.mission + ": " + e.what());  // the message names the output
   }
   // Says so when the flight fits one compressed blob but not one poly4d blob.
   const std::optional<std::string> advice = firmware::computeInfo(plan.trajectory, w.memory).format_advice;

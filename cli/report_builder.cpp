@@ -83,9 +83,19 @@ report::Item reportItem(const std::string& label, const std::string& status, con
   return item;
 }
 
-void writeReport(const std::string& path, const report::ReportInput& input) {
+namespace {
+
+std::string reportContent(const std::string& path, const report::ReportInput& input) {
   const bool svg = std::filesystem::path(path).extension() == ".svg";
-  writeFileAtomically(path, svg ? report::svgPicture(input) : report::htmlReport(input));
+  return svg ? report::svgPicture(input) : report::htmlReport(input);
+}
+
+}  // namespace
+
+void writeReport(const std::string& path, const report::ReportInput& input) { writeFileAtomically(path, reportContent(path, input)); }
+
+void stageReport(StagedFiles& staged, const std::string& path, const report::ReportInput& input) {
+  staged.stage(path, reportContent(path, input));
 }
 
 }  // namespace cfplan::cli

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/atomic_file.hpp"
 #include "core/feasibility.hpp"
 #include "core/mission.hpp"
 #include "core/trajectory.hpp"
@@ -27,5 +28,7 @@ report::Item reportItem(const std::string& label, const std::string& status, con
 
 /// Writes the HTML report, or the static SVG picture when `path` ends in .svg, atomically.
 void writeReport(const std::string& path, const report::ReportInput& input);
+/// The same, staged with the other outputs that appear together with it.
+void stageReport(StagedFiles& staged, const std::string& path, const report::ReportInput& input);
 
 }  // namespace cfplan::cli

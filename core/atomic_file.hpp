@@ -12,9 +12,10 @@ namespace cfplan {
 /// Throws OutputError naming the path and the reason.
 void writeFileAtomically(const std::string& path, std::string_view bytes);
 
-/// Several files that appear together: stage() writes each to a temporary file beside its
-/// target, commit() renames them all into place. A failure before commit() (or a
-/// StagedFiles destroyed without one) removes the temporaries and leaves the old files.
+/// Several files that appear together, all or none: stage() writes each to a temporary
+/// file beside its target, commit() renames them all into place. A failure before or
+/// during commit() (or a StagedFiles destroyed without one) removes the temporaries and
+/// leaves every old file as it was.
 class StagedFiles {
  public:
   StagedFiles() = default;
@@ -24,12 +25,30 @@ class StagedFiles {
 
   /// Throws OutputError naming the path when the temporary cannot be written.
   void stage(const std::string& path, std::string_view bytes);
-  /// Renames in staging order; throws OutputError naming the path that failed.
+  /// `path` (an earlier run's output that the new ones make stale) is removed once every
+  /// staged file is in place, unless it is one of them.
+  void removeOnCommit(const std::string& path);
+  /// Renames every staged file into place; when one rename fails, the ones before it are
+  /// undone (the old files come back) and OutputError names the path that failed. Then
+  /// removes the removeOnCommit() paths (OutputError when one cannot be removed).
   void commit();
 
  private:
-  std::vector<std::pair<std::string, std::string>> staged_;  // temporary, target
+  struct Entry {
+    std::string temporary, target, backup;  // backup: a link to the old target while committing
+  };
+  std::vector<Entry> staged_;
+  std::vector<std::string> remove_;
 };
+
+/// The marker in cfplan's temporary file names: `.NAME.cfplan-tmp.PID.RANDOM` beside NAME
+/// (hidden, so that globs for the outputs do not match them).
+inline constexpr std::string_view kTemporaryMarker = ".cfplan-tmp.";
+
+/// Removes the temporaries (see kTemporaryMarker) in `folder` that a killed run left: those
+/// whose process is gone, or older than an hour (a process on another machine, or a reused
+/// pid). Writing into a folder does this once per process; returns how many were removed.
+std::size_t removeStaleTemporaries(const std::string& folder);
 
 /// Reads a whole file; throws InputError naming the path when it cannot be read.
 std::string readFile(const std::string& path);

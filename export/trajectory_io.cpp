@@ -140,12 +140,12 @@ std::string serialiseTrajectory(const Trajectory& trajectory, OutputFormat forma
   throw LogicError("serialiseTrajectory: unknown format");
 }
 
-WriteResult writeTrajectoryFile(const std::string& path, const Trajectory& trajectory, OutputFormat format,
+WriteResult stageTrajectoryFile(StagedFiles& staged, const std::string& path, const Trajectory& trajectory, OutputFormat format,
                                 const WriteOptions& options) {
   WriteResult result;
   if (format != OutputFormat::kPoly4d && format != OutputFormat::kCompressed) {
     const std::string content = serialiseTrajectory(trajectory, format, options);
-    writeFileAtomically(path, content);
+    staged.stage(path, content);
     result.files.push_back({path, format, content.size()});
     return result;
   }
@@ -173,9 +173,8 @@ WriteResult writeTrajectoryFile(const std::string& path, const Trajectory& traje
   }
   const bool with_manifest = plan.blobs.size() > 1 || options.always_write_manifest;
   const std::string manifest = manifestPathFor(path, format);
-  std::vector<std::string> stale = earlierOutputs(path, format);
-
-  StagedFiles staged;
+  // The files an earlier run left that this one does not replace go when it commits.
+  for (const std::string& old : earlierOutputs(path, format)) staged.removeOnCommit(old);
   for (std::size_t k = 0; k < plan.blobs.size(); ++k) {
     staged.stage(paths[k], toString(plan.blobs[k].bytes));
     result.files.push_back({paths[k], format, plan.blobs[k].bytes.size()});
@@ -184,17 +183,14 @@ WriteResult writeTrajectoryFile(const std::string& path, const Trajectory& traje
     staged.stage(manifest, manifestJson(plan, names));
     result.manifest_path = manifest;
   }
-  staged.commit();
+  return result;
+}
 
-  std::set<std::string> written;
-  for (const std::string& w : paths) written.insert(std::filesystem::path(w).lexically_normal().string());
-  if (with_manifest) written.insert(std::filesystem::path(manifest).lexically_normal().string());
-  for (const std::string& old : stale) {
-    if (written.count(old) != 0) continue;
-    std::error_code ec;
-    std::filesystem::remove(old, ec);
-    if (ec) throw OutputError(old + ": cannot remove this stale output of an earlier run: " + ec.message());
-  }
+WriteResult writeTrajectoryFile(const std::string& path, const Trajectory& trajectory, OutputFormat format,
+                                const WriteOptions& options) {
+  StagedFiles staged;
+  WriteResult result = stageTrajectoryFile(staged, path, trajectory, format, options);
+  staged.commit();
   return result;
 }
 

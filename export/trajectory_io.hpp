@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/atomic_file.hpp"
 #include "core/mission.hpp"
 #include "core/trajectory.hpp"
 #include "export/compressed.hpp"
@@ -74,6 +75,11 @@ std::string manifestPathFor(const std::string& path, OutputFormat format);
 /// agree. Throws InputError for input that the format cannot hold (nothing is written
 /// then) and OutputError when a file cannot be written or removed.
 WriteResult writeTrajectoryFile(const std::string& path, const Trajectory& trajectory, OutputFormat format,
+                                const WriteOptions& options);
+
+/// writeTrajectoryFile's files staged into `staged` (and the earlier outputs they make
+/// stale marked for removal) without committing: several outputs appear together, or none.
+WriteResult stageTrajectoryFile(StagedFiles& staged, const std::string& path, const Trajectory& trajectory, OutputFormat format,
                                 const WriteOptions& options);
 
 }  // namespace cfplan::firmware

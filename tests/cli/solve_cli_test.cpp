@@ -2,6 +2,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <set>
 #include <sstream>
@@ -139,6 +140,51 @@ TEST_F(SolveCli, UnwritableOutputExitsFour) {
   write("blocker", "a file where a folder should go");
   auto r = runCfplan("solve --formats csv missions/figure8.yaml -o '" + path("blocker") + "/sub'");
   EXPECT_EQ(r.exit_code, 4) << r.err;
+}
+
+// Every file below `root` with its bytes (folders as "/"), to compare a tree before and after.
+std::map<std::string, std::string> treeOf(const fs::path& root) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(root)) {
+    out[fs::relative(e.path(), root).string()] = e.is_directory() ? "/" : slurp(e.path().string());
+  }
+  return out;
+}
+
+// The fourth output (json) cannot be written: a folder is in its place. The three before it
+// must not replace the earlier run's files, and no new file may appear.
+TEST_F(SolveCli, AFailingOutputLeavesThePreviousOutputsUntouched) {
+  for (const char* failing : {"figure8.json", "report.html"}) {
+    fs::remove_all(path("out"));
+    fs::create_directories(path("out"));
+    for (const char* ext : {".poly4d", ".compressed", ".csv", ".h"}) write(std::string("out/figure8") + ext, std::string("earlier ") + ext);
+    write("out/report.html", "earlier report");
+    fs::remove(path(std::string("out/") + failing));
+    fs::create_directories(path(std::string("out/") + failing + "/inside"));
+    const auto before = treeOf(path("out"));
+    const auto r = runCfplan("solve --json missions/figure8.yaml -o '" + path("out") + "'");
+    EXPECT_EQ(r.exit_code, 4) << failing << "\n" << r.out << r.err;
+    const std::string message = nlohmann::json::parse(r.out)["error"]["message"];
+    EXPECT_NE(message.find(failing), std::string::npos) << message;
+    EXPECT_EQ(treeOf(path("out")), before) << failing << ": an output was replaced or a temporary left";
+  }
+}
+
+TEST_F(SolveCli, TemporariesOfAKilledRunAreRemovedByTheNextRun) {
+  fs::create_directories(path("out"));
+  // pid_max is at most 2^22 on Linux: no process has pid 999999999. This test's own pid is alive.
+  const std::string dead = ".figure8.json.cfplan-tmp.999999999.0123456789abcdef";
+  const std::string live = ".figure8.csv.cfplan-tmp." + std::to_string(::getpid()) + ".0123456789abcdef";
+  write("out/" + dead, "half a file");
+  write("out/" + live, "a run in progress");
+  const auto r = runCfplan("solve --quiet missions/figure8.yaml -o '" + path("out") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(path("out/" + dead)));
+  EXPECT_TRUE(fs::exists(path("out/" + live)));
+  for (const auto& e : fs::directory_iterator(path("out"))) {
+    const std::string name = e.path().filename().string();
+    if (name != live) EXPECT_EQ(name.find("cfplan-tmp"), std::string::npos) << name;
+  }
 }
 
 TEST_F(SolveCli, SolvesTheDemoAroundItsTablesShelfAndPillar) {

@@ -89,7 +89,18 @@ TEST_F(TrajectoryFiles, LongTrajectoriesAreWrittenAsBlobsWithAManifest) {
   const auto manifest = nlohmann::json::parse(readFile(*w.manifest_path));
   EXPECT_EQ(manifest["blobs"][1]["file"], "long-1.bin");
   EXPECT_EQ(readTrajectoryFile(path("long-2.bin")).trajectory.size(), 15u);
-  for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos);
+  for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().string().find("cfplan-tmp"), std::string::npos);
+}
+
+TEST_F(TrajectoryFiles, BlobsAppearOnlyWithTheirManifest) {
+  std::mt19937_64 rng(3);
+  const Trajectory t = test::randomTrajectoryWithRests(rng, 45, 5);
+  writeFileAtomically(path("long-0.bin"), "earlier blob");
+  fs::create_directories(path("long.poly4d.manifest.json/inside"));  // the manifest cannot be written
+  EXPECT_THROW(writeTrajectoryFile(path("long.bin"), t, OutputFormat::kPoly4d, {}), OutputError);
+  EXPECT_EQ(readFile(path("long-0.bin")), "earlier blob");
+  for (const char* f : {"long-1.bin", "long-2.bin"}) EXPECT_FALSE(fs::exists(path(f))) << f;
+  for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().string().find("cfplan-tmp"), std::string::npos);
 }
 
 TEST_F(TrajectoryFiles, BothFormatsGetTheirOwnManifest) {

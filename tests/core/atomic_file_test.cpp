@@ -1,0 +1,103 @@
+// Staged outputs appear together or not at all, and a killed run's temporaries are cleared.
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+
+namespace cfplan {
+namespace {
+
+namespace fs = std::filesystem;
+
+class AtomicFile : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("cfplan-atomic-" + std::to_string(::getpid()) + "-" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  void write(const std::string& name, const std::string& text) { std::ofstream(dir_ / name) << text; }
+  std::string read(const std::string& name) const {
+    std::ifstream in(dir_ / name);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  std::set<std::string> names() const {
+    std::set<std::string> out;
+    for (const auto& e : fs::directory_iterator(dir_)) out.insert(e.path().filename().string());
+    return out;
+  }
+  fs::path dir_;
+};
+
+TEST_F(AtomicFile, CommitReplacesEveryStagedFileAndRemovesTheStaleOnes) {
+  write("a", "old a");
+  write("stale", "old blob");
+  StagedFiles staged;
+  staged.stage(path("a"), "new a");
+  staged.stage(path("b"), "new b");
+  staged.removeOnCommit(path("stale"));
+  staged.removeOnCommit(path("a"));  // also staged: kept
+  EXPECT_EQ(read("a"), "old a");     // nothing visible before the commit
+  staged.commit();
+  EXPECT_EQ(read("a"), "new a");
+  EXPECT_EQ(read("b"), "new b");
+  EXPECT_EQ(names(), (std::set<std::string>{"a", "b"}));
+}
+
+TEST_F(AtomicFile, AFailedStageLeavesEveryOldFileAndNoTemporary) {
+  write("a", "old a");
+  fs::create_directories(dir_ / "b");  // a folder where a file should go
+  {
+    StagedFiles staged;
+    staged.stage(path("a"), "new a");
+    EXPECT_THROW(staged.stage(path("b"), "new b"), OutputError);
+  }
+  EXPECT_EQ(read("a"), "old a");
+  EXPECT_EQ(names(), (std::set<std::string>{"a", "b"}));
+}
+
+TEST_F(AtomicFile, AFailedRenamePutsBackTheFilesRenamedBeforeIt) {
+  write("a", "old a");
+  StagedFiles staged;
+  staged.stage(path("a"), "new a");
+  staged.stage(path("c"), "new c");
+  staged.stage(path("b"), "new b");
+  // Between staging and committing, a folder appears where b goes: its rename fails after
+  // a's and c's succeeded.
+  fs::create_directories(dir_ / "b" / "inside");
+  try {
+    staged.commit();
+    FAIL() << "commit should fail";
+  } catch (const OutputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no output was replaced"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(read("a"), "old a");
+  EXPECT_EQ(names(), (std::set<std::string>{"a", "b"}));
+}
+
+TEST_F(AtomicFile, TemporariesOfDeadWritersAreRemovedAndLiveOnesKept) {
+  // pid_max is at most 2^22 on Linux: no process has pid 999999999.
+  const std::string dead = ".out.csv.cfplan-tmp.999999999.0123456789abcdef";
+  const std::string live = ".out.csv.cfplan-tmp." + std::to_string(::getpid()) + ".0123456789abcdef";
+  for (const std::string& n : {dead, live, std::string(".out.csv.tmp"), std::string("notes.cfplan-tmp.999999999.x")}) write(n, "x");
+  EXPECT_EQ(removeStaleTemporaries(dir_.string()), 1u);
+  EXPECT_EQ(names(), (std::set<std::string>{live, ".out.csv.tmp", "notes.cfplan-tmp.999999999.x"}));
+  // A write into a folder clears them too.
+  write(dead, "x");
+  writeFileAtomically(path("out.csv"), "new");
+  EXPECT_EQ(names(), (std::set<std::string>{live, ".out.csv.tmp", "notes.cfplan-tmp.999999999.x", "out.csv"}));
+}
+
+}  // namespace
+}  // namespace cfplan
