@@ -59,6 +59,43 @@ std::vector<Trajectory> randomSegments(int count, unsigned seed) {
   return out;
 }
 
+// Random 10-piece files like a fleet's (issue 16's measurement: 200 of them): degree-7
+// Hermite pieces through random points in a 10 m cube, continuous in position .. jerk at the
+// joins, at rest at both ends.
+std::vector<Trajectory> randomFiles(int count, int pieces, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> pos(0.0, 10.0), unit(-1.0, 1.0);
+  std::vector<Trajectory> out;
+  for (int f = 0; f < count; ++f) {
+    std::vector<Segment> segments;
+    Eigen::Vector3d p0(pos(rng), pos(rng), pos(rng));
+    std::array<std::array<double, 4>, 4> start{};  // per axis (x, y, z, yaw): value, 1st..3rd derivative
+    for (int a = 0; a < 3; ++a) start[static_cast<std::size_t>(a)] = {p0[a], 0, 0, 0};
+    start[3] = {unit(rng), 0, 0, 0};
+    for (int k = 0; k < pieces; ++k) {
+      Eigen::Vector3d p1(pos(rng), pos(rng), pos(rng));
+      const double d = std::max(0.5, (p1 - p0).norm());
+      const double T = 2.0 * d / 2.0 * (1.0 + 6.5 * std::exp(-2.0 * d / 2.0));
+      const bool last = k + 1 == pieces;
+      Segment s;
+      s.duration_s = T;
+      std::array<std::array<double, 4>, 4> end{};
+      for (int a = 0; a < 3; ++a) {
+        const double dir = (p1 - p0)[a] / d;
+        end[static_cast<std::size_t>(a)] = last ? std::array<double, 4>{p1[a], 0, 0, 0}
+                                                : std::array<double, 4>{p1[a], 1.2 * dir + 0.3 * unit(rng), 0.5 * unit(rng), 0.5 * unit(rng)};
+      }
+      end[3] = last ? std::array<double, 4>{unit(rng), 0, 0, 0} : std::array<double, 4>{unit(rng), 0.3 * unit(rng), 0, 0};
+      for (std::size_t a = 0; a < 4; ++a) s.axes[a] = hermite7(start[a], end[a], T);
+      segments.push_back(s);
+      start = end;
+      p0 = p1;
+    }
+    out.push_back(Trajectory(segments));
+  }
+  return out;
+}
+
 // Tight limits (many segments violate something, peaks close to the bounds: the hard case)
 // and loose ones like the mav_trajectory_generation comparison (v 3.5, rates pi/2).
 Limits benchLimits(bool tight = true) {
@@ -99,6 +136,26 @@ void BM_CertifiedCheckPerSegment(benchmark::State& state) {
 }
 // Args: {refine peaks, tight limits}
 BENCHMARK(BM_CertifiedCheckPerSegment)->Args({0, 1})->Args({1, 1})->Args({0, 0})->Args({1, 0})->Unit(benchmark::kMicrosecond);
+
+// What `cfplan check` does per file: range(0) = 0 verdicts only (--fast), 1 refined peaks
+// (the default); range(1) = 1 the tight limits, 0 check's defaults (Limits{}).
+void BM_CheckTenPieceFiles(benchmark::State& state) {
+  static const std::vector<Trajectory> files = randomFiles(200, 10, 7);
+  const Limits limits = state.range(1) != 0 ? benchLimits(true) : Limits{};
+  FeasibilityOptions options;
+  options.refine_peaks = state.range(0) != 0;
+  std::size_t i = 0, segments = 0;
+  for (auto _ : state) {
+    const Trajectory& t = files[i % files.size()];
+    benchmark::DoNotOptimize(checkFeasibility(t, kVehicle, limits, std::nullopt, options));
+    segments += t.size();
+    ++i;
+  }
+  // segments / 1e6 per second, inverted: microseconds per segment.
+  state.counters["us_per_segment"] = benchmark::Counter(static_cast<double>(segments) * 1e-6,
+                                                        benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_CheckTenPieceFiles)->Args({0, 0})->Args({1, 0})->Args({0, 1})->Args({1, 1})->Unit(benchmark::kMillisecond);
 
 double sampled(const FlatState& s, const std::string& name) {
   const FlatnessOutputs f = flatnessMap(s, kVehicle);

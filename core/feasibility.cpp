@@ -42,10 +42,13 @@ struct PeakResult {
   double t_attained = 0.0;
 };
 
-// Maximises q over [0, T]: enclose(t0, t1) -> Interval, value(t) -> double.
+// Maximises q over [0, T]: enclose(t0, t1) -> Interval, value(t) -> double. `floor` is a
+// value q is known to reach elsewhere (other segments): with `refine`, subintervals that
+// cannot beat it by more than the tolerance are not split, so only the segment holding the
+// overall peak is refined to full accuracy (branch and bound over the whole trajectory).
 template <class Enclose, class Value>
 PeakResult certifyMaximum(Enclose&& enclose, Value&& value, double T, double limit, double abs_floor,
-                          const FeasibilityOptions& o, bool refine) {
+                          const FeasibilityOptions& o, bool refine, double floor) {
   PeakResult r;
   const double scale = std::max(std::abs(limit), abs_floor);
   const double accept = limit + o.relative_tolerance * scale;
@@ -67,9 +70,10 @@ PeakResult certifyMaximum(Enclose&& enclose, Value&& value, double T, double lim
   // tolerance: they still bound the quantity, so the certified peak includes them.
   double dropped_upper = -std::numeric_limits<double>::infinity();
   auto bound = [&] { return std::max({heap.empty() ? r.attained : heap.top().upper, r.attained, dropped_upper}); };
+  auto best = [&] { return std::max(r.attained, floor); };
   while (!heap.empty()) {
     const Box top = heap.top();
-    if (bound() - r.attained <= o.peak_tolerance * scale) break;  // peak pinned down
+    if (bound() - best() <= o.peak_tolerance * scale) break;  // peak pinned down
     if (!refine && (bound() <= accept || r.attained > accept)) break;  // verdict decided
     if (examined >= o.max_subintervals) break;
     heap.pop();
@@ -82,7 +86,7 @@ PeakResult certifyMaximum(Enclose&& enclose, Value&& value, double T, double lim
     for (const auto& [a, b] : {std::pair{top.t0, mid}, std::pair{mid, top.t1}}) {
       const Interval e = enclose(a, b);
       const double hi = std::isnan(e.hi) ? std::numeric_limits<double>::infinity() : e.hi;
-      if (hi > r.attained + o.peak_tolerance * scale * 0.5) heap.push({hi, a, b});
+      if (hi > best() + o.peak_tolerance * scale * 0.5) heap.push({hi, a, b});
       else dropped_upper = std::max(dropped_upper, hi);
       ++examined;
     }
@@ -121,6 +125,8 @@ struct SegmentPolys {
   PowerPolynomial speed2, accel2, thrust2;  // |v|^2, |a|^2, |a + g e3|^2
   PowerPolynomial tz;                      // a_z + g
   PowerPolynomial rate_num;                // |j x (a + g e3)|^2
+  PowerPolynomial horizontal2, tz2;        // a_x^2 + a_y^2, (a_z + g)^2: tan^2 of the tilt is their ratio
+  PowerPolynomial thrust4;                 // |a + g e3|^4
   const Segment& segment;
 
   explicit SegmentPolys(const Segment& seg) : segment(seg) {
@@ -146,35 +152,79 @@ struct SegmentPolys {
     const PowerPolynomial cy = sumOfProducts({{&j[2], &a[0]}}, {{&j[0], &tz}});
     const PowerPolynomial cz = sumOfProducts({{&j[0], &a[1]}}, {{&j[1], &a[0]}});
     rate_num = sumOfProducts({{&cx, &cx}, {&cy, &cy}, {&cz, &cz}});
+    horizontal2 = sumOfProducts({{&a[0], &a[0]}, {&a[1], &a[1]}});
+    tz2 = sumOfProducts({{&tz, &tz}});
+    thrust4 = sumOfProducts({{&thrust2, &thrust2}});
   }
 
-  detail::FlatInputs<Interval> enclose(double t0, double t1) const {
-    // One Taylor shift per axis serves all its derivatives.
+  /// The flatness map's inputs over [t0, t1], each with its time derivative's range (the
+  /// snap's is the fifth derivative): one Taylor shift per axis serves all its derivatives.
+  detail::FlatInputs<IntervalDual> enclose(double t0, double t1) const {
+    std::array<std::array<Interval, 6>, 4> d{};
+    for (std::size_t axis = 0; axis < 3; ++axis) bernsteinDerivativeRanges(segment.axes[axis], t0, t1, 5, d[axis].data(), 2);
+    bernsteinDerivativeRanges(segment.axes[3], t0, t1, 3, d[3].data());
+    auto with = [&](std::size_t axis, std::size_t order) { return IntervalDual(d[axis][order], d[axis][order + 1]); };
+    return {{with(0, 2), with(1, 2), with(2, 2)}, {with(0, 3), with(1, 3), with(2, 3)}, {with(0, 4), with(1, 4), with(2, 4)},
+            with(3, 0),  with(3, 1),  with(3, 2)};
+  }
+
+  detail::FlatInputs<Interval> plainInputs(double t0, double t1) const {
     std::array<std::array<Interval, 5>, 4> d{};
-    for (std::size_t axis = 0; axis < 3; ++axis) bernsteinDerivativeRanges(segment.axes[axis], t0, t1, 4, d[axis].data());
+    for (std::size_t axis = 0; axis < 3; ++axis) bernsteinDerivativeRanges(segment.axes[axis], t0, t1, 4, d[axis].data(), 2);
     bernsteinDerivativeRanges(segment.axes[3], t0, t1, 2, d[3].data());
     return {{d[0][2], d[1][2], d[2][2]}, {d[0][3], d[1][3], d[2][3]}, {d[0][4], d[1][4], d[2][4]}, d[3][0], d[3][1], d[3][2]};
   }
 
-  /// The interval flatness map over [t0, t1]. Yaw rate and both motor checks split the
-  /// segment at the same points, so the last few enclosures are kept and reused.
-  const detail::FlatResult<Interval>& flatness(double t0, double t1, const Vehicle& v) const {
+  detail::FlatInputs<Interval> at(double t) const {
+    auto value = [&](std::size_t axis, int order) { return Interval(segment.axes[axis].evaluate(t, order)); };
+    return {{value(0, 2), value(1, 2), value(2, 2)}, {value(0, 3), value(1, 3), value(2, 3)}, {value(0, 4), value(1, 4), value(2, 4)},
+            value(3, 0),  value(3, 1),  value(3, 2)};
+  }
+
+  /// The interval flatness map over [t0, t1]; `centred`: in the mean-value form for what
+  /// the checker bounds through it (yaw rate, motor thrusts; the other fields stay plain
+  /// ranges), about twice the work per subinterval but far fewer subintervals to pin a peak
+  /// down. Yaw rate and both motor checks split the segment at the same points, so the last
+  /// few enclosures are kept and reused.
+  const detail::FlatResult<Interval>& flatness(double t0, double t1, const Vehicle& v, bool centred) const {
     for (const auto& e : cache_) {
-      if (e.t0 == t0 && e.t1 == t1) return e.result;
+      if (e.t0 == t0 && e.t1 == t1 && e.centred == centred) return e.result;
     }
     // A small ring, grown on demand: most segments are decided by one or two enclosures.
+    CacheEntry* slot = nullptr;
     if (cache_.size() < kCacheSize) {
-      cache_.push_back({t0, t1, detail::flatness(enclose(t0, t1), v)});
-      return cache_.back().result;
+      slot = &cache_.emplace_back();
+    } else {
+      slot = &cache_[next_++ % kCacheSize];
     }
-    CacheEntry& slot = cache_[next_++ % kCacheSize];
-    slot = {t0, t1, detail::flatness(enclose(t0, t1), v)};
-    return slot.result;
+    slot->t0 = t0;
+    slot->t1 = t1;
+    slot->centred = centred;
+    if (!centred) {
+      slot->result = detail::flatness(plainInputs(t0, t1), v);
+      return slot->result;
+    }
+    const detail::FlatResult<IntervalDual> over = detail::flatness(enclose(t0, t1), v);
+    const detail::FlatResult<Interval> mid = detail::flatness(at(0.5 * (t0 + t1)), v);
+    detail::FlatResult<Interval>& r = slot->result;
+    r.c = over.c.v;
+    r.x_B = {over.x_B.x.v, over.x_B.y.v, over.x_B.z.v};
+    r.y_B = {over.y_B.x.v, over.y_B.y.v, over.y_B.z.v};
+    r.z_B = {over.z_B.x.v, over.z_B.y.v, over.z_B.z.v};
+    r.omega_x = over.omega_x.v;
+    r.omega_y = over.omega_y.v;
+    r.omega_z = meanValueRange(mid.omega_z, over.omega_z, t0, t1);
+    r.alpha_x = over.alpha_x.v;
+    r.alpha_y = over.alpha_y.v;
+    r.alpha_z = over.alpha_z.v;
+    for (std::size_t k = 0; k < 4; ++k) r.motor[k] = meanValueRange(mid.motor[k], over.motor[k], t0, t1);
+    return r;
   }
 
  private:
   struct CacheEntry {
     double t0, t1;
+    bool centred;
     detail::FlatResult<Interval> result;
   };
   static constexpr std::size_t kCacheSize = 32;
@@ -208,6 +258,14 @@ LimitCheck toCheck(const Spec& spec, const PeakResult& r, double segment_start, 
   return c;
 }
 
+// The scale below which the peak tolerance stops shrinking with the limit (quantities whose
+// limit may be 0: a motor's minimum thrust, the workspace excursion).
+double scaleFloor(std::string_view name) {
+  if (name == "motor_thrust_min") return 1e-6;
+  if (name == "workspace") return 1e-3;
+  return 1e-9;
+}
+
 double severity(const LimitCheck& c) {
   // How far into (positive) or away from (negative) the limit, in units of the limit.
   const double scale = std::max(std::abs(c.limit), 1e-9);
@@ -216,42 +274,51 @@ double severity(const LimitCheck& c) {
 
 // Checks one segment (starting at absolute time t_start) against every limit, or only
 // against `only`. Without `refine` each limit stops as soon as its verdict is decided, so
-// its peak is a looser upper bound; the report refines the worst segments afterwards.
-void checkSegment(std::vector<LimitCheck>& out, const Segment& seg, double t_start, std::size_t i, const Vehicle& vehicle,
+// its peak is a looser upper bound; the report refines the worst segments afterwards, each
+// only as far as it could beat `floor`, the extreme value found so far on other segments
+// (as maximised: for lower limits the negated smallest value).
+void checkSegment(std::vector<LimitCheck>& out, const SegmentPolys& P, double t_start, std::size_t i, const Vehicle& vehicle,
                   const Limits& limits, const std::optional<FlightVolume>& workspace, const FeasibilityOptions& o, bool refine,
-                  const char* only) {
+                  const char* only, double floor = -std::numeric_limits<double>::infinity()) {
+  const Segment& seg = P.segment;
   const double T = seg.duration_s;
-  const SegmentPolys P(seg);
   const double c_min = o.min_thrust_fraction_of_g * kGravity_mps2;
   const double f_max = limits.motor_thrust_fraction * vehicle.motor_thrust_max_N;
   const double f_min = vehicle.motor_thrust_min_N;
-  auto add = [&](const Spec& spec, const PeakResult& r) { out.push_back(toCheck(spec, r, t_start, i)); };
+  auto certify = [&](const Spec& spec, auto&& enclose, auto&& value) {
+    const PeakResult r = certifyMaximum(enclose, value, T, spec.limit, scaleFloor(spec.name), o, refine, floor);
+    out.push_back(toCheck(spec, r, t_start, i));
+  };
   auto wanted = [&](const char* name) { return only == nullptr || std::string_view(only) == name; };
 
   // velocity: sqrt of the Bernstein range of |v|^2
   if (wanted("velocity")) {
     Spec spec{"velocity", "m/s", limits.velocity_mps, false};
-    add(spec, certifyMaximum([&](double a, double b) { return sqrt(bernsteinRange(P.speed2, a, b)); },
-                             [&](double t) { return std::sqrt(std::max(0.0, P.speed2.evaluate(t))); }, T,
-                             spec.limit, 1e-9, o, refine));
+    certify(spec, [&](double a, double b) { return sqrt(bernsteinRange(P.speed2, a, b)); },
+                             [&](double t) { return std::sqrt(std::max(0.0, P.speed2.evaluate(t))); });
   }
   if (wanted("acceleration")) {
     Spec spec{"acceleration", "m/s^2", limits.acceleration_mps2, false};
-    add(spec, certifyMaximum([&](double a, double b) { return sqrt(bernsteinRange(P.accel2, a, b)); },
-                             [&](double t) { return std::sqrt(std::max(0.0, P.accel2.evaluate(t))); }, T,
-                             spec.limit, 1e-9, o, refine));
+    certify(spec, [&](double a, double b) { return sqrt(bernsteinRange(P.accel2, a, b)); },
+                             [&](double t) { return std::sqrt(std::max(0.0, P.accel2.evaluate(t))); });
   }
   // free fall: the mass-normalised thrust |a + g e3| must stay above c_min
   if (wanted("thrust_min")) {
     Spec spec{"thrust_min", "m/s^2", -c_min, true};
-    add(spec, certifyMaximum([&](double a, double b) { return -sqrt(bernsteinRange(P.thrust2, a, b)); },
-                             [&](double t) { return -std::sqrt(std::max(0.0, P.thrust2.evaluate(t))); }, T,
-                             spec.limit, 1e-9, o, refine));
+    certify(spec, [&](double a, double b) { return -sqrt(bernsteinRange(P.thrust2, a, b)); },
+                             [&](double t) { return -std::sqrt(std::max(0.0, P.thrust2.evaluate(t))); });
   }
-  // tilt = acos(t_z / |t|); acos is decreasing, so the upper bound comes from the lowest cosine
+  // tilt = atan(sqrt(tan^2)), tan^2 = (a_x^2 + a_y^2) / t_z^2 while t_z > 0: a rational
+  // Bernstein range, quadratically tight. Where t_z may reach 0, acos(t_z / |t|) from the
+  // ranges of both (acos is decreasing: the upper bound comes from the lowest cosine).
   if (wanted("tilt")) {
     Spec spec{"tilt", "rad", limits.tilt_rad, false};
     auto enclose = [&](double a, double b) {
+      if (P.tz.evaluate(a) > 0) {  // and t_z^2 > 0 throughout: t_z stays positive
+        if (const auto tan2 = rationalBernsteinRange(P.horizontal2, P.tz2, a, b)) {
+          return Interval(std::atan(std::sqrt(std::max(0.0, tan2->lo))), std::atan(std::sqrt(std::max(0.0, tan2->hi))));
+        }
+      }
       const Interval cosine = bernsteinRange(P.tz, a, b) / sqrt(bernsteinRange(P.thrust2, a, b));
       return Interval(std::acos(std::clamp(cosine.hi, -1.0, 1.0)), std::acos(std::clamp(cosine.lo, -1.0, 1.0)));
     };
@@ -259,34 +326,36 @@ void checkSegment(std::vector<LimitCheck>& out, const Segment& seg, double t_sta
       const double c = std::sqrt(P.thrust2.evaluate(t));
       return c > 0 ? std::acos(std::clamp(P.tz.evaluate(t) / c, -1.0, 1.0)) : std::numbers::pi;
     };
-    add(spec, certifyMaximum(enclose, value, T, spec.limit, 1e-9, o, refine));
+    certify(spec, enclose, value);
   }
-  // roll/pitch rate: |omega_xy| = |j x t| / |t|^2 (independent of yaw)
+  // roll/pitch rate: |omega_xy| = |j x t| / |t|^2 (independent of yaw): the square root
+  // of the rational range of |j x t|^2 / |t|^4, else the quotient of both ranges.
   if (wanted("roll_pitch_rate")) {
     Spec spec{"roll_pitch_rate", "rad/s", limits.roll_pitch_rate_radps, false};
     auto enclose = [&](double a, double b) {
+      if (const auto rate2 = rationalBernsteinRange(P.rate_num, P.thrust4, a, b)) return sqrt(*rate2);
       return sqrt(bernsteinRange(P.rate_num, a, b)) / bernsteinRange(P.thrust2, a, b);
     };
     auto value = [&](double t) {
       const double d = P.thrust2.evaluate(t);
       return d > 0 ? std::sqrt(std::max(0.0, P.rate_num.evaluate(t))) / d : std::numeric_limits<double>::infinity();
     };
-    add(spec, certifyMaximum(enclose, value, T, spec.limit, 1e-9, o, refine));
+    certify(spec, enclose, value);
   }
   // yaw rate and motor thrusts: interval flatness map
   if (wanted("yaw_rate")) {
     Spec spec{"yaw_rate", "rad/s", limits.yaw_rate_radps, false};
-    auto enclose = [&](double a, double b) { return abs(P.flatness(a, b, vehicle).omega_z); };
+    auto enclose = [&](double a, double b) { return abs(P.flatness(a, b, vehicle, refine).omega_z); };
     auto value = [&](double t) {
       FlatnessOutputs f = flatnessMap(seg.state(t), vehicle);
       return f.defined ? std::abs(f.omega_B.z()) : std::numeric_limits<double>::infinity();
     };
-    add(spec, certifyMaximum(enclose, value, T, spec.limit, 1e-9, o, refine));
+    certify(spec, enclose, value);
   }
   if (wanted("motor_thrust_max")) {
     Spec spec{"motor_thrust_max", "N", f_max, false};
     auto enclose = [&](double a, double b) {
-      const auto& m = P.flatness(a, b, vehicle).motor;
+      const auto& m = P.flatness(a, b, vehicle, refine).motor;
       Interval r = m[0];
       for (int k = 1; k < 4; ++k) r = Interval(std::max(r.lo, m[static_cast<std::size_t>(k)].lo), std::max(r.hi, m[static_cast<std::size_t>(k)].hi));
       return r;
@@ -295,12 +364,12 @@ void checkSegment(std::vector<LimitCheck>& out, const Segment& seg, double t_sta
       FlatnessOutputs f = flatnessMap(seg.state(t), vehicle);
       return f.defined ? f.motor_thrust_N.maxCoeff() : std::numeric_limits<double>::infinity();
     };
-    add(spec, certifyMaximum(enclose, value, T, spec.limit, 1e-9, o, refine));
+    certify(spec, enclose, value);
   }
   if (wanted("motor_thrust_min")) {
     Spec spec{"motor_thrust_min", "N", -f_min, true};
     auto enclose = [&](double a, double b) {
-      const auto& m = P.flatness(a, b, vehicle).motor;
+      const auto& m = P.flatness(a, b, vehicle, refine).motor;
       Interval r = -m[0];
       for (int k = 1; k < 4; ++k) {
         const Interval n = -m[static_cast<std::size_t>(k)];
@@ -312,7 +381,7 @@ void checkSegment(std::vector<LimitCheck>& out, const Segment& seg, double t_sta
       FlatnessOutputs f = flatnessMap(seg.state(t), vehicle);
       return f.defined ? -f.motor_thrust_N.minCoeff() : std::numeric_limits<double>::infinity();
     };
-    add(spec, certifyMaximum(enclose, value, T, spec.limit, 1e-6, o, refine));
+    certify(spec, enclose, value);
   }
   // workspace: the excursion out of the flight volume (negative = inside with margin):
   // the smallest over its boxes (interior and pads) of the largest excursion out of each.
@@ -347,7 +416,7 @@ void checkSegment(std::vector<LimitCheck>& out, const Segment& seg, double t_sta
       }
       return best;
     };
-    add(spec, certifyMaximum(enclose, value, T, spec.limit, 1e-3, o, refine));
+    certify(spec, enclose, value);
   }
 }
 
@@ -399,9 +468,12 @@ const LimitCheck* FeasibilityReport::find(const std::string& name) const {
 FeasibilityReport checkFeasibility(const Trajectory& trajectory, const Vehicle& vehicle, const Limits& limits,
                                    const std::optional<FlightVolume>& workspace, const FeasibilityOptions& o) {
   FeasibilityReport report;
+  // Built once: the refinement below returns to the same segments for every limit.
+  std::vector<SegmentPolys> polys;
+  polys.reserve(trajectory.size());
+  for (std::size_t i = 0; i < trajectory.size(); ++i) polys.emplace_back(trajectory.segment(i));
   for (std::size_t i = 0; i < trajectory.size(); ++i) {
-    checkSegment(report.per_segment, trajectory.segment(i), trajectory.startTime(i), i, vehicle, limits, workspace, o, false,
-                 nullptr);
+    checkSegment(report.per_segment, polys[i], trajectory.startTime(i), i, vehicle, limits, workspace, o, false, nullptr);
   }
 
   // continuity of position .. jerk (all four axes) at the joins
@@ -422,23 +494,36 @@ FeasibilityReport checkFeasibility(const Trajectory& trajectory, const Vehicle& 
     report.per_segment.push_back(c);
   }
 
-  // Refine the peak where it matters: for each limit, the segment whose bound is worst,
-  // until the worst bound belongs to a refined segment (so the reported peak is tight).
+  // Refine the peak where it matters, by branch and bound over the whole trajectory: the
+  // segment with the worst bound first, and each only until it cannot beat the largest
+  // value found so far on any segment by more than the tolerance. So only the segment that
+  // holds the peak is refined to full accuracy, and refinement ends once every bound is
+  // within the tolerance of a value the curve reaches.
+  auto maximised = [](const LimitCheck& c, double v) { return c.lowerBound() ? -v : v; };
   std::vector<bool> refined(report.per_segment.size(), false);
   for (const std::string& name : checkNames()) {
     if (name == "continuity" || !o.refine_peaks) continue;
-    for (std::size_t round = 0; round < trajectory.size(); ++round) {
+    double floor = -std::numeric_limits<double>::infinity();
+    for (const LimitCheck& c : report.per_segment) {
+      if (c.name == name && c.attained == c.attained) floor = std::max(floor, maximised(c, c.attained));
+    }
+    for (;;) {
       std::size_t worst = report.per_segment.size();
       for (std::size_t k = 0; k < report.per_segment.size(); ++k) {
-        if (report.per_segment[k].name != name) continue;
+        if (report.per_segment[k].name != name || refined[k]) continue;
         if (worst == report.per_segment.size() || severity(report.per_segment[k]) > severity(report.per_segment[worst])) worst = k;
       }
-      if (worst == report.per_segment.size() || refined[worst]) break;
-      const std::size_t seg = report.per_segment[worst].segment;
+      if (worst == report.per_segment.size()) break;
+      const LimitCheck& w = report.per_segment[worst];
+      const double tolerance = o.peak_tolerance * std::max(std::abs(w.limit), scaleFloor(name));
+      if (maximised(w, w.peak) - floor <= tolerance) break;  // every bound left is within the tolerance
+      const std::size_t seg = w.segment;
       std::vector<LimitCheck> again;
-      checkSegment(again, trajectory.segment(seg), trajectory.startTime(seg), seg, vehicle, limits, workspace, o, true,
-                   name.c_str());
-      if (again.size() == 1) report.per_segment[worst] = again[0];
+      checkSegment(again, polys[seg], trajectory.startTime(seg), seg, vehicle, limits, workspace, o, true, name.c_str(), floor);
+      if (again.size() == 1) {
+        report.per_segment[worst] = again[0];
+        if (again[0].attained == again[0].attained) floor = std::max(floor, maximised(again[0], again[0].attained));
+      }
       refined[worst] = true;
     }
   }
@@ -468,6 +553,18 @@ FeasibilityReport checkFeasibility(const Trajectory& trajectory, const Vehicle& 
     if (any_violated && agg.verdict != Verdict::kViolated) {
       for (const auto& c : report.per_segment) {
         if (c.name == name && c.verdict == Verdict::kViolated) agg = c;
+      }
+    }
+    if (!any_violated) {
+      // The worst bound may belong to a segment refined only against another's value: the
+      // value attained (and its time) is the largest over every segment.
+      for (const auto& c : report.per_segment) {
+        const bool higher = c.lowerBound() ? c.attained < agg.attained : c.attained > agg.attained;
+        if (c.name == name && higher) {
+          agg.attained = c.attained;
+          agg.time_s = c.time_s;
+          agg.segment = c.segment;
+        }
       }
     }
     agg.verdict = any_violated ? Verdict::kViolated : any_indeterminate ? Verdict::kIndeterminate : Verdict::kSatisfied;

@@ -74,4 +74,46 @@ inline Interval cos(const Interval& x) {
 
 inline Interval sin(const Interval& x) { return cos(x - Interval(std::numbers::pi / 2)); }
 
+/// A function's range and its derivative's range over one box, carried through the flatness
+/// map (forward mode with interval parts) for the mean-value form
+/// f(X) in f(m) + f'(X) (X - m), which tightens quadratically as X shrinks where plain
+/// interval arithmetic tightens linearly.
+struct IntervalDual {
+  Interval v;  ///< range of the value
+  Interval d;  ///< range of the derivative
+
+  IntervalDual() = default;
+  IntervalDual(double c) : v(c), d(0.0) {}  // NOLINT: constants mix freely
+  IntervalDual(const Interval& value, const Interval& derivative) : v(value), d(derivative) {}
+
+  friend IntervalDual operator+(const IntervalDual& a, const IntervalDual& b) { return {a.v + b.v, a.d + b.d}; }
+  friend IntervalDual operator-(const IntervalDual& a, const IntervalDual& b) { return {a.v - b.v, a.d - b.d}; }
+  friend IntervalDual operator-(const IntervalDual& a) { return {-a.v, -a.d}; }
+  friend IntervalDual operator*(const IntervalDual& a, const IntervalDual& b) { return {a.v * b.v, a.d * b.v + a.v * b.d}; }
+  friend IntervalDual operator/(const IntervalDual& a, const IntervalDual& b) {
+    const Interval q = a.v / b.v;
+    return {q, (a.d - q * b.d) / b.v};
+  }
+};
+
+inline IntervalDual sqr(const IntervalDual& x) { return {sqr(x.v), Interval(2.0) * x.v * x.d}; }
+inline IntervalDual sqrt(const IntervalDual& x) {
+  const Interval r = sqrt(x.v);
+  return {r, x.d / (Interval(2.0) * r)};  // unbounded where the root may reach 0
+}
+inline IntervalDual cos(const IntervalDual& x) { return {cos(x.v), -sin(x.v) * x.d}; }
+inline IntervalDual sin(const IntervalDual& x) { return {sin(x.v), cos(x.v) * x.d}; }
+
+/// The mean-value enclosure over [t0, t1] of a function with value `at_mid` at the midpoint
+/// and the ranges `over` of value and derivative, intersected with the plain range.
+inline Interval meanValueRange(const Interval& at_mid, const IntervalDual& over, double t0, double t1) {
+  const double half = 0.5 * (t1 - t0);
+  const Interval centred = at_mid + over.d * Interval(-half, half);
+  // Across NaN (an undefined attitude) the plain range stays, and so it does where both
+  // miss each other by rounding.
+  if (!(centred.lo <= centred.hi) || !(over.v.lo <= over.v.hi)) return over.v;
+  const Interval both(std::max(centred.lo, over.v.lo), std::min(centred.hi, over.v.hi));
+  return both.lo <= both.hi ? both : over.v;
+}
+
 }  // namespace cfplan

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <limits>
 #include <string>
 
 #include "core/error.hpp"
@@ -71,7 +72,8 @@ const std::vector<std::vector<double>>& reciprocalBinomials() {
   return table;
 }
 
-Interval bernsteinOfUnitPolynomial(double* q, std::size_t n1) {
+// q <- the Bernstein coefficients (degree n1 - 1, on [0, 1]) of q(u) = sum_k q[k] u^k.
+void toBernstein(double* q, std::size_t n1) {
   const std::size_t n = n1 - 1;
   const std::vector<double>* inverse = n < CoefficientList::kCapacity ? &reciprocalBinomials()[n] : nullptr;
   if (inverse == nullptr) {
@@ -87,6 +89,10 @@ Interval bernsteinOfUnitPolynomial(double* q, std::size_t n1) {
   for (std::size_t level = 1; level <= n; ++level) {
     for (std::size_t i = n; i >= level; --i) q[i] += q[i - 1];
   }
+}
+
+Interval bernsteinOfUnitPolynomial(double* q, std::size_t n1) {
+  toBernstein(q, n1);
   auto [lo, hi] = std::minmax_element(q, q + n1);
   return {*lo, *hi};
 }
@@ -111,31 +117,46 @@ Interval bernsteinRange(const PowerPolynomial& p, double t0, double t1) {
   const std::size_t n1 = p.c.size();
   if (n1 == 0) return {0.0, 0.0};
   if (n1 == 1) return {p.c[0], p.c[0]};
-  // Stack storage for the common degrees (the checker's are <= 20); heap beyond that.
-  std::array<double, 32> stack_q{};
-  std::vector<double> heap_q;
-  double* q = stack_q.data();
-  if (n1 > stack_q.size()) {
-    heap_q.resize(n1);
-    q = heap_q.data();
-  }
-  std::copy(p.c.begin(), p.c.end(), q);
-  shiftToUnit(q, n1, t0, t1 - t0);
-  return bernsteinOfUnitPolynomial(q, n1);
+  std::array<double, CoefficientList::kCapacity> q;
+  std::copy(p.c.begin(), p.c.end(), q.begin());
+  shiftToUnit(q.data(), n1, t0, t1 - t0);
+  return bernsteinOfUnitPolynomial(q.data(), n1);
 }
 
-void bernsteinDerivativeRanges(const Polynomial& p, double t0, double t1, int max_order, Interval* out) {
+std::optional<Interval> rationalBernsteinRange(const PowerPolynomial& num, const PowerPolynomial& den, double t0, double t1) {
+  // Both in the degree of the larger (zero power coefficients elevate the other's degree).
+  const std::size_t n1 = std::max<std::size_t>({num.c.size(), den.c.size(), 1});
+  std::array<double, CoefficientList::kCapacity> p{}, q{};
+  std::copy(num.c.begin(), num.c.end(), p.begin());
+  std::copy(den.c.begin(), den.c.end(), q.begin());
+  for (double* x : {p.data(), q.data()}) {
+    shiftToUnit(x, n1, t0, t1 - t0);
+    toBernstein(x, n1);
+  }
+  Interval r(std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < n1; ++i) {
+    if (!(q[i] > 0.0)) return std::nullopt;
+    const double ratio = p[i] / q[i];
+    r = Interval(std::min(r.lo, ratio), std::max(r.hi, ratio));
+  }
+  return r;
+}
+
+void bernsteinDerivativeRanges(const Polynomial& p, double t0, double t1, int max_order, Interval* out, int min_order) {
   constexpr std::size_t n1 = kPolynomialCoefficients;
   const double h = t1 - t0;
   std::array<double, n1> q = p.c;
   shiftToUnit(q.data(), n1, t0, h);
   // d^d/dt^d p(t0 + h u) = h^-d d^d/du^d q(u): differentiate the u-coefficients in place.
+  // (Differences of the Bernstein coefficients would save the conversions but cancel: on
+  // short subintervals their rounding, divided by h^d, swamps the fourth derivative.)
   std::array<double, n1> r{};
   for (int d = 0; d <= max_order; ++d) {
     const std::size_t m = n1 - static_cast<std::size_t>(d);  // coefficients left
     if (d > 0) {
       for (std::size_t k = 0; k < m; ++k) q[k] = q[k + 1] * static_cast<double>(k + 1) / h;
     }
+    if (d < min_order) continue;
     if (m == 1) {
       out[d] = {q[0], q[0]};
       continue;

@@ -5,6 +5,7 @@
 #include <array>
 #include <cstddef>
 #include <initializer_list>
+#include <optional>
 #include <vector>
 
 #include "core/interval.hpp"
@@ -67,8 +68,16 @@ struct PowerPolynomial {
 /// overestimation shrinks quadratically with the interval width.
 Interval bernsteinRange(const PowerPolynomial& p, double t0, double t1);
 
-/// Bernstein range enclosures over [t0, t1] of the derivatives 0..max_order (<= 7) of a
-/// degree-7 polynomial, sharing one Taylor shift: out[k] encloses p^(k).
-void bernsteinDerivativeRanges(const Polynomial& p, double t0, double t1, int max_order, Interval* out);
+/// Range enclosure of num / den over [t0, t1] when den > 0 there: with both in Bernstein
+/// form of one degree, num / den is a convex combination of the coefficient ratios
+/// (weights b_i(den) B_i / den), so their smallest and largest enclose it, and like the
+/// polynomial ranges they converge quadratically under subdivision (an interval quotient of
+/// the two ranges only linearly). Nullopt when some denominator coefficient is not positive.
+std::optional<Interval> rationalBernsteinRange(const PowerPolynomial& num, const PowerPolynomial& den, double t0, double t1);
+
+/// Bernstein range enclosures over [t0, t1] of the derivatives min_order..max_order (<= 7)
+/// of a degree-7 polynomial, sharing one Taylor shift: out[k] encloses p^(k) (the entries
+/// below min_order are left as they are).
+void bernsteinDerivativeRanges(const Polynomial& p, double t0, double t1, int max_order, Interval* out, int min_order = 0);
 
 }  // namespace cfplan

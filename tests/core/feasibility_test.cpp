@@ -270,3 +270,97 @@ TEST(Feasibility, YawRateLimitBetweenTheConventionsPeaksGetsOppositeVerdicts) {
 
 }  // namespace
 }  // namespace cfplan
+
+namespace cfplan {
+namespace {
+
+// Every quantity the checker bounds, as it maximises it (lower limits negated).
+struct Maximised {
+  const char* name;
+  double (*value)(const FlatState&, const Vehicle&);
+};
+
+const Maximised kMaximised[] = {
+    {"velocity", [](const FlatState& s, const Vehicle&) { return s.velocity_W.norm(); }},
+    {"acceleration", [](const FlatState& s, const Vehicle&) { return s.acceleration_W.norm(); }},
+    {"thrust_min", [](const FlatState& s, const Vehicle&) { return -(s.acceleration_W + Eigen::Vector3d(0, 0, kGravity_mps2)).norm(); }},
+    {"tilt", [](const FlatState& s, const Vehicle& v) { return flatnessMap(s, v).tilt_rad; }},
+    {"roll_pitch_rate", [](const FlatState& s, const Vehicle& v) { auto w = flatnessMap(s, v).omega_B; return std::hypot(w.x(), w.y()); }},
+    {"yaw_rate", [](const FlatState& s, const Vehicle& v) { return std::abs(flatnessMap(s, v).omega_B.z()); }},
+    {"motor_thrust_max", [](const FlatState& s, const Vehicle& v) { return flatnessMap(s, v).motor_thrust_N.maxCoeff(); }},
+    {"motor_thrust_min", [](const FlatState& s, const Vehicle& v) { return -flatnessMap(s, v).motor_thrust_N.minCoeff(); }},
+};
+
+// The largest value of f on each segment: the best of a dense grid, then a ternary search
+// between its neighbours (the grid alone would miss the peak by its curvature x step^2).
+double denseMaximum(const Trajectory& t, auto&& f) {
+  constexpr int kSamples = 4000;
+  double best = -1e300;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const Segment& seg = t.segment(i);
+    const double dt = seg.duration_s / kSamples;
+    int at = 0;
+    double top = -1e300;
+    for (int k = 0; k <= kSamples; ++k) {
+      const double v = f(seg.state(dt * k));
+      if (v > top) {
+        top = v;
+        at = k;
+      }
+    }
+    double lo = std::max(0.0, dt * (at - 1)), hi = std::min(seg.duration_s, dt * (at + 1));
+    for (int iteration = 0; iteration < 100; ++iteration) {
+      const double m1 = lo + (hi - lo) / 3, m2 = hi - (hi - lo) / 3;
+      if (f(seg.state(m1)) < f(seg.state(m2))) lo = m1;
+      else hi = m2;
+    }
+    best = std::max({best, top, f(seg.state(0.5 * (lo + hi)))});
+  }
+  return best;
+}
+
+// Refined peaks (the default) of multi-segment random trajectories: never below the true
+// maximum (certified), above it by at most the peak tolerance (1e-4 of the limit), and the
+// value attained is one the curve reaches, within that tolerance of the peak.
+TEST(FeasibilityProperty, RefinedPeaksAreWithinTheToleranceOfTheDenseMaximum) {
+  std::mt19937 rng(2024);
+  const FeasibilityOptions options;
+  for (bool tight : {false, true}) {
+    Limits limits;  // check's defaults, or ones that most segments break
+    if (tight) {
+      limits.velocity_mps = 0.8;
+      limits.acceleration_mps2 = 1.5;
+      limits.tilt_rad = 0.15;
+      limits.roll_pitch_rate_radps = 0.8;
+      limits.yaw_rate_radps = 0.5;
+      limits.motor_thrust_fraction = 0.8;
+    }
+    for (int trial = 0; trial < 8; ++trial) {
+      std::vector<Segment> pieces;
+      for (int k = 0; k < 4; ++k) pieces.push_back(randomSegment(rng));
+      const Trajectory t(pieces);
+      const FeasibilityReport r = checkFeasibility(t, kCf21, limits, std::nullopt, options);
+      for (const Maximised& q : kMaximised) {
+        const LimitCheck* c = r.find(q.name);
+        ASSERT_NE(c, nullptr) << q.name;
+        if (c->verdict == Verdict::kIndeterminate) continue;
+        const double sign = c->lowerBound() ? -1.0 : 1.0;
+        const double peak = sign * c->peak, attained = sign * c->attained;
+        const double scale = std::max(std::abs(c->limit), 1e-6);
+        const double tolerance = options.peak_tolerance * scale;
+        const double truth = denseMaximum(t, [&](const FlatState& s) { return q.value(s, kCf21); });
+        const std::string where = std::string(q.name) + (tight ? " tight" : " default") + " trial " + std::to_string(trial);
+        EXPECT_GE(peak, truth - 1e-9 * scale) << where;                 // certified
+        EXPECT_LE(peak - truth, tolerance * (1 + 1e-3)) << where;       // refined
+        EXPECT_LE(attained, truth + 1e-9 * scale) << where;             // reached on the curve
+        EXPECT_GE(attained, peak - tolerance * (1 + 1e-3)) << where;
+        // (On its own segment: these random pieces do not join continuously.)
+        const FlatState at = t.segment(c->segment).state(c->time_s - t.startTime(c->segment));
+        EXPECT_NEAR(q.value(at, kCf21), attained, 1e-9 * scale) << where;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace cfplan
