@@ -40,6 +40,7 @@ struct CheckOptions {
   std::string offset;  // X,Y,Z: check the trajectory as flown with a relative start there
   Eigen::Vector3d offset_W = Eigen::Vector3d::Zero();
   std::string shard;   // K/N: check only this CI job's share of the files
+  bool fast = false;   // verdicts only: peaks are looser upper bounds
 };
 
 /// Shard K of N (K 1-based, as CI matrices count).
@@ -210,7 +211,9 @@ FileResult checkOne(const std::string& path, const Setting& setting, const Check
     r.duration_s = flown.duration_s();
     r.vehicle = vehicle.preset;
     r.heading = headingName(vehicle.heading);
-    r.report = checkFeasibility(flown, vehicle, limits, setting.workspace);
+    FeasibilityOptions feasibility;
+    feasibility.refine_peaks = !o.fast;
+    r.report = checkFeasibility(flown, vehicle, limits, setting.workspace, feasibility);
     r.flown = flown;
     r.metadata = loaded.metadata;
     r.vehicle_used = vehicle;
@@ -513,6 +516,9 @@ void setupCheck(CLI::App& app, RunState& state, std::ostream& out, std::ostream&
   cmd->add_option("-j,--jobs", o->jobs, "files checked in parallel (default: all cores)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--timescale", o->timescale, "check as flown with the firmware's timescale (> 1 slower, < 1 faster)");
   cmd->add_option("--offset", o->offset, "check the trajectory moved by X,Y,Z metres (the firmware's relative start)");
+  cmd->add_flag("--fast", o->fast,
+                "verdicts only: each limit stops once decided, so peaks are certified but looser upper bounds "
+                "(default: peaks refined to 1e-4 of the limit)");
   cmd->add_option("--shard", o->shard,
                   "K/N: check only shard K (1..N) of N, so that N CI jobs given the same files check each exactly once "
                   "(the files sorted byte-wise, every N-th from the K-th)");

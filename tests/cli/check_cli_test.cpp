@@ -214,6 +214,26 @@ TEST_F(CheckCli, CertifiesTheFirmwaresHeadingByDefaultAndTheSeedsOnRequest) {
   EXPECT_EQ(runCfplan("check --heading zyx '" + path("turn.csv") + "'").exit_code, 2);
 }
 
+TEST_F(CheckCli, FastGivesTheSameVerdictsWithPeaksThatStillBoundTheRefinedOnes) {
+  for (const char* name : {"slow.csv", "fast.csv"}) {
+    const auto refined = runCfplan("check --json '" + path(name) + "'");
+    const auto fast = runCfplan("check --json --fast '" + path(name) + "'");
+    ASSERT_EQ(fast.exit_code, refined.exit_code) << name << fast.err;
+    const nlohmann::json a = nlohmann::json::parse(refined.out), b = nlohmann::json::parse(fast.out);
+    const nlohmann::json& checks_a = a["files"][0]["checks"];
+    const nlohmann::json& checks_b = b["files"][0]["checks"];
+    ASSERT_EQ(checks_a.size(), checks_b.size());
+    for (std::size_t k = 0; k < checks_a.size(); ++k) {
+      EXPECT_EQ(checks_a[k]["verdict"], checks_b[k]["verdict"]) << name << " " << checks_a[k]["name"];
+      if (checks_a[k]["verdict"] != "satisfied" || checks_a[k]["name"] == "continuity") continue;
+      const bool lower = checks_a[k]["name"] == "thrust_min" || checks_a[k]["name"] == "motor_thrust_min";
+      const double refined_peak = checks_a[k]["peak"], fast_peak = checks_b[k]["peak"];
+      if (lower) EXPECT_LE(fast_peak, refined_peak + 1e-12) << name << " " << checks_a[k]["name"];
+      else EXPECT_GE(fast_peak, refined_peak - 1e-12) << name << " " << checks_a[k]["name"];
+    }
+  }
+}
+
 // A CI matrix of N jobs, each given the same files (here in a different order per job, as
 // different shells may expand a glob), must check every file exactly once.
 TEST_F(CheckCli, ShardsOfOneFleetCoverEveryFileExactlyOnce) {
