@@ -7,8 +7,11 @@
 #include "geometry/routes.hpp"
 
 #include "core/error.hpp"
+#include "geometry/detail/passage_search.hpp"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <atomic>
 #include <cmath>
 #include <functional>
@@ -59,6 +62,13 @@ bool coverSegment(const CollisionWorld& world, const Eigen::Vector3d& a, double 
   return true;
 }
 
+/// The same for two points whose clearances are not known yet.
+bool coverPoints(const CollisionWorld& world, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double inflation, double resolution,
+                 Counters& c) {
+  const double cap = 0.5 * (b - a).norm() + resolution;
+  return coverSegment(world, a, clearance(world, a, inflation, cap, c), b, clearance(world, b, inflation, cap, c), inflation, resolution, c);
+}
+
 double radicalInverse(std::uint64_t i, std::uint64_t base) {
   double f = 1.0, r = 0.0;
   while (i > 0) {
@@ -73,6 +83,44 @@ double radicalInverse(std::uint64_t i, std::uint64_t base) {
 Eigen::Vector3d halton(std::uint64_t seed, std::uint64_t k) {
   const std::uint64_t i = 1 + (seed % 1000003) * 104729 + k;
   return {radicalInverse(i, 2), radicalInverse(i, 3), radicalInverse(i, 5)};
+}
+
+/// Greedy line-of-sight shortcut of a sequence 0..last whose consecutive items see each
+/// other: from each kept item, the farthest later item it sees, searched by doubling then
+/// bisection (O(log n) checks per kept item instead of O(n) on long paths). Visibility along
+/// a path is not monotone, so this may keep an item more than needed; every kept leg is
+/// checked by `sees`.
+template <class Sees>
+std::vector<std::size_t> farthestVisible(std::size_t last, Sees sees) {
+  std::vector<std::size_t> kept{0};
+  std::size_t cur = 0;
+  while (cur < last) {
+    std::size_t seen = cur + 1;
+    std::size_t step = 2, blocked = last + 1;
+    while (true) {
+      const std::size_t t = std::min(cur + step, last);
+      if (t <= seen) break;
+      if (sees(cur, t)) {
+        seen = t;
+        if (t == last) break;
+        step *= 2;
+      } else {
+        blocked = t;
+        break;
+      }
+    }
+    while (blocked <= last && blocked - seen > 1) {
+      const std::size_t mid = seen + (blocked - seen) / 2;
+      if (sees(cur, mid)) {
+        seen = mid;
+      } else {
+        blocked = mid;
+      }
+    }
+    kept.push_back(seen);
+    cur = seen;
+  }
+  return kept;
 }
 
 class Roadmap {
@@ -146,14 +194,58 @@ class Roadmap {
     }
     std::sort(candidates.begin(), candidates.end());
     candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
-    for (const auto& [i, j] : candidates) {
-      if (std::find_if(edges_[i].begin(), edges_[i].end(), [&](const auto& e) { return e.first == j; }) != edges_[i].end()) continue;
-      if (free(i, j, counters_)) {
-        const double w = (nodes_[i] - nodes_[j]).norm();
-        edges_[i].emplace_back(j, w);
-        edges_[j].emplace_back(i, w);
-        ++edge_count_;
+    for (const auto& [i, j] : candidates) addEdge(i, j);
+  }
+
+  /// An edge i-j where the segment is shown free (true also when it is already there).
+  bool addEdge(std::size_t i, std::size_t j) {
+    if (std::find_if(edges_[i].begin(), edges_[i].end(), [&](const auto& e) { return e.first == j; }) != edges_[i].end()) return true;
+    if (clearance_[i] <= 0 || clearance_[j] <= 0 || !free(i, j, counters_)) return false;
+    const double w = (nodes_[i] - nodes_[j]).norm();
+    edges_[i].emplace_back(j, w);
+    edges_[j].emplace_back(i, w);
+    ++edge_count_;
+    return true;
+  }
+
+  /// Joins the roadmap components that hold mission points to the one of the first usable
+  /// point through the passage search, which succeeds wherever the sampling missed a narrow
+  /// opening and otherwise shows (or, below its floor, fails to find) that none exists. Each
+  /// route found is shortcut and added as a chain of nodes whose edges pass the same test
+  /// as every other edge, so the certificate is the roadmap's.
+  void connectPassages(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, std::size_t mission_points, RouteStats& stats) {
+    if (o_.passage_max_cells == 0 || !((hi - lo).array() > 0).all() || !(hi - lo).allFinite()) return;
+    std::size_t anchor = 0;
+    while (anchor < mission_points && clearance_[anchor] <= 0) ++anchor;
+    if (anchor >= mission_points) return;
+    std::vector<std::size_t> comp = components();
+    std::optional<detail::PassageSearch> search;
+    std::vector<bool> tried(nodes_.size(), false);  // by component: its points are all alike
+    for (std::size_t j = anchor + 1; j < mission_points; ++j) {
+      if (clearance_[j] <= 0 || comp[j] == comp[anchor] || tried[comp[j]]) continue;
+      tried[comp[j]] = true;
+      if (!search) {
+        detail::PassageOptions po;
+        po.floor_m = o_.passage_floor_m;
+        po.margin_m = 0.6 * o_.resolution_m;
+        po.max_cells = o_.passage_max_cells;
+        po.seal_edge_m = 0.7 * inflation_;
+        search.emplace([this](const Eigen::Vector3d& p, double cap) { return clearance(world_, p, inflation_, cap, counters_); },
+                       [this](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return coverPoints(world_, a, b, inflation_, o_.resolution_m, counters_); }, lo, hi, po);
       }
+      ++stats.passage_searches;
+      const detail::PassageResult found = search->connect(nodes_[j], nodes_[anchor]);
+      if (std::getenv("CFPLAN_PASSAGE_DEBUG")) std::fprintf(stderr, "passage %zu: outcome %d\n", j, static_cast<int>(found.outcome));
+      if (found.outcome != detail::PassageOutcome::kFound) continue;
+      if (addChain(smooth(found.line), j, anchor)) {
+        ++stats.passages_found;
+        comp = components();
+      }
+    }
+    if (search) stats.passage_cells = search->cellCount();
+    if (search && std::getenv("CFPLAN_PASSAGE_DEBUG")) {
+      std::fprintf(stderr, "passages: %zu searches, %zu found, %zu cells, %zu iterations, %zu expansions\n", stats.passage_searches,
+                   stats.passages_found, search->cellCount(), search->iterations(), search->expansions());
     }
   }
 
@@ -210,41 +302,11 @@ class Roadmap {
     return prev;
   }
 
-  /// Greedy line-of-sight shortcut of a node path: from each kept node, the farthest later
-  /// node it sees.
+  /// Greedy line-of-sight shortcut of a node path (relax() pulls the rest taut).
   std::vector<Eigen::Vector3d> shortcut(const std::vector<std::size_t>& path, Counters& c) const {
-    // From each kept node, the farthest later node it sees, searched by doubling then
-    // bisection: O(log n) checks per kept node instead of O(n) on long roadmap paths.
-    // (Visibility along a path is not monotone, so this may keep a node more than needed;
-    // every kept leg is still checked, and relax() pulls the rest taut.)
-    std::vector<Eigen::Vector3d> out{nodes_[path.front()]};
-    std::size_t cur = 0;
-    const std::size_t last = path.size() - 1;
-    while (cur < last) {
-      std::size_t seen = cur + 1;  // a roadmap edge: free
-      std::size_t step = 2, blocked = last + 1;
-      while (true) {
-        const std::size_t t = std::min(cur + step, last);
-        if (t <= seen) break;
-        if (free(path[cur], path[t], c)) {
-          seen = t;
-          if (t == last) break;
-          step *= 2;
-        } else {
-          blocked = t;
-          break;
-        }
-      }
-      while (blocked <= last && blocked - seen > 1) {
-        const std::size_t mid = seen + (blocked - seen) / 2;
-        if (free(path[cur], path[mid], c)) {
-          seen = mid;
-        } else {
-          blocked = mid;
-        }
-      }
-      out.push_back(nodes_[path[seen]]);
-      cur = seen;
+    std::vector<Eigen::Vector3d> out;
+    for (std::size_t k : farthestVisible(path.size() - 1, [&](std::size_t a, std::size_t b) { return free(path[a], path[b], c); })) {
+      out.push_back(nodes_[path[k]]);
     }
     return out;
   }
@@ -294,6 +356,40 @@ class Roadmap {
       if (!moved) break;
     }
     return line;
+  }
+
+  /// The passage search's polyline (staircase-like: cell centres and face patches) cut
+  /// short wherever a straight leg is certified free.
+  std::vector<Eigen::Vector3d> smooth(const std::vector<Eigen::Vector3d>& line) {
+    std::vector<double> room(line.size());
+    for (std::size_t k = 0; k < line.size(); ++k) room[k] = clearance(world_, line[k], inflation_, kBallCap_m, counters_);
+    std::vector<Eigen::Vector3d> out;
+    for (std::size_t k : farthestVisible(line.size() - 1, [&](std::size_t a, std::size_t b) {
+           return coverSegment(world_, line[a], room[a], line[b], room[b], inflation_, o_.resolution_m, counters_);
+         })) {
+      out.push_back(line[k]);
+    }
+    return out;
+  }
+
+  /// The inner vertices of `line` (which runs from node `from` to node `to`) as new nodes,
+  /// each leg an edge once shown free, then joined to their neighbours like any node.
+  bool addChain(const std::vector<Eigen::Vector3d>& line, std::size_t from, std::size_t to) {
+    const std::size_t first = nodes_.size();
+    for (std::size_t k = 1; k + 1 < line.size(); ++k) {
+      nodes_.push_back(line[k]);
+      clearance_.push_back(clearance(world_, line[k], inflation_, kBallCap_m, counters_));
+      edges_.emplace_back();
+    }
+    bool joined = true;
+    std::size_t prev = from;
+    for (std::size_t k = 1; k < line.size(); ++k) {
+      const std::size_t next = k + 1 < line.size() ? first + k - 1 : to;
+      joined = addEdge(prev, next) && joined;
+      prev = next;
+    }
+    connect(first, 0);
+    return joined;
   }
 
   const Eigen::Vector3d& node(std::size_t i) const { return nodes_[i]; }
@@ -417,6 +513,7 @@ RouteMap buildRoutes(const CollisionWorld& world, std::vector<Eigen::Vector3d> p
   }
 
   RouteMap out;
+  if (!world.empty() && n > 1) map.connectPassages(lo, hi, n, out.stats_);
   out.points_ = points;
   out.distances_ = Eigen::MatrixXd::Constant(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n), kInf);
   out.paths_.assign(n * n, {});
@@ -468,9 +565,7 @@ RouteMap buildRoutes(const CollisionWorld& world, std::vector<Eigen::Vector3d> p
 bool segmentFree(const CollisionWorld& world, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double inflation_m,
                  double resolution_m) {
   Counters c;
-  const double cap = 0.5 * (b - a).norm() + resolution_m;
-  return coverSegment(world, a, clearance(world, a, inflation_m, cap, c), b, clearance(world, b, inflation_m, cap, c),
-                      inflation_m, resolution_m, c);
+  return coverPoints(world, a, b, inflation_m, resolution_m, c);
 }
 
 }  // namespace cfplan::geometry

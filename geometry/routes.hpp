@@ -42,6 +42,17 @@ struct RouteOptions {
   double relax_margin_m = 0.01;
   /// Worker threads for the searches and shortcuts (0 = one per core); results do not depend on it.
   int threads = 0;
+  /// Passage search: where mission points are still apart after the repair rounds, an octree
+  /// over the region is refined along the cheapest candidate path until the path runs
+  /// through cells that are wholly free, or no candidate is left (geometry/detail/
+  /// passage_search.hpp). Its cells are not split below `passage_floor_m` (the finest have
+  /// edges in [floor, 2 floor)). With the default 0.5 mm and resolution_m = 1 mm, a
+  /// passage whose centres have room for a ball of 2.4 mm radius all along the way (walls
+  /// 2 inflation + 4.7 mm apart, in any orientation; 3.9 mm for walls along the axes of
+  /// the region) is found, unless `passage_max_cells` runs out first (about 100 bytes a cell; 0
+  /// turns the search off).
+  double passage_floor_m = 5e-4;
+  std::size_t passage_max_cells = 400000;
 };
 
 struct RouteStats {
@@ -50,6 +61,9 @@ struct RouteStats {
   std::size_t segment_checks = 0;
   std::size_t distance_queries = 0;
   std::size_t roadmap_queries = 0;  ///< of distance_queries, those spent building the roadmap
+  std::size_t passage_searches = 0;   ///< pairs of roadmap components the passage search tried to join
+  std::size_t passages_found = 0;
+  std::size_t passage_cells = 0;      ///< octree cells it classified (one distance query each)
 };
 
 class RouteMap {
