@@ -10,8 +10,6 @@
 #include "geometry/detail/passage_search.hpp"
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <atomic>
 #include <cmath>
 #include <functional>
@@ -235,7 +233,7 @@ class Roadmap {
       }
       ++stats.passage_searches;
       const detail::PassageResult found = search->connect(nodes_[j], nodes_[anchor]);
-      if (std::getenv("CFPLAN_PASSAGE_DEBUG")) std::fprintf(stderr, "passage %zu: outcome %d\n", j, static_cast<int>(found.outcome));
+      if (found.outcome == detail::PassageOutcome::kNoPassage) ++stats.passages_disproven;
       if (found.outcome != detail::PassageOutcome::kFound) continue;
       if (addChain(smooth(found.line), j, anchor)) {
         ++stats.passages_found;
@@ -243,10 +241,6 @@ class Roadmap {
       }
     }
     if (search) stats.passage_cells = search->cellCount();
-    if (search && std::getenv("CFPLAN_PASSAGE_DEBUG")) {
-      std::fprintf(stderr, "passages: %zu searches, %zu found, %zu cells, %zu iterations, %zu expansions\n", stats.passage_searches,
-                   stats.passages_found, search->cellCount(), search->iterations(), search->expansions());
-    }
   }
 
   bool free(std::size_t i, std::size_t j, Counters& c) const {

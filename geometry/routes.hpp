@@ -63,6 +63,7 @@ struct RouteStats {
   std::size_t roadmap_queries = 0;  ///< of distance_queries, those spent building the roadmap
   std::size_t passage_searches = 0;   ///< pairs of roadmap components the passage search tried to join
   std::size_t passages_found = 0;
+  std::size_t passages_disproven = 0;  ///< shown not to exist (no free point joins them)
   std::size_t passage_cells = 0;      ///< octree cells it classified (one distance query each)
 };
 

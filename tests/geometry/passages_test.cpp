@@ -17,6 +17,16 @@ constexpr double kSampleStep = 5e-4;
 /// Below the distance queries' error bound this is rounding, not a collision.
 constexpr double kDistanceTolerance = 1e-7;
 
+/// The defaults, and a roadmap that only the passage search can complete (no free samples,
+/// no repair rounds, bounding-box nodes 1 m off every obstacle: never in an opening).
+std::vector<RouteOptions> defaultAndStarved() {
+  RouteOptions starved;
+  starved.free_samples = 0;
+  starved.repair_rounds = 0;
+  starved.bounds_margin_m = 1.0;
+  return {RouteOptions{}, starved};
+}
+
 BoxShape box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
   BoxShape b;
   b.center_W = 0.5 * (lo + hi);
@@ -84,16 +94,21 @@ TEST(Passages, AWindowInAWallIsFlownThrough) {
   addWall(world, -2.5, 2.5, -0.5, 3.5, {{0.55, 1.05, 1.2, 1.8}}, "wall");
   const Workspace ws{{-2, -2, 0}, {2, 2, 3}};
   const std::vector<Eigen::Vector3d> points = {{-1, -1.5, 1.0}, {-0.8, 1.5, 1.3}};
-  for (double inflation : {kRequired, kRequired + kRouteMargin}) {
-    const RouteMap routes = buildRoutes(world, points, inflation, ws);
-    ASSERT_TRUE(routes.reachable(0, 1)) << "inflation " << inflation;
-    expectCertifiedRoute(world, routes, 0, 1, points, ws, inflation);
-    const Eigen::Vector3d x = crossing(routes.path(0, 1));
-    EXPECT_GT(x.x(), 0.55 + inflation - 1e-9);
-    EXPECT_LT(x.x(), 1.05 - inflation + 1e-9);
-    // No staircase: not much longer than through the window's centre.
-    const Eigen::Vector3d centre(0.8, 0, 1.5);
-    EXPECT_LE(routes.distance(0, 1), 1.05 * ((centre - points[0]).norm() + (points[1] - centre).norm()));
+  for (const RouteOptions& options : defaultAndStarved()) {
+    for (double inflation : {kRequired, kRequired + kRouteMargin}) {
+      const RouteMap routes = buildRoutes(world, points, inflation, ws, options);
+      ASSERT_TRUE(routes.reachable(0, 1)) << "inflation " << inflation;
+      if (options.free_samples == 0) {
+        EXPECT_EQ(routes.stats().passages_found, 1u);
+      }
+      expectCertifiedRoute(world, routes, 0, 1, points, ws, inflation);
+      const Eigen::Vector3d x = crossing(routes.path(0, 1));
+      EXPECT_GT(x.x(), 0.55 + inflation - 1e-9);
+      EXPECT_LT(x.x(), 1.05 - inflation + 1e-9);
+      // No staircase: not much longer than through the window's centre.
+      const Eigen::Vector3d centre(0.8, 0, 1.5);
+      EXPECT_LE(routes.distance(0, 1), 1.05 * ((centre - points[0]).norm() + (points[1] - centre).norm()));
+    }
   }
 }
 
@@ -104,10 +119,15 @@ TEST(Passages, ADoorFromTheFloor) {
   world.addBox(box({-2.5, -2.5, -0.5}, {2.5, 2.5, 0.0}), "floor");
   const Workspace ws{{-2, -2, kRequired}, {2, 2, 2.5}};
   const std::vector<Eigen::Vector3d> points = {{1.5, -1.2, 1.5}, {1.2, 1.4, 0.4}};
-  const RouteMap routes = buildRoutes(world, points, kRequired, ws);
-  ASSERT_TRUE(routes.reachable(0, 1));
-  expectCertifiedRoute(world, routes, 0, 1, points, ws, kRequired);
-  EXPECT_LT(crossing(routes.path(0, 1)).z(), 2.0 - kRequired + 1e-9);
+  for (const RouteOptions& options : defaultAndStarved()) {
+    const RouteMap routes = buildRoutes(world, points, kRequired, ws, options);
+    ASSERT_TRUE(routes.reachable(0, 1));
+    if (options.free_samples == 0) {
+      EXPECT_EQ(routes.stats().passages_found, 1u);
+    }
+    expectCertifiedRoute(world, routes, 0, 1, points, ws, kRequired);
+    EXPECT_LT(crossing(routes.path(0, 1)).z(), 2.0 - kRequired + 1e-9);
+  }
 }
 
 TEST(Passages, AHorizontalSlot) {
@@ -116,9 +136,14 @@ TEST(Passages, AHorizontalSlot) {
   addWall(world, -2.5, 2.5, -0.5, 3.5, {{-0.6, 0.6, 1.35, 1.65}}, "wall");
   const Workspace ws{{-2, -2, 0.2}, {2, 2, 2.8}};
   const std::vector<Eigen::Vector3d> points = {{1.5, -1.5, 0.5}, {-1.5, 1.0, 2.5}};
-  const RouteMap routes = buildRoutes(world, points, kRequired, ws);
-  ASSERT_TRUE(routes.reachable(0, 1));
-  expectCertifiedRoute(world, routes, 0, 1, points, ws, kRequired);
+  for (const RouteOptions& options : defaultAndStarved()) {
+    const RouteMap routes = buildRoutes(world, points, kRequired, ws, options);
+    ASSERT_TRUE(routes.reachable(0, 1));
+    if (options.free_samples == 0) {
+      EXPECT_EQ(routes.stats().passages_found, 1u);
+    }
+    expectCertifiedRoute(world, routes, 0, 1, points, ws, kRequired);
+  }
 }
 
 TEST(Passages, AnLShapedCorridorUnderARoof) {
@@ -133,12 +158,17 @@ TEST(Passages, AnLShapedCorridorUnderARoof) {
   world.addBox(box({1.65, -0.15, lo}, {3, 3, hi}), "east");
   const Workspace ws{{-0.6, -0.6, 0.5}, {2.0, 2.6, 1.5}};
   const std::vector<Eigen::Vector3d> points = {{-0.5, 0, 1.0}, {1.5, 2.5, 1.0}};
-  const RouteMap routes = buildRoutes(world, points, kRequired, ws);
-  ASSERT_TRUE(routes.reachable(0, 1));
-  expectCertifiedRoute(world, routes, 0, 1, points, ws, kRequired);
-  // The corner is cut no closer than the inflation: two legs at least as long as via (1.5, 0).
-  const Eigen::Vector3d corner(1.5, 0, 1.0);
-  EXPECT_GE(routes.distance(0, 1), 0.95 * ((corner - points[0]).norm() + (points[1] - corner).norm()));
+  for (const RouteOptions& options : defaultAndStarved()) {
+    const RouteMap routes = buildRoutes(world, points, kRequired, ws, options);
+    ASSERT_TRUE(routes.reachable(0, 1));
+    if (options.free_samples == 0) {
+      EXPECT_EQ(routes.stats().passages_found, 1u);
+    }
+    expectCertifiedRoute(world, routes, 0, 1, points, ws, kRequired);
+    // The corner is cut no closer than the inflation: two legs at least as long as via (1.5, 0).
+    const Eigen::Vector3d corner(1.5, 0, 1.0);
+    EXPECT_GE(routes.distance(0, 1), 0.95 * ((corner - points[0]).norm() + (points[1] - corner).norm()));
+  }
 }
 
 TEST(Passages, ASmallMaze) {
@@ -184,11 +214,14 @@ TEST(Passages, ASmallMaze) {
   wallY(2, 2, 3, 2.5, "v2-2");  // 7-8
   const Workspace ws{{kRequired, kRequired, 0.8}, {3 - kRequired, 3 - kRequired, 1.2}};
   const std::vector<Eigen::Vector3d> points = {{0.4, 0.4, 1.0}, {2.6, 2.6, 1.0}, {0.5, 1.5, 1.0}};  // 0, 8, and room 3
-  const RouteMap routes = buildRoutes(world, points, kRequired, ws);
-  ASSERT_TRUE(routes.reachable(0, 1));
-  expectCertifiedRoute(world, routes, 0, 1, points, ws, kRequired);
-  // Room 3 has no door at all.
-  EXPECT_EQ(routes.unreachableFrom(0), std::vector<std::size_t>{2});
+  for (const RouteOptions& options : defaultAndStarved()) {
+    const RouteMap routes = buildRoutes(world, points, kRequired, ws, options);
+    ASSERT_TRUE(routes.reachable(0, 1));
+    expectCertifiedRoute(world, routes, 0, 1, points, ws, kRequired);
+    // Room 3 has no door at all.
+    EXPECT_EQ(routes.unreachableFrom(0), std::vector<std::size_t>{2});
+    EXPECT_EQ(routes.stats().passages_disproven, 1u);  // proven, not just missed
+  }
 }
 
 // The soundness and resolution pair: two windows 0.6 m high in one wall, one 5 mm narrower
@@ -202,7 +235,7 @@ TEST(Passages, AWindow5mmTooNarrowIsRefusedAndOne5mmWideEnoughIsFound) {
     addWall(world, -2.5, 2.5, 0, 3, {{-too_narrow / 2, too_narrow / 2, 1.2, 1.8}}, "wall");
     const RouteMap routes = buildRoutes(world, points, kRequired, ws);
     EXPECT_FALSE(routes.reachable(0, 1)) << "through a window 5 mm too narrow";
-    EXPECT_EQ(routes.stats().passage_searches, 1u);
+    EXPECT_EQ(routes.stats().passages_disproven, 1u);
   }
   {
     CollisionWorld world;
