@@ -2,7 +2,8 @@
 // 25 boxes tessellated into 1,200) = 158,000 triangles in a 20 x 20 x 4 m hall, and 100
 // waypoints. Times building the world, the routes / distance matrix (roadmap, 100 Dijkstra
 // searches, 4,950 shortcut routes) and the certified clearance of a trajectory along the
-// routes through the first 20 waypoints, then prints a per-stage table.
+// routes through the first 20 waypoints, then prints a per-stage table. Also the time to
+// build routes through each narrow passage of tests/geometry/passage_scenes.hpp.
 //   build/bench/bench_geometry
 #include <benchmark/benchmark.h>
 
@@ -11,6 +12,7 @@
 #include <random>
 
 #include "geometry/clearance.hpp"
+#include "geometry/passage_scenes.hpp"  // tests/geometry/
 #include "geometry/routes.hpp"
 #include "geometry/world.hpp"
 
@@ -115,6 +117,43 @@ void BM_StressClearanceCertificate(benchmark::State& state) {
   state.counters["satisfied"] = check.verdict == Verdict::kSatisfied;
 }
 BENCHMARK(BM_StressClearanceCertificate)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+std::vector<cfplan::testing::PassageScene> passageScenes() {
+  std::vector<cfplan::testing::PassageScene> scenes;
+  scenes.push_back(cfplan::testing::windowScene());
+  scenes.push_back(cfplan::testing::doorScene());
+  scenes.push_back(cfplan::testing::slotScene());
+  scenes.push_back(cfplan::testing::corridorScene());
+  scenes.push_back(cfplan::testing::mazeScene());
+  scenes.push_back(cfplan::testing::millimetreScene(false));
+  scenes.push_back(cfplan::testing::millimetreScene(true));
+  return scenes;
+}
+
+/// Routes through each narrow passage (tests/geometry/passages_test.cpp), with the default
+/// options and with a roadmap only the passage search can complete.
+void BM_PassageRoutes(benchmark::State& state) {
+  const auto scenes = passageScenes();
+  const auto& scene = scenes[static_cast<std::size_t>(state.range(0))];
+  RouteOptions options;
+  if (state.range(1) == 1) {
+    options.free_samples = 0;
+    options.repair_rounds = 0;
+    options.bounds_margin_m = 1.0;
+  }
+  RouteStats stats;
+  bool reachable = false;
+  for (auto _ : state) {
+    RouteMap routes = buildRoutes(scene.world, scene.points, cfplan::testing::kPassageRequired, scene.workspace, options);
+    stats = routes.stats();
+    reachable = routes.reachable(0, 1);
+  }
+  state.SetLabel(scene.name + (state.range(1) == 1 ? ", starved" : ""));
+  state.counters["reachable"] = reachable;
+  state.counters["cells"] = static_cast<double>(stats.passage_cells);
+  state.counters["queries"] = static_cast<double>(stats.distance_queries);
+}
+BENCHMARK(BM_PassageRoutes)->ArgsProduct({{0, 1, 2, 3, 4, 5, 6}, {0, 1}})->Unit(benchmark::kMillisecond)->Iterations(1);
 
 /// One pass through the stages with wall-clock times, as the solve pipeline would run them.
 void printStageTable() {
