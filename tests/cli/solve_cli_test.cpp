@@ -32,6 +32,25 @@ class SolveCli : public ::testing::Test {
   fs::path dir_;
 };
 
+// The roadmap's samples miss the window; the passage search finds it (exit 3 before).
+TEST_F(SolveCli, FliesThroughAWindowInAWall) {
+  auto r = runCfplan("solve --json missions/window.yaml -o '" + path("out") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(doc["feasible"].get<bool>());
+  auto c = runCfplan("check --quiet --mission missions/window.yaml '" + path("out") + "/window.csv'");
+  EXPECT_EQ(c.exit_code, 0) << c.err;
+  // A vehicle that does not fit through it: unreachable (exit 3), not a route through the wall.
+  std::ifstream in(std::string(CFPLAN_SOURCE_DIR) + "/missions/window.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string preset = "vehicle: cf21";
+  text.replace(text.find(preset), preset.size(), "vehicle: {preset: cf21, radius: 0.2}");
+  write("wide.yaml", text);
+  auto wide = runCfplan("solve '" + path("wide.yaml") + "' -o '" + path("wide") + "'");
+  EXPECT_EQ(wide.exit_code, 3) << wide.err;
+  EXPECT_NE(wide.err.find("no collision-free route reaches waypoint 'behind'"), std::string::npos) << wide.err;
+}
+
 TEST_F(SolveCli, SolvesTheFigureEightIntoCertifiedOutputsOfEveryFormat) {
   auto r = runCfplan("solve --json missions/figure8.yaml -o '" + path("out") + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
