@@ -14,9 +14,11 @@
 // What the answer means:
 // - found: a polyline through cells whose centres are free, every leg certified by the
 //   roadmap's own edge test (the caller adds them as roadmap edges after the same test);
-// - no passage: no chain of free or splittable mixed cells joins the points. Blocked cells
-//   hold no free point, so when no cell at the floor size was left out this is a proof;
-//   otherwise the passage, if any, is narrower than the floor resolves (see RouteOptions);
+// - no passage: no chain of cells that are not blocked joins the points within the region.
+//   Blocked cells hold no free point, so this is a proof (reported only when no undecided
+//   cell at the stage's floor and no failed leg was left out);
+// - below floor: none found down to the floor; a passage, if any, is narrower than the
+//   floor resolves (see RouteOptions::passage_floor_m);
 // - budget: the cell budget ran out first.
 #include <array>
 #include <cstddef>
