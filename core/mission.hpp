@@ -122,7 +122,9 @@ enum class OrderMode {
 
 /// Genetic-algorithm settings (`solver.tsp`).
 struct TspSettings {
-  double time_limit_s = 2.0;
+  /// A safety net, like the trajectory's: the stagnation rule ends the search (same mission
+  /// and seed, same order), and a run cut by this clock may differ (solve warns).
+  double time_limit_s = 60.0;
   int population = 0;                  ///< 0 = chosen from the problem size
   int max_generations = 0;             ///< 0 = until stagnation or the time limit
   int stagnation_generations = 0;      ///< 0 = chosen from the problem size

@@ -35,6 +35,13 @@ Ordering orderWaypoints(const Mission& mission, const MissionWorld& world, std::
   Ordering ordering;
   for (std::size_t node : tour.order) ordering.order.push_back(node - 1);
   ordering.length_m = tour.length_m;
+  if (tour.termination == solvers::TspTermination::kTimeLimit) {
+    std::ostringstream m;
+    m << mission.file << ": solver.tsp.time_limit: the waypoint order was cut by the clock after " << tour.generations
+      << " generations (" << mission.solver.tsp.time_limit_s
+      << " s) before the search stagnated; another run may give another order. Raise the limit for reproducible outputs";
+    ordering.warnings.push_back(m.str());
+  }
   return ordering;
 }
 

@@ -39,6 +39,7 @@ Plan planMission(const Mission& mission, const PlanOptions& options) {
 
   say("ordering waypoints");
   plan.ordering = orderWaypoints(mission, world, options.seed);
+  plan.warnings.insert(plan.warnings.end(), plan.ordering.warnings.begin(), plan.ordering.warnings.end());
   plan.times.order_s = since(t0);
   refuseImpossibleFlight(mission, plan.ordering);
 

@@ -47,6 +47,7 @@ struct MissionWorld {
 struct Ordering {
   std::vector<std::size_t> order;  ///< indices into mission.waypoints, in flight order
   double length_m = 0.0;           ///< route length start -> order -> finish
+  std::vector<std::string> warnings;  ///< a search cut by the clock
 };
 
 /// Stage 3: the knots the trajectory passes through.
