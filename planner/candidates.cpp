@@ -11,8 +11,8 @@ namespace {
 
 const char* backendName(TrajectoryBackend b) { return b == TrajectoryBackend::kIpopt ? "Ipopt" : "NLopt"; }
 
-// The options of the fastest NLP for a mission: its limits, the workspace shrunk by the
-// vehicle's radius and clearance, the backend and the iteration budget.
+}  // namespace
+
 solvers::FastestOptions fastestOptions(const Mission& mission) {
   const TrajectorySettings& ts = mission.solver.trajectory;
   solvers::FastestOptions fo;
@@ -32,9 +32,8 @@ solvers::FastestOptions fastestOptions(const Mission& mission) {
   return fo;
 }
 
-// Pieces per NLP when the flight is longer than solver.trajectory.nlp_max_knots: small
-// enough that each window converges within its budget in well under a second.
-constexpr std::size_t kWindowPieces = 40;
+namespace {
+
 // The compressed table stores control points in millimetres, so a piece of T seconds has
 // its jerk rounded by about 0.2 m / T^3 per millimetre: below half a second that breaks
 // the certificate's 5 m/s^3 join tolerance, and slowing the runs afterwards costs more

@@ -14,6 +14,15 @@ namespace cfplan::planner {
 /// limit_margin. Verdicts only; peaks are refined once, in the verification.
 solvers::FeasibilityOracle certifiedOracle(const Mission& mission);
 
+/// The options of the fastest NLP for a mission: its limits, the workspace shrunk by the
+/// vehicle's radius and clearance, the backend and the iteration budget.
+solvers::FastestOptions fastestOptions(const Mission& mission);
+
+/// Pieces per NLP when the flight is longer than solver.trajectory.nlp_max_knots, and when
+/// a chosen flight is polished run by run: small enough that each window converges within
+/// its budget in well under a second.
+inline constexpr std::size_t kWindowPieces = 40;
+
 /// Every candidate the mission's objective allows, each stretched until `oracle` accepts
 /// it, shortest flight first; empty when none certifies. Fallbacks (an optimiser that was
 /// skipped or stopped early) are added to `warnings`.

@@ -59,6 +59,49 @@ void splitPieces(std::vector<solvers::Knot>& knots, std::vector<std::size_t> pie
   }
 }
 
+// A flight with rests inside (holds, blob hand-overs) is polished run by run once it is
+// chosen: each run between rests is then a small NLP of its own with a budget of its own,
+// which the whole NLP's budget may not have reached (inventory: 128.6 -> 128.1 s). The
+// polished flight is kept only when it certifies, keeps its clearance and is shorter; a
+// run that does not certify keeps the chosen one's.
+void polishRuns(const Mission& mission, const solvers::MinSnapProblem& snap, const solvers::FeasibilityOracle& oracle,
+                const MissionWorld& world, solvers::StretchResult& chosen, std::string& optimiser, const ProgressFn& progress) {
+  if (mission.solver.trajectory.objective != TrajectoryObjective::kFastest || mission.solver.trajectory.nlp_max_knots == 0) return;
+  if (solvers::restDelimitedRuns(snap).size() < 2) return;
+  if (progress) progress("polishing the runs between rests");
+  solvers::WindowedOptions wo;
+  wo.fastest = fastestOptions(mission);
+  wo.window_pieces = kWindowPieces;
+  // The chosen flight is certified at the mission's margin, which is looser than the NLP's
+  // own sampling margin: the runs aim at the certified one, or none would be faster.
+  wo.fastest.limit_margin = 1.0 - mission.solver.trajectory.limit_margin;
+  const solvers::TimeAllocationResult polished = solvers::allocateTimeFastestWindowed(snap, chosen.durations_s, chosen.knot_states, wo);
+  solvers::StretchResult s = solvers::stretchEachRunUntilFeasible(snap, polished.durations_s, polished.knot_states, oracle, {}, &chosen);
+  if (!s.feasible) return;
+  if (world.world) {
+    // A run that came too close keeps the chosen flight's (the rests join them exactly).
+    const Clearance c = clearanceOf(snap, s, *world.world, mission.requiredClearance_m());
+    for (const solvers::PieceRange& run : solvers::restDelimitedRuns(snap)) {
+      const bool hit = std::any_of(c.colliding_pieces.begin(), c.colliding_pieces.end(),
+                                   [&](std::size_t piece) { return piece >= run.first && piece < run.end; });
+      if (!hit) continue;
+      std::copy(chosen.durations_s.begin() + static_cast<std::ptrdiff_t>(run.first),
+                chosen.durations_s.begin() + static_cast<std::ptrdiff_t>(run.end),
+                s.durations_s.begin() + static_cast<std::ptrdiff_t>(run.first));
+      std::copy(chosen.knot_states.begin() + static_cast<std::ptrdiff_t>(run.first),
+                chosen.knot_states.begin() + static_cast<std::ptrdiff_t>(run.end) + 1,
+                s.knot_states.begin() + static_cast<std::ptrdiff_t>(run.first));
+    }
+    s.trajectory = snap.buildTrajectory(s.durations_s, s.knot_states);
+    const Clearance again = clearanceOf(snap, s, *world.world, mission.requiredClearance_m());
+    if (!again.clear || !again.colliding_pieces.empty()) return;
+  }
+  if (s.trajectory.duration_s() >= chosen.trajectory.duration_s() - 1e-9 || oracle(s.trajectory) > 1.0) return;
+  s.scale *= chosen.scale;
+  chosen = std::move(s);
+  optimiser += ", polished run by run (" + polished.summary.message + ")";
+}
+
 // The runs between rests (solvers::restDelimitedRuns) that hold one of `times`, by the
 // flight time their pieces span; a time on a join between runs names both.
 std::vector<std::size_t> runsAt(const std::vector<double>& times, const std::vector<solvers::PieceRange>& runs,
@@ -196,6 +239,7 @@ OptimisedTrajectory optimiseTrajectory(const Mission& mission, KnotPlan knots, c
       break;
     }
     if (found) {
+      polishRuns(mission, snap, oracle, world, chosen, out.optimiser, progress);
       slowForFirmwareTables(mission, snap, oracle, chosen, out.optimiser, progress);
       break;
     }
