@@ -218,10 +218,13 @@ class Roadmap {
     if (anchor >= mission_points) return;
     std::vector<std::size_t> comp = components();
     std::optional<detail::PassageSearch> search;
-    std::vector<bool> tried(nodes_.size(), false);  // by component: its points are all alike
+    // One search per component (its points are all alike); components are renumbered as
+    // chains join them, so they are remembered by a point.
+    std::vector<std::size_t> tried;
     for (std::size_t j = anchor + 1; j < mission_points; ++j) {
-      if (clearance_[j] <= 0 || comp[j] == comp[anchor] || tried[comp[j]]) continue;
-      tried[comp[j]] = true;
+      if (clearance_[j] <= 0 || comp[j] == comp[anchor]) continue;
+      if (std::any_of(tried.begin(), tried.end(), [&](std::size_t k) { return comp[k] == comp[j]; })) continue;
+      tried.push_back(j);
       if (!search) {
         detail::PassageOptions po;
         po.floor_m = o_.passage_floor_m;

@@ -134,6 +134,17 @@ TEST(Passages, AWindow5mmTooNarrowIsRefusedAndOne5mmWideEnoughIsFound) {
   EXPECT_LT(x.x(), 1.2 + 2 * kRequired + 0.005 - kRequired + 1e-9);
 }
 
+TEST(Passages, JoinEachStrandedGroupOfPoints) {
+  // In the maze, points 1 and 3 in the closed room 3, points 2 and 4 in the north-east room:
+  // the groups alternate, so components are renumbered between the searches.
+  PassageScene s = testing::mazeScene();
+  s.points = {{0.4, 0.4, 1.0}, {0.5, 1.5, 1.0}, {2.6, 2.6, 1.0}, {0.6, 1.4, 1.0}, {2.5, 2.4, 1.1}};
+  const RouteMap routes = buildRoutes(s.world, s.points, kRequired, s.workspace, defaultAndStarved().back());
+  EXPECT_EQ(routes.unreachableFrom(0), (std::vector<std::size_t>{1, 3}));
+  for (std::size_t j : {2u, 4u}) expectCertifiedRoute(s.world, routes, 0, j, s.points, s.workspace, kRequired);
+  EXPECT_EQ(routes.stats().passages_disproven, 1u);
+}
+
 TEST(Passages, AreTheSameForTheSameInput) {
   PassageScene s = testing::windowScene();
   s.points.emplace_back(1.5, 1.0, 0.5);
