@@ -44,7 +44,21 @@ MissionWorld prepareWorld(const Mission& mission, std::uint64_t seed) {
   geometry::RouteOptions ro;
   ro.seed = seed;
   mw.routes = geometry::buildRoutes(*mw.world, route_points, required + std::max(0.0, margin), interior, ro);
-  const std::vector<std::size_t> lost = mw.routes->unreachableFrom(0);
+  std::vector<std::size_t> lost = mw.routes->unreachableFrom(0);
+  if (!lost.empty() && margin > 0.0) {
+    // The vehicle fits where radius + clearance fit: a passage that leaves no room for the
+    // margin is flown with the bare requirement (the curve then meets it through more
+    // repair knots, or by stopping at the route's corners).
+    geometry::RouteMap bare = geometry::buildRoutes(*mw.world, route_points, required, interior, ro);
+    if (bare.unreachableFrom(0).empty()) {
+      std::ostringstream m;
+      m << mission.file << ": clearance: a passage leaves less than the routes' margin of " << margin
+        << " m beyond radius + clearance; the route through it keeps exactly " << required << " m from the obstacles";
+      mw.warnings.push_back(m.str());
+      mw.routes = std::move(bare);
+      lost.clear();
+    }
+  }
   if (!lost.empty()) {
     std::string names;
     for (std::size_t node : lost) {

@@ -50,6 +50,18 @@ TEST_F(SolveCli, FliesThroughAWindowInAWall) {
   auto wide = runCfplan("solve '" + path("wide.yaml") + "' -o '" + path("wide") + "'");
   EXPECT_EQ(wide.exit_code, 3) << wide.err;
   EXPECT_NE(wide.err.find("no collision-free route reaches waypoint 'behind'"), std::string::npos) << wide.err;
+  // One that fits with 2 cm to spare on each side, less than the routes' 5 cm margin: flown
+  // with the bare clearance, with a warning, and certified.
+  text.replace(text.find("radius: 0.2}"), std::string("radius: 0.2}").size(), "radius: 0.18}");
+  write("snug.yaml", text);
+  auto snug = runCfplan("solve --json '" + path("snug.yaml") + "' -o '" + path("snug") + "'");
+  ASSERT_EQ(snug.exit_code, 0) << snug.err << snug.out;
+  const auto snug_doc = nlohmann::json::parse(snug.out);
+  EXPECT_TRUE(snug_doc["feasible"].get<bool>());
+  EXPECT_GE(snug_doc["min_clearance_m"].get<double>(), 0.05 - 1e-9);
+  EXPECT_NE(snug_doc["warnings"].dump().find("margin"), std::string::npos) << snug_doc["warnings"].dump();
+  auto snug_check = runCfplan("check --quiet --mission '" + path("snug.yaml") + "' '" + path("snug") + "/window.csv'");
+  EXPECT_EQ(snug_check.exit_code, 0) << snug_check.err;
 }
 
 TEST_F(SolveCli, SolvesTheFigureEightIntoCertifiedOutputsOfEveryFormat) {
