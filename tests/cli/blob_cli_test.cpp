@@ -13,6 +13,7 @@
 
 #include "core/atomic_file.hpp"
 #include "support/run_binary.hpp"
+#include "support/temp_dir.hpp"
 
 namespace cfplan {
 namespace {
@@ -44,17 +45,12 @@ std::string shuttleCsv(int pieces) {
   return s.str();
 }
 
-class BlobCli : public ::testing::Test {
+class BlobCli : public testing::TempDirTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("cfplan-blob-cli-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    TempDirTest::SetUp();
     writeFileAtomically(path("shuttle.csv"), shuttleCsv(40));  // 5280 poly4d bytes: 15 + 15 + 10
   }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
   /// Quoted for the shell (appended: GCC 12 gives a false -Wrestrict for "'" + path here).
   std::string q(const std::string& name) const {
     std::string quoted(1, '\'');
@@ -70,7 +66,6 @@ class BlobCli : public ::testing::Test {
     edit(doc);
     writeFileAtomically(path("out/s.poly4d.manifest.json"), doc.dump(1));
   }
-  fs::path dir_;
 };
 
 TEST_F(BlobCli, OneExportPerFormatGivesTwoManifestsThatDoNotCollide) {

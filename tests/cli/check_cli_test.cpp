@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "support/run_binary.hpp"
+#include "support/temp_dir.hpp"
 
 namespace cfplan {
 namespace {
@@ -36,20 +37,14 @@ std::string lineCsv(double L, double T) {
   return s.str();
 }
 
-class CheckCli : public ::testing::Test {
+class CheckCli : public testing::TempDirTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("cfplan-check-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
+    TempDirTest::SetUp();
     write("slow.csv", lineCsv(2.0, 6.0));   // peak 0.73 m/s
     write("fast.csv", lineCsv(2.0, 1.0));   // peak 4.4 m/s, 15 m/s^2
     write("broken.csv", "duration,x^0\n1.0,2,3\n");
   }
-  void TearDown() override { fs::remove_all(dir_); }
-  void write(const std::string& name, const std::string& text) { std::ofstream(dir_ / name) << text; }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
 };
 
 TEST_F(CheckCli, FeasibleFileExitsZeroAndReportsEveryCheck) {

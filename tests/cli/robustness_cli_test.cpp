@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "support/run_binary.hpp"
+#include "support/temp_dir.hpp"
 
 namespace cfplan {
 namespace {
@@ -20,22 +21,8 @@ namespace fs = std::filesystem;
 using testing::runCfplan;
 using testing::slurp;
 
-class RobustnessCli : public ::testing::Test {
+class RobustnessCli : public testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("cfplan-robust-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& bytes) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << bytes;
-    return p.string();
-  }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
 };
 
 const std::string kMissionTail = "cfplan: 1\nstart: {position: [0, 0, 0.5]}\nwaypoints:\n  - {id: a, position: [1, 0, 1]}\n";

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "support/run_binary.hpp"
+#include "support/temp_dir.hpp"
 
 namespace cfplan {
 namespace {
@@ -41,24 +42,19 @@ std::string lineCsv(double L, double T, double z) {
   return s.str();
 }
 
-class SimulateCli : public ::testing::Test {
+class SimulateCli : public testing::TempDirTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("cfplan-simulate-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
+    TempDirTest::SetUp();
     write("slow.csv", lineCsv(1.5, 3.0, 1.0));   // peak 1.1 m/s
     write("ground.csv", lineCsv(1.5, 3.0, 0.0)); // the same at z = 0: fly it with --offset
     write("broken.csv", "duration,x^0\n1.0,2,3\n");
   }
-  void TearDown() override { fs::remove_all(dir_); }
-  void write(const std::string& name, const std::string& text) { std::ofstream(dir_ / name) << text; }
   std::string path(const std::string& name) const {
     std::string quoted(1, '\'');
     quoted.append((dir_ / name).string()).push_back('\'');
     return quoted;
   }
-  fs::path dir_;
 };
 
 TEST_F(SimulateCli, SlowLineIsTrackedWithEveryFigure) {

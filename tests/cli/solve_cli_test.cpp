@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "support/run_binary.hpp"
+#include "support/temp_dir.hpp"
 
 namespace cfplan {
 namespace {
@@ -20,17 +21,8 @@ namespace fs = std::filesystem;
 using testing::runCfplan;
 using testing::slurp;
 
-class SolveCli : public ::testing::Test {
+class SolveCli : public testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("cfplan-solve-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  void write(const std::string& name, const std::string& text) { std::ofstream(dir_ / name) << text; }
-  fs::path dir_;
 };
 
 // The roadmap's samples miss the window; the passage search finds it (exit 3 before).

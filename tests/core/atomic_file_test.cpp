@@ -9,35 +9,20 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "support/temp_dir.hpp"
 
 namespace cfplan {
 namespace {
 
 namespace fs = std::filesystem;
 
-class AtomicFile : public ::testing::Test {
+class AtomicFile : public testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("cfplan-atomic-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  void write(const std::string& name, const std::string& text) { std::ofstream(dir_ / name) << text; }
-  std::string read(const std::string& name) const {
-    std::ifstream in(dir_ / name);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
   std::set<std::string> names() const {
     std::set<std::string> out;
     for (const auto& e : fs::directory_iterator(dir_)) out.insert(e.path().filename().string());
     return out;
   }
-  fs::path dir_;
 };
 
 TEST_F(AtomicFile, CommitReplacesEveryStagedFileAndRemovesTheStaleOnes) {

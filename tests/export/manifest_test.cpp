@@ -13,26 +13,22 @@
 #include "export/c_header.hpp"
 #include "export/trajectory_io.hpp"
 #include "support.hpp"
+#include "support/temp_dir.hpp"
 
 namespace cfplan::firmware {
 namespace {
 
 namespace fs = std::filesystem;
 
-class Manifest : public ::testing::Test {
+class Manifest : public testing::TempDirTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("cfplan_manifest_test_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    TempDirTest::SetUp();
     std::mt19937_64 rng(21);
     flight_ = test::randomTrajectoryWithRests(rng, 45, 5);
     writeTrajectoryFile(path("f.poly4d"), flight_, OutputFormat::kPoly4d, {});
     manifest_ = path("f.poly4d.manifest.json");
   }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
 
   /// Rewrites the manifest with `edit` applied and returns the error message of reading it.
   std::string tampered(const std::function<void(nlohmann::json&)>& edit) {
@@ -47,7 +43,6 @@ class Manifest : public ::testing::Test {
     return "(no error)";
   }
 
-  fs::path dir_;
   Trajectory flight_;
   std::string manifest_;
 };

@@ -13,23 +13,15 @@
 #include "support.hpp"
 
 #include <unistd.h>
+#include "support/temp_dir.hpp"
 
 namespace cfplan::firmware {
 namespace {
 
 namespace fs = std::filesystem;
 
-class TrajectoryFiles : public ::testing::Test {
+class TrajectoryFiles : public testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("cfplan_io_test_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
 };
 
 TEST(TrajectoryIo, FormatComesFromTheExtension) {
