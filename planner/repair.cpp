@@ -59,15 +59,15 @@ void splitPieces(std::vector<solvers::Knot>& knots, std::vector<std::size_t> pie
   }
 }
 
-// A flight with rests inside (holds, blob hand-overs) is polished run by run once it is
-// chosen: each run between rests is then a small NLP of its own with a budget of its own,
-// which the whole NLP's budget may not have reached (inventory: 128.6 -> 128.1 s). The
+// The chosen flight is polished run by run: each run between rests (holds, blob
+// hand-overs) is a small NLP of its own with a budget of its own, which the whole NLP's
+// budget may not have reached, aiming at the certified margin rather than the NLP's
+// sampling margin (inventory: 128.6 -> 127.5 s, figure8: 6.018 -> 6.001 s). The
 // polished flight is kept only when it certifies, keeps its clearance and is shorter; a
 // run that does not certify keeps the chosen one's.
 void polishRuns(const Mission& mission, const solvers::MinSnapProblem& snap, const solvers::FeasibilityOracle& oracle,
                 const MissionWorld& world, solvers::StretchResult& chosen, std::string& optimiser, const ProgressFn& progress) {
   if (mission.solver.trajectory.objective != TrajectoryObjective::kFastest || mission.solver.trajectory.nlp_max_knots == 0) return;
-  if (solvers::restDelimitedRuns(snap).size() < 2) return;
   if (progress) progress("polishing the runs between rests");
   solvers::WindowedOptions wo;
   wo.fastest = fastestOptions(mission);
