@@ -3,6 +3,8 @@
 // among 50 mesh obstacles with more than 100,000 triangles. Prints per-stage times, the
 // flight time against the route length / speed limit, and the certified peaks.
 //   build/bench/bench_solve [--skip-stress]
+#include <sys/resource.h>
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -98,6 +100,9 @@ double run(const std::string& path, bool csv_only = false) {
     std::printf("%-16s %4zu %4zu %8.1f %7.2f %6.3f %6.3f %6.3f %7.3f %6.3f %7.3f  %s\n", mission.name.c_str(),
                 mission.waypoints.size(), plan.trajectory().size(), plan.trajectory().duration_s(), ratio, read_s, t.routes_s,
                 t.order_s - t.routes_s, t.trajectory_s, t.verify_s, read_s + t.total_s, plan.optimised.optimiser.c_str());
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);  // the process's peak so far: missions run smallest first
+    std::printf("%*speak memory %.0f MB\n", 22, "", static_cast<double>(usage.ru_maxrss) / 1024.0);
     if (plan.optimised.knots.handover_stops > 0) std::printf("%*s%zu stops added for blob hand-overs at rest\n", 22, "", plan.optimised.knots.handover_stops);
     for (const auto& c : plan.certificate.report.checks) {
       if (c.name == "continuity" || c.name == "workspace") continue;
