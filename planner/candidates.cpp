@@ -44,6 +44,11 @@ constexpr double kCompressedPieceFloor_s = 0.5;
 
 }  // namespace
 
+double windowedPieceFloor_s(const Mission& mission, double floor_s) {
+  const auto& f = mission.output.formats;
+  return std::find(f.begin(), f.end(), OutputFormat::kCompressed) != f.end() ? std::max(floor_s, kCompressedPieceFloor_s) : floor_s;
+}
+
 // The certified checker as the stretch search's oracle: the worst peak-to-limit ratio,
 // above 1 for anything not proven. Uses verdict-only checking (fast); peaks are refined
 // once at the end.
@@ -128,10 +133,7 @@ std::vector<Candidate> trajectoryCandidates(const Mission& mission, const solver
       solvers::WindowedOptions wo;
       wo.fastest = fastestOptions(mission);
       wo.window_pieces = kWindowPieces;
-      if (std::find(mission.output.formats.begin(), mission.output.formats.end(), OutputFormat::kCompressed) !=
-          mission.output.formats.end()) {
-        wo.fastest.min_duration_s = kCompressedPieceFloor_s;
-      }
+      wo.fastest.min_duration_s = windowedPieceFloor_s(mission, wo.fastest.min_duration_s);
       const Candidate start = *std::min_element(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
         return a.result.trajectory.duration_s() < b.result.trajectory.duration_s();
       });

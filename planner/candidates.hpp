@@ -23,6 +23,10 @@ solvers::FastestOptions fastestOptions(const Mission& mission);
 /// its budget in well under a second.
 inline constexpr std::size_t kWindowPieces = 40;
 
+/// The shortest piece the windowed NLP may make: `floor_s`, or half a second when the
+/// mission writes compressed tables (whose millimetre rounding breaks shorter pieces).
+double windowedPieceFloor_s(const Mission& mission, double floor_s);
+
 /// Every candidate the mission's objective allows, each stretched until `oracle` accepts
 /// it, shortest flight first; empty when none certifies. Fallbacks (an optimiser that was
 /// skipped or stopped early) are added to `warnings`.

@@ -65,19 +65,24 @@ void splitPieces(std::vector<solvers::Knot>& knots, std::vector<std::size_t> pie
 // sampling margin (inventory: 128.6 -> 127.5 s, figure8: 6.018 -> 6.001 s). The
 // polished flight is kept only when it certifies, keeps its clearance and is shorter; a
 // run that does not certify keeps the chosen one's.
-void polishRuns(const Mission& mission, const solvers::MinSnapProblem& snap, const solvers::FeasibilityOracle& oracle,
+// Returns whether it changed the flight.
+bool polishRuns(const Mission& mission, const solvers::MinSnapProblem& snap, const solvers::FeasibilityOracle& oracle,
                 const MissionWorld& world, solvers::StretchResult& chosen, std::string& optimiser, const ProgressFn& progress) {
-  if (mission.solver.trajectory.objective != TrajectoryObjective::kFastest || mission.solver.trajectory.nlp_max_knots == 0) return;
+  const TrajectorySettings& ts = mission.solver.trajectory;
+  if (ts.objective != TrajectoryObjective::kFastest || ts.nlp_max_knots == 0) return false;
   if (progress) progress("polishing the runs between rests");
   solvers::WindowedOptions wo;
   wo.fastest = fastestOptions(mission);
   wo.window_pieces = kWindowPieces;
   // The chosen flight is certified at the mission's margin, which is looser than the NLP's
   // own sampling margin: the runs aim at the certified one, or none would be faster.
-  wo.fastest.limit_margin = 1.0 - mission.solver.trajectory.limit_margin;
+  wo.fastest.limit_margin = 1.0 - ts.limit_margin;
+  if (snap.knotCount() > static_cast<std::size_t>(ts.nlp_max_knots)) {
+    wo.fastest.min_duration_s = windowedPieceFloor_s(mission, wo.fastest.min_duration_s);
+  }
   const solvers::TimeAllocationResult polished = solvers::allocateTimeFastestWindowed(snap, chosen.durations_s, chosen.knot_states, wo);
   solvers::StretchResult s = solvers::stretchEachRunUntilFeasible(snap, polished.durations_s, polished.knot_states, oracle, {}, &chosen);
-  if (!s.feasible) return;
+  if (!s.feasible) return false;
   if (world.world) {
     // A run that came too close keeps the chosen flight's (the rests join them exactly).
     const Clearance c = clearanceOf(snap, s, *world.world, mission.requiredClearance_m());
@@ -94,12 +99,13 @@ void polishRuns(const Mission& mission, const solvers::MinSnapProblem& snap, con
     }
     s.trajectory = snap.buildTrajectory(s.durations_s, s.knot_states);
     const Clearance again = clearanceOf(snap, s, *world.world, mission.requiredClearance_m());
-    if (!again.clear || !again.colliding_pieces.empty()) return;
+    if (!again.clear || !again.colliding_pieces.empty()) return false;
   }
-  if (s.trajectory.duration_s() >= chosen.trajectory.duration_s() - 1e-9 || oracle(s.trajectory) > 1.0) return;
+  if (s.trajectory.duration_s() >= chosen.trajectory.duration_s() - 1e-9 || oracle(s.trajectory) > 1.0) return false;
   s.scale *= chosen.scale;
   chosen = std::move(s);
   optimiser += ", polished run by run (" + polished.summary.message + ")";
+  return true;
 }
 
 // The runs between rests (solvers::restDelimitedRuns) that hold one of `times`, by the
@@ -239,8 +245,19 @@ OptimisedTrajectory optimiseTrajectory(const Mission& mission, KnotPlan knots, c
       break;
     }
     if (found) {
-      polishRuns(mission, snap, oracle, world, chosen, out.optimiser, progress);
+      // Polishing moves the pieces, and the firmware tables' rounding may then cost more
+      // than it gained: the shorter flight after the slowing wins.
+      solvers::StretchResult polished = chosen;
+      std::string polished_name = out.optimiser;
+      const bool changed = polishRuns(mission, snap, oracle, world, polished, polished_name, progress);
       slowForFirmwareTables(mission, snap, oracle, chosen, out.optimiser, progress);
+      if (changed) {
+        slowForFirmwareTables(mission, snap, oracle, polished, polished_name, progress);
+        if (polished.trajectory.duration_s() < chosen.trajectory.duration_s()) {
+          chosen = std::move(polished);
+          out.optimiser = std::move(polished_name);
+        }
+      }
       break;
     }
     if (colliding_pieces.empty() || round == kMaxRepairRounds) {
