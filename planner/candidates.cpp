@@ -41,12 +41,20 @@ namespace {
 // The whole-flight NLP keeps its floor: on the bundled missions this one made two of five
 // flights longer.
 constexpr double kCompressedPieceFloor_s = 0.5;
+constexpr std::size_t kWindowPieces = 40;
 
 }  // namespace
 
-double windowedPieceFloor_s(const Mission& mission, double floor_s) {
+solvers::WindowedOptions windowedOptions(const Mission& mission, std::size_t knots) {
+  solvers::WindowedOptions wo;
+  wo.fastest = fastestOptions(mission);
+  wo.window_pieces = kWindowPieces;
   const auto& f = mission.output.formats;
-  return std::find(f.begin(), f.end(), OutputFormat::kCompressed) != f.end() ? std::max(floor_s, kCompressedPieceFloor_s) : floor_s;
+  if (knots > static_cast<std::size_t>(mission.solver.trajectory.nlp_max_knots) &&
+      std::find(f.begin(), f.end(), OutputFormat::kCompressed) != f.end()) {
+    wo.fastest.min_duration_s = std::max(wo.fastest.min_duration_s, kCompressedPieceFloor_s);
+  }
+  return wo;
 }
 
 // The certified checker as the stretch search's oracle: the worst peak-to-limit ratio,
@@ -130,10 +138,7 @@ std::vector<Candidate> trajectoryCandidates(const Mission& mission, const solver
     } else if (ts.nlp_max_knots > 0 && !candidates.empty()) {
       // Too large for one NLP: windows of pieces with pinned ends, from the shortest
       // certified candidate (every window starts feasible and is kept only if faster).
-      solvers::WindowedOptions wo;
-      wo.fastest = fastestOptions(mission);
-      wo.window_pieces = kWindowPieces;
-      wo.fastest.min_duration_s = windowedPieceFloor_s(mission, wo.fastest.min_duration_s);
+      const solvers::WindowedOptions wo = windowedOptions(mission, snap.knotCount());
       const Candidate start = *std::min_element(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
         return a.result.trajectory.duration_s() < b.result.trajectory.duration_s();
       });

@@ -18,14 +18,11 @@ solvers::FeasibilityOracle certifiedOracle(const Mission& mission);
 /// vehicle's radius and clearance, the backend and the iteration budget.
 solvers::FastestOptions fastestOptions(const Mission& mission);
 
-/// Pieces per NLP when the flight is longer than solver.trajectory.nlp_max_knots, and when
-/// a chosen flight is polished run by run: small enough that each window converges within
-/// its budget in well under a second.
-inline constexpr std::size_t kWindowPieces = 40;
-
-/// The shortest piece the windowed NLP may make: `floor_s`, or half a second when the
-/// mission writes compressed tables (whose millimetre rounding breaks shorter pieces).
-double windowedPieceFloor_s(const Mission& mission, double floor_s);
+/// The windowed NLP's options for a flight of `knots` knots: fastestOptions in windows of
+/// 40 pieces (each converges within its budget in well under a second); above
+/// nlp_max_knots, with pieces of at least half a second when the mission writes compressed
+/// tables (whose millimetre rounding breaks shorter pieces).
+solvers::WindowedOptions windowedOptions(const Mission& mission, std::size_t knots);
 
 /// Every candidate the mission's objective allows, each stretched until `oracle` accepts
 /// it, shortest flight first; empty when none certifies. Fallbacks (an optimiser that was

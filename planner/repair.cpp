@@ -71,15 +71,10 @@ bool polishRuns(const Mission& mission, const solvers::MinSnapProblem& snap, con
   const TrajectorySettings& ts = mission.solver.trajectory;
   if (ts.objective != TrajectoryObjective::kFastest || ts.nlp_max_knots == 0) return false;
   if (progress) progress("polishing the runs between rests");
-  solvers::WindowedOptions wo;
-  wo.fastest = fastestOptions(mission);
-  wo.window_pieces = kWindowPieces;
+  solvers::WindowedOptions wo = windowedOptions(mission, snap.knotCount());
   // The chosen flight is certified at the mission's margin, which is looser than the NLP's
   // own sampling margin: the runs aim at the certified one, or none would be faster.
   wo.fastest.limit_margin = 1.0 - ts.limit_margin;
-  if (snap.knotCount() > static_cast<std::size_t>(ts.nlp_max_knots)) {
-    wo.fastest.min_duration_s = windowedPieceFloor_s(mission, wo.fastest.min_duration_s);
-  }
   const solvers::TimeAllocationResult polished = solvers::allocateTimeFastestWindowed(snap, chosen.durations_s, chosen.knot_states, wo);
   solvers::StretchResult s = solvers::stretchEachRunUntilFeasible(snap, polished.durations_s, polished.knot_states, oracle, {}, &chosen);
   if (!s.feasible) return false;
