@@ -13,6 +13,7 @@
 
 #include "core/atomic_file.hpp"
 #include "support/run_binary.hpp"
+#include "support/crazyswarm_csv.hpp"
 #include "support/temp_dir.hpp"
 
 namespace cfplan {
@@ -24,25 +25,9 @@ using testing::runCfplan;
 /// `pieces` rest-to-rest moves of 1 m along x and back, 3 s each, at z = 1 (peak 0.73 m/s),
 /// as a Crazyswarm CSV: every join is a rest, so any cut is a hand-over at rest.
 std::string shuttleCsv(int pieces) {
-  const double k[8] = {0, 0, 0, 0, 35, -84, 70, -20};
-  const double T = 3.0;
-  std::ostringstream s;
-  s.precision(17);
-  s << "duration";
-  for (const char* a : {"x", "y", "z", "yaw"})
-    for (int i = 0; i < 8; ++i) s << "," << a << "^" << i;
-  s << "\n";
-  for (int p = 0; p < pieces; ++p) {
-    const double from = p % 2 == 0 ? 0.0 : 1.0, L = p % 2 == 0 ? 1.0 : -1.0;
-    s << T;
-    for (int i = 0; i < 8; ++i) s << "," << (i == 0 ? from : L * k[i] / std::pow(T, i));
-    for (int i = 0; i < 8; ++i) s << ",0";
-    s << ",1";
-    for (int i = 1; i < 8; ++i) s << ",0";
-    for (int i = 0; i < 8; ++i) s << ",0";
-    s << "\n";
-  }
-  return s.str();
+  std::vector<testing::XMove> moves;
+  for (int p = 0; p < pieces; ++p) moves.push_back({3.0, p % 2 == 0 ? 0.0 : 1.0, p % 2 == 0 ? 1.0 : -1.0, 1.0});
+  return testing::restToRestCsv(moves);
 }
 
 class BlobCli : public testing::TempDirTest {

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "support/run_binary.hpp"
+#include "support/crazyswarm_csv.hpp"
 #include "support/temp_dir.hpp"
 
 namespace cfplan {
@@ -20,22 +21,7 @@ using testing::runCfplan;
 
 // A rest-to-rest straight line of length L over T seconds along x at z = 1 (peak speed
 // 2.1875 L / T), as a Crazyswarm CSV.
-std::string lineCsv(double L, double T) {
-  const double k[8] = {0, 0, 0, 0, 35, -84, 70, -20};
-  std::ostringstream s;
-  s.precision(17);
-  s << "duration";
-  for (const char* a : {"x", "y", "z", "yaw"})
-    for (int i = 0; i < 8; ++i) s << "," << a << "^" << i;
-  s << "\n" << T;
-  for (int i = 0; i < 8; ++i) s << "," << L * k[i] / std::pow(T, i);
-  for (int i = 0; i < 8; ++i) s << ",0";
-  s << ",1";
-  for (int i = 1; i < 8; ++i) s << ",0";
-  for (int i = 0; i < 8; ++i) s << ",0";
-  s << "\n";
-  return s.str();
-}
+std::string lineCsv(double L, double T) { return testing::restToRestCsv({{T, 0.0, L, 1.0}}); }
 
 class CheckCli : public testing::TempDirTest {
  protected:

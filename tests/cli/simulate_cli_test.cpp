@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "support/run_binary.hpp"
+#include "support/crazyswarm_csv.hpp"
 #include "support/temp_dir.hpp"
 
 namespace cfplan {
@@ -20,26 +21,7 @@ using testing::runCfplan;
 // Rest-to-rest straight line of length L over T seconds along x at height z, hovering
 // 0.5 s before and after (Crazyswarm CSV).
 std::string lineCsv(double L, double T, double z) {
-  const double k[8] = {0, 0, 0, 0, 35, -84, 70, -20};
-  std::ostringstream s;
-  s.precision(17);
-  s << "duration";
-  for (const char* a : {"x", "y", "z", "yaw"})
-    for (int i = 0; i < 8; ++i) s << "," << a << "^" << i;
-  s << "\n";
-  auto row = [&](double d, double x0, bool move) {
-    s << d;
-    for (int i = 0; i < 8; ++i) s << "," << (i == 0 ? x0 : move ? L * k[i] / std::pow(T, i) : 0.0);
-    for (int i = 0; i < 8; ++i) s << ",0";
-    s << "," << z;
-    for (int i = 1; i < 8; ++i) s << ",0";
-    for (int i = 0; i < 8; ++i) s << ",0";
-    s << "\n";
-  };
-  row(0.5, 0.0, false);
-  row(T, 0.0, true);
-  row(0.5, L, false);
-  return s.str();
+  return testing::restToRestCsv({{0.5, 0.0, 0.0, z}, {T, 0.0, L, z}, {0.5, L, 0.0, z}});
 }
 
 class SimulateCli : public testing::TempDirTest {
