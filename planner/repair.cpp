@@ -119,8 +119,9 @@ std::vector<std::size_t> runsAt(const std::vector<double>& times, const std::vec
 // The firmware tables are what flies: where their rounding breaks a limit (short pieces:
 // compressed millimetres move derivatives by amounts that grow as 1/T^k), the runs that
 // hold a failure are played slower, each on its own, until the decoded tables certify;
-// a uniform stretch of the whole flight is the fallback.
-void slowForFirmwareTables(const Mission& mission, const solvers::MinSnapProblem& snap, const solvers::FeasibilityOracle& oracle,
+// a uniform stretch of the whole flight is the fallback. Returns whether the decoded tables
+// certify (true also when a format cannot hold the flight: the export says why).
+bool slowForFirmwareTables(const Mission& mission, const solvers::MinSnapProblem& snap, const solvers::FeasibilityOracle& oracle,
                            solvers::StretchResult& chosen, std::string& optimiser, const ProgressFn& progress) {
   constexpr int kRounds = 60;
   constexpr double kStep = 1.03;
@@ -128,9 +129,9 @@ void slowForFirmwareTables(const Mission& mission, const solvers::MinSnapProblem
   try {
     failures = firmwareFailureTimes(chosen.trajectory, mission);
   } catch (const InputError&) {
-    return;  // a format cannot hold it (range, piece length): the export will say why
+    return true;  // a format cannot hold it (range, piece length): the export will say why
   }
-  if (failures.empty()) return;
+  if (failures.empty()) return true;
   if (progress) progress("slowing where the firmware tables' rounding breaks a limit");
   const std::vector<solvers::PieceRange> runs = solvers::restDelimitedRuns(snap);
   std::vector<double> scale(runs.size(), 1.0);
@@ -169,10 +170,14 @@ void slowForFirmwareTables(const Mission& mission, const solvers::MinSnapProblem
   if (by_runs.feasible && (!uniform.feasible || by_runs.trajectory.duration_s() < uniform.trajectory.duration_s())) {
     chosen = std::move(by_runs);
     optimiser += ", slowed where the firmware tables' rounding needed it";
-  } else if (uniform.feasible) {
+    return true;
+  }
+  if (uniform.feasible) {
     chosen = std::move(uniform);
     optimiser += ", slowed for the firmware tables' rounding";
+    return true;
   }
+  return false;
 }
 
 }  // namespace
@@ -245,10 +250,11 @@ OptimisedTrajectory optimiseTrajectory(const Mission& mission, KnotPlan knots, c
       solvers::StretchResult polished = chosen;
       std::string polished_name = out.optimiser;
       const bool changed = polishRuns(mission, snap, oracle, world, polished, polished_name, progress);
-      slowForFirmwareTables(mission, snap, oracle, chosen, out.optimiser, progress);
-      if (changed) {
-        slowForFirmwareTables(mission, snap, oracle, polished, polished_name, progress);
-        if (polished.trajectory.duration_s() < chosen.trajectory.duration_s()) {
+      // A polished flight whose tables no slowing certifies (a rounding that moves the path
+      // out of the workspace) never replaces the chosen one.
+      const bool chosen_flies = slowForFirmwareTables(mission, snap, oracle, chosen, out.optimiser, progress);
+      if (changed && slowForFirmwareTables(mission, snap, oracle, polished, polished_name, progress)) {
+        if (!chosen_flies || polished.trajectory.duration_s() < chosen.trajectory.duration_s()) {
           chosen = std::move(polished);
           out.optimiser = std::move(polished_name);
         }

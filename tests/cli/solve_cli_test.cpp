@@ -56,6 +56,19 @@ TEST_F(SolveCli, FliesThroughAWindowInAWall) {
   EXPECT_EQ(snug_check.exit_code, 0) << snug_check.err;
 }
 
+// A random mission of scripts/sweep.py that landed on the floor: the polished flight's
+// compressed table rounded below it, and solve used to exit 3 instead of flying the
+// certified one.
+TEST_F(SolveCli, KeepsTheCertifiedFlightWhenThePolishedOnesTablesDoNotCertify) {
+  const std::string mission = std::string(CFPLAN_TESTS_DIR) + "/missions/regressions/polish_compressed_floor.yaml";
+  auto r = runCfplan("solve --json '" + mission + "' -o '" + path("out") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  EXPECT_TRUE(nlohmann::json::parse(r.out)["feasible"].get<bool>());
+  auto c = runCfplan("check --quiet --mission '" + mission + "' '" + path("out") + "/polish_compressed_floor.compressed' '" +
+                     path("out") + "/polish_compressed_floor.poly4d.manifest.json'");
+  EXPECT_EQ(c.exit_code, 0) << c.err;
+}
+
 TEST_F(SolveCli, SolvesTheFigureEightIntoCertifiedOutputsOfEveryFormat) {
   auto r = runCfplan("solve --json missions/figure8.yaml -o '" + path("out") + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
