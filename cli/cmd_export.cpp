@@ -123,8 +123,8 @@ void setupExport(CLI::App& app, RunState& state, std::ostream& out, std::ostream
   cmd->add_option("-o,--output", o->output, "output file; a flight longer than the memory becomes OUT-<k>.ext plus OUT.<format>.manifest.json")
       ->required();
   cmd->add_option("--from", o->from, "input format when the extension does not tell");
-  cmd->add_option("--memory-bytes", o->memory_bytes, "trajectory memory, bytes (default 4096): longer flights are split into blobs of half of it")
-      ->check(CLI::PositiveNumber);
+  cmd->add_option("--memory-bytes", o->memory_bytes, "trajectory memory, bytes (default 4096, at least 264): longer flights are split into blobs of half of it")
+      ->check(CLI::Range(OutputSettings::kMinMemoryBytes, OutputSettings::kMaxMemoryBytes));
   cmd->add_option("--tolerance-mm", o->tolerance_mm, "compressed: refuse when the certified position deviation exceeds this (default 2)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--yaw-tolerance-deg", o->yaw_tolerance_deg, "compressed: the same for yaw, degrees (default 0.5)")

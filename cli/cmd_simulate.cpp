@@ -68,11 +68,41 @@ struct FileRun {
   TimescaleUse timescale;
 };
 
-// `out.csv` for one file; `out-<k>.csv` for file k of several.
-std::string logPathFor(const std::string& log, std::size_t k, std::size_t n) {
-  if (n <= 1) return log;
-  const std::filesystem::path p(log);
-  return (p.parent_path() / (p.stem().string() + "-" + std::to_string(k) + p.extension().string())).string();
+// Where each file's log goes. One file: the path given, or NAME.log.csv inside it when it is a
+// folder. Several files: a folder (existing, or written with a trailing '/') gets NAME.log.csv
+// per file; a pattern with "{}" gets the file's name in place of it. Never a name derived
+// from a plain file path, which could land beside it in another folder (/dev/null-0).
+std::vector<std::string> logPathsFor(const std::string& log, const std::vector<FleetDroneInput>& drones) {
+  std::vector<std::string> paths;
+  if (log.empty()) return paths;
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const bool folder = log.back() == '/' || fs::is_directory(log, ec);
+  const auto marker = log.find("{}");
+  if (marker != std::string::npos && log.find("{}", marker + 2) != std::string::npos) throw InputError("--log " + log + ": expected one {} at most");
+  if (marker != std::string::npos && log.substr(marker).find('/') != std::string::npos) {
+    throw InputError("--log " + log + ": {} stands for a file name, so it must be in the last part of the path");
+  }
+  if (!folder && marker == std::string::npos && drones.size() > 1) {
+    throw InputError("--log " + log + ": " + std::to_string(drones.size()) +
+                     " files need one log each: give a folder (--log logs/) or a pattern with {} for the file's name (--log logs/{}.csv)");
+  }
+  for (const FleetDroneInput& d : drones) {
+    std::string name = fs::path(d.path).filename().string();
+    if (!d.id.empty() && d.id != d.path) name = d.id;  // a fleet manifest's drone id
+    if (folder) paths.push_back((fs::path(log) / (name + ".log.csv")).string());
+    else if (marker != std::string::npos) paths.push_back(log.substr(0, marker) + name + log.substr(marker + 2));
+    else paths.push_back(log);
+  }
+  for (std::size_t a = 0; a < paths.size(); ++a) {
+    for (std::size_t b = a + 1; b < paths.size(); ++b) {
+      if (paths[a] == paths[b]) {
+        throw InputError("--log " + log + ": " + drones[a].path + " and " + drones[b].path + " would both log to " + paths[a] +
+                         "; give files with distinct names");
+      }
+    }
+  }
+  return paths;
 }
 
 int runSimulate(const SimulateOptions& o, const GlobalOptions& g, std::ostream& out, std::ostream& err) {
@@ -145,6 +175,7 @@ int runSimulate(const SimulateOptions& o, const GlobalOptions& g, std::ostream& 
   }
   const std::vector<FleetDroneInput> drones = fleet_in ? fleet_in->drones : fleetFromFiles(o.files).drones;
 
+  const std::vector<std::string> log_paths = logPathsFor(o.log, drones);
   std::vector<FileRun> runs;
   const bool progress = progressAllowed(g) && drones.size() > 1;
   for (std::size_t k = 0; k < drones.size(); ++k) {
@@ -187,7 +218,7 @@ int runSimulate(const SimulateOptions& o, const GlobalOptions& g, std::ostream& 
       run.mass_advice = controllerMassAdvice(v);
       run.mass_json = controllerMassJson(v);
       run.result = sim::simulate(flown, v, config);
-      if (!o.log.empty()) writeFileAtomically(logPathFor(o.log, k, drones.size()), simulationLogCsv(run.result));
+      if (!log_paths.empty()) writeFileAtomically(log_paths[k], simulationLogCsv(run.result));
     } catch (const InputError& e) {
       run.error = true;
       run.message = e.what();
@@ -333,7 +364,7 @@ void setupSimulate(CLI::App& app, RunState& state, std::ostream& out, std::ostre
   CLI::Option* timescale =
       cmd->add_option("--timescale", o->timescale, "the firmware's timescale (> 1 slower, < 1 faster; default 1, or a manifest's recorded timescale)");
   cmd->add_option("--tolerance", o->tolerance, "lost when the position error exceeds this, m (default 0.15, Crazyswarm2's system tests)");
-  cmd->add_option("--log", o->log, "write states, setpoints and motor commands at 100 Hz to this CSV file");
+  cmd->add_option("--log", o->log, "write states, setpoints and motor commands at 100 Hz to this CSV file; for several files a FOLDER/ (NAME.log.csv each) or a pattern with {} for the file's name");
   cmd->add_option("--from", o->from, "read every file in this format: poly4d, compressed, csv or json");
   cmd->add_option("--seed", o->seed, "seed of the perturbations (default 1)");
   cmd->add_option("--initial-error", o->initial_error, "start this far (m) from the trajectory, in a seeded random direction");

@@ -18,6 +18,7 @@
 #include "planner/pipeline.hpp"
 #include "cli/report_builder.hpp"
 #include "cli/simulation_run.hpp"
+#include "cli/text.hpp"
 #include "cli/flight_advice.hpp"
 #include "core/error.hpp"
 #include "export/info.hpp"
@@ -40,6 +41,25 @@ struct SolveOptions {
   bool no_report = false;
   bool simulate = false;  // or output.simulate: fly the result in the simulator too
 };
+
+// A planned flight the formats cannot hold (longer than the firmware's clock, no rest to cut
+// its blobs at) is the planner's failure, exit 3, not invalid input: the mission was valid.
+template <typename F>
+auto asPlanningFailure(F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const InputError& e) {
+    throw PlanningError(std::string(e.what()) + " (the planned flight cannot be exported as it is)");
+  }
+}
+
+// The planner's flight must be one the firmware's float32 clock and every reader accept.
+void refuseUnexportableDuration(const Mission& mission, const Trajectory& flight) {
+  if (flight.duration_s() <= kMaxFlightDuration_s) return;
+  throw PlanningError(mission.file + ": the planned flight lasts " + fmt(flight.duration_s(), 6) + " s (" + fmt(flight.duration_s() / 3600.0, 3) +
+                      " h) at the mission's limits, more than the " + fmt(kMaxFlightDuration_s / 3600.0, 3) +
+                      " h any firmware table can hold; raise limits.velocity / limits.acceleration or bring the waypoints closer");
+}
 
 // The flight as the Crazyflie flies it (the first firmware table written, else the curve),
 // with Mellinger, Crazyswarm2's default, and no perturbation.
@@ -113,12 +133,6 @@ std::vector<OutputFormat> parseFormats(const std::string& list, bool* report) {
   }
   if (out.empty() && !*report) throw InputError("--formats: expected at least one format");
   return out;
-}
-
-std::string fmt(double v, int precision = 4) {
-  std::ostringstream s;
-  s << std::setprecision(precision) << v;
-  return s.str();
 }
 
 // The compressed table's own flight (issue 21, one flight per format), or null.
@@ -199,6 +213,7 @@ int runFleetSolve(Mission mission, const SolveOptions& o, const GlobalOptions& g
       say("planning " + d.id);
       try {
         d.plan = planner::planMission(d.mission, plan_options);
+        refuseUnexportableDuration(d.mission, d.plan->trajectory());
       } catch (const Error& e) {
         throw Error(e.code(), d.id + ": " + e.what());
       }
@@ -304,7 +319,7 @@ int runFleetSolve(Mission mission, const SolveOptions& o, const GlobalOptions& g
     for (OutputFormat f : mission.output.formats) {
       const std::string path = (std::filesystem::path(dir) / (drone_stem + extensionOf(f))).string();
       const firmware::WriteResult r =
-          withFileContext(o.mission, path, [&] { return firmware::stageTrajectoryFile(staged, path, d.plan->trajectoryFor(f), f, w); });
+          asPlanningFailure([&] { return withFileContext(o.mission, path, [&] { return firmware::stageTrajectoryFile(staged, path, d.plan->trajectoryFor(f), f, w); }); });
       for (const auto& file : r.files) outputs.push_back({{"format", formatName(f)}, {"path", file.path}, {"bytes", file.bytes}});
       if (f != OutputFormat::kHeader) {
         const std::string named_file = r.manifest_path ? *r.manifest_path : r.files.front().path;
@@ -421,6 +436,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
   if (progress) plan_options.progress = [&err](const std::string& s) { err << "\r\033[K" << s << "..." << std::flush; };
   Plan plan = planner::planMission(mission, plan_options);
   if (progress) err << "\r\033[K" << std::flush;
+  refuseUnexportableDuration(mission, plan.trajectory());
   if (!g.json && !g.quiet) {
     for (const auto& warning : plan.warnings) err << "cfplan: warning: " << warning << "\n";
   }
@@ -447,7 +463,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
     // (Clearance is a property of the path, which the rounding moves by the certified
     // quantisation bound at most; the dynamic limits are re-certified here.)
     const std::string path = (std::filesystem::path(dir) / (stemFor(mission) + extensionOf(f))).string();
-    const FeasibilityReport r = checkFeasibility(withFileContext(o.mission, path, [&] { return asFlown(plan.trajectoryFor(f), f, mission); }),
+    const FeasibilityReport r = checkFeasibility(asPlanningFailure([&] { return withFileContext(o.mission, path, [&] { return asFlown(plan.trajectoryFor(f), f, mission); }); }),
                                                  mission.vehicle, mission.limits, mission.flightVolume());
     exported_checks.push_back({{"format", formatName(f)}, {"feasible", r.feasible()}});
     if (!r.feasible()) {
@@ -463,7 +479,8 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
   std::vector<firmware::WriteResult> written;
   for (OutputFormat f : mission.output.formats) {
     const std::string path = (std::filesystem::path(dir) / (stemFor(mission) + extensionOf(f))).string();
-    written.push_back(withFileContext(o.mission, path, [&] { return firmware::stageTrajectoryFile(staged, path, plan.trajectoryFor(f), f, w); }));
+    written.push_back(asPlanningFailure(
+        [&] { return withFileContext(o.mission, path, [&] { return firmware::stageTrajectoryFile(staged, path, plan.trajectoryFor(f), f, w); }); }));
   }
   std::optional<SolveSimulation> simulation;
   if (o.simulate || mission.output.simulate) simulation = simulatePlan(plan, mission);

@@ -33,6 +33,9 @@ constexpr double kMaxDuration_s = 86400.0;
 // Beyond these a value is probably in the wrong unit: a warning, not an error.
 constexpr double kRateLooksLikeDegrees_radps = 30.0;
 constexpr double kFarCoordinate_m = 100.0;
+// Beyond this a value is no place in a room: the firmware's float32 positions lose
+// millimetres past 10 km, and distances of 1e300 m overflow. An error, named where it is.
+constexpr double kMaxCoordinate_m = 1e4;
 
 std::string describe(const YAML::Node& n) {
   switch (n.Type()) {
@@ -170,6 +173,10 @@ class Reader {
     bool ok = true;
     for (std::size_t i = 0; i < 3; ++i) {
       auto c = number(n[i], index(path, i));
+      if (c && std::abs(*c) > kMaxCoordinate_m) {
+        error(n[i], index(path, i), "expected a value within " + trim(kMaxCoordinate_m) + " (metres: 10 km of the origin), got " + n[i].Scalar());
+        c.reset();
+      }
       if (c) v[static_cast<Eigen::Index>(i)] = *c; else ok = false;
     }
     if (!ok) return std::nullopt;
@@ -350,6 +357,12 @@ class Reader {
       return;
     }
     if (n.size() == 0) error(n, "waypoints", "expected at least one waypoint");
+    if (n.size() > Mission::kMaxWaypoints) {
+      // Up front: the distance matrix alone would need n² doubles (80 GB at 100000).
+      error(n, "waypoints", "expected at most " + std::to_string(Mission::kMaxWaypoints) + " waypoints (the largest mission cfplan plans), got " +
+                                std::to_string(n.size()) + "; split the mission");
+      return;
+    }
     std::map<std::string, std::size_t> ids;
     for (std::size_t i = 0; i < n.size(); ++i) {
       const YAML::Node w = n[i];
@@ -485,7 +498,13 @@ class Reader {
       };
       if (kind == "mesh") {
         MeshShape mesh;
-        if (auto file = string(body, bpath)) {
+        auto file = string(body, bpath);
+        if (file && std::any_of(file->begin(), file->end(), [](char c) { return static_cast<unsigned char>(c) < 0x20; })) {
+          // A NUL cut every message that names the path off at it, reason and all.
+          error(body, bpath, "expected a file name, got one holding a control character (NUL, newline, tab, ...)");
+          file.reset();
+        }
+        if (file) {
           fs::path p(*file);
           if (p.is_relative()) p = folder_ / p;
           mesh.path = p.lexically_normal().string();
@@ -580,16 +599,20 @@ class Reader {
             else m.solver.tsp.time_limit_s = *v;
           }
         }
-        auto count = [&](const char* key, int& target, long long minimum) {
+        auto count = [&](const char* key, int& target, long long minimum, long long maximum) {
           if (!t[key]) return;
           if (auto v = integer(t[key], child(tpath, key))) {
-            if (*v < minimum || *v > 100000000) error(t[key], child(tpath, key), "expected an integer >= " + std::to_string(minimum) + ", got " + t[key].Scalar());
-            else target = static_cast<int>(*v);
+            if (*v < minimum || *v > maximum) {
+              error(t[key], child(tpath, key), "expected an integer from " + std::to_string(minimum) + " to " + std::to_string(maximum) + ", got " + t[key].Scalar());
+            } else {
+              target = static_cast<int>(*v);
+            }
           }
         };
-        count("population", m.solver.tsp.population, 2);
-        count("max_generations", m.solver.tsp.max_generations, 1);
-        count("stagnation_generations", m.solver.tsp.stagnation_generations, 1);
+        // The solver's own bounds, so that what validate accepts solve runs.
+        count("population", m.solver.tsp.population, 2, TspSettings::kMaxPopulation);
+        count("max_generations", m.solver.tsp.max_generations, 1, 100000000);
+        count("stagnation_generations", m.solver.tsp.stagnation_generations, 1, 100000000);
       }
     }
     if (const YAML::Node t = n["trajectory"]) {
@@ -681,8 +704,11 @@ class Reader {
     }
     if (n["memory_bytes"]) {
       if (auto b = integer(n["memory_bytes"], child(path, "memory_bytes"))) {
-        if (*b < 132 || *b > (1LL << 30)) {
-          error(n["memory_bytes"], child(path, "memory_bytes"), "expected an integer >= 132 (one poly4d piece), got " + n["memory_bytes"].Scalar());
+        // A flight longer than the memory is double-buffered: each half must hold a piece.
+        if (*b < static_cast<long long>(OutputSettings::kMinMemoryBytes) || *b > static_cast<long long>(OutputSettings::kMaxMemoryBytes)) {
+          error(n["memory_bytes"], child(path, "memory_bytes"),
+                "expected an integer from 264 (two 132-byte poly4d pieces: one per half of the double buffer) to 1073741824, got " +
+                    n["memory_bytes"].Scalar());
         } else {
           m.output.memory_bytes = static_cast<std::size_t>(*b);
         }
@@ -1026,7 +1052,17 @@ MissionReadResult parseMission(const std::string& text, const std::string& path)
   }
   YAML::Node root;
   try {
-    root = YAML::Load(text);
+    // A second document (after `---`, or text after `...`) would be ignored, errors and all.
+    const std::vector<YAML::Node> documents = YAML::LoadAll(text);
+    const auto extra = std::find_if(documents.begin() + (documents.empty() ? 0 : 1), documents.end(), [](const YAML::Node& d) { return !d.IsNull(); });
+    if (extra != documents.end()) {
+      const YAML::Mark mark = extra->Mark();
+      const int line = mark.is_null() ? 0 : mark.line + 1, column = mark.is_null() ? 0 : mark.column + 1;
+      result.diagnostics.error({path, line, column}, "",
+                               "a second YAML document: a mission file holds one (remove the '---' or the text after '...')");
+      return result;
+    }
+    if (!documents.empty()) root = documents[0];
   } catch (const YAML::ParserException& e) {
     result.diagnostics.error({path, e.mark.line + 1, e.mark.column + 1}, "", "not valid YAML: " + e.msg);
     return result;

@@ -7,8 +7,9 @@
 
 namespace cfplan::cli {
 
-/// A number for a table: `precision` significant digits; "inf" and "-inf" for the infinite.
+/// A number for a table: `precision` significant digits; "inf", "-inf" and "nan" spelled out.
 inline std::string fmt(double v, int precision = 4) {
+  if (std::isnan(v)) return "nan";
   if (!std::isfinite(v)) return v > 0 ? "inf" : "-inf";
   std::ostringstream s;
   s << std::setprecision(precision) << v;

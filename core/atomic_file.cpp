@@ -69,11 +69,26 @@ void removeStaleTemporariesOnce(const fs::path& folder) {
   removeStaleTemporaries(key);
 }
 
+/// A symbolic link whose target is missing, as the output or one of its folders, would make
+/// the write create that target (and its folders) wherever the link points: refused.
+void refuseDanglingLinks(const std::string& path) {
+  std::error_code ec;
+  fs::path prefix;
+  for (const fs::path& part : fs::path(path)) {
+    prefix /= part;
+    if (!fs::is_symlink(fs::symlink_status(prefix, ec)) || fs::exists(fs::status(prefix, ec))) continue;
+    const fs::path link = fs::read_symlink(prefix, ec);
+    throw OutputError(path + ": " + (prefix == fs::path(path) ? std::string("is") : prefix.string() + " is") +
+                      " a symbolic link to " + link.string() + ", which does not exist; refusing to create it through the link");
+  }
+}
+
 /// Where `path` really is: through symlinks (renaming onto a symlink replaced the link, not
 /// the file it points to). An existing target that is not a regular file (a device such as
 /// /dev/full, a folder, a pipe) is refused: renaming over it would replace the node.
 std::string resolveTarget(const std::string& path) {
   std::error_code ec;
+  refuseDanglingLinks(path);
   // The link chain by hand first: weakly_canonical stops at a link whose target is missing.
   fs::path p(path);
   for (int hops = 0; fs::is_symlink(fs::symlink_status(p, ec)); ++hops) {

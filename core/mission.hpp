@@ -124,10 +124,11 @@ enum class OrderMode {
 
 /// Genetic-algorithm settings (`solver.tsp`).
 struct TspSettings {
+  static constexpr int kMaxPopulation = 10000;  ///< the solver's bound, checked by the reader too
   /// A safety net, like the trajectory's: the stagnation rule ends the search (same mission
   /// and seed, same order), and a run cut by this clock may differ (solve warns).
   double time_limit_s = 60.0;
-  int population = 0;                  ///< 0 = chosen from the problem size
+  int population = 0;                  ///< 0 = chosen from the problem size; at most kMaxPopulation
   int max_generations = 0;             ///< 0 = until stagnation or the time limit
   int stagnation_generations = 0;      ///< 0 = chosen from the problem size
 };
@@ -181,6 +182,10 @@ struct OutputSettings {
   std::string directory = "out";
   std::vector<OutputFormat> formats = allOutputFormats();
   std::size_t memory_bytes = 4096;     ///< trajectory memory per blob
+  /// Two 132-byte poly4d pieces: a flight longer than the memory is double-buffered, and
+  /// each half must hold a piece. Checked by the mission reader and the CLI alike.
+  static constexpr std::size_t kMinMemoryBytes = 264;
+  static constexpr std::size_t kMaxMemoryBytes = std::size_t{1} << 30;
   bool report = true;                  ///< solve writes report.html (formats: [..., report])
   bool simulate = false;               ///< `solve` also flies the result in the simulator
   /// output.firmware: the Crazyflie firmware release the tables are for (default: the
@@ -238,6 +243,10 @@ struct PadConflict {
 std::vector<PadConflict> padConflicts(const FleetSpec& fleet);
 
 struct Mission {
+  /// The largest mission cfplan plans: the ordering keeps a dense matrix of obstacle-aware
+  /// distances (10000² doubles, 0.8 GB), and a Crazyflie's battery flies minutes.
+  static constexpr std::size_t kMaxWaypoints = 10000;
+
   std::string file;                    ///< the mission file it was read from
   std::string name;
   Vehicle vehicle;

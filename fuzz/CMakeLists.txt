@@ -30,3 +30,6 @@ cfplan_fuzz_target(manifest fuzz_manifest.cpp cfplan_export)
 target_compile_definitions(fuzz_manifest PRIVATE CFPLAN_FUZZ_BLOBS="${CMAKE_CURRENT_SOURCE_DIR}/manifest_blobs")
 cfplan_fuzz_target(fleet fuzz_fleet.cpp cfplan_export)
 target_compile_definitions(fuzz_fleet PRIVATE CFPLAN_FUZZ_BLOBS="${CMAKE_CURRENT_SOURCE_DIR}/manifest_blobs")
+# The report's escaping: the HTML writer and the SVG with hostile strings (report/ links
+# core and export only).
+cfplan_fuzz_target(report fuzz_report.cpp cfplan_report)

@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "core/error.hpp"
+#include "core/mission.hpp"
 #include "solvers/tsp_model.hpp"
 #include "solvers/tsp_search.hpp"
 
@@ -93,8 +94,8 @@ std::string TspProblem::validate() const {
 std::string TspOptions::validate() const {
   std::ostringstream why;
   if (!std::isfinite(time_limit_s)) why << "time_limit_s must be finite";
-  else if (population < 0 || population == 1 || population > 10000)
-    why << "population = " << population << " must be 0 (auto) or in [2, 10000]";
+  else if (population < 0 || population == 1 || population > TspSettings::kMaxPopulation)
+    why << "population = " << population << " must be 0 (auto) or in [2, " << TspSettings::kMaxPopulation << "]";
   else if (children < 1) why << "children = " << children << " must be >= 1";
   else if (max_generations < 0) why << "max_generations = " << max_generations << " must be >= 0";
   else if (stagnation_generations < 0) why << "stagnation_generations must be >= 0";

@@ -165,7 +165,9 @@ TEST_F(RobustnessCli, OutputsAreCheckedBeforeSolvingAndNeverReplaceLinksOrDevice
   EXPECT_EQ(o.exit_code, 2) << o.err;
   EXPECT_NE(o.err.find("-o " + file + ": exists and is not a folder"), std::string::npos) << o.err;
   EXPECT_EQ(slurp(file), "keep me");
-  // A symlink is written through: the link stays, its target gets the content.
+  // A symlink is written through: the link stays, its target gets the content. (A dangling
+  // one is refused: OutputsThroughADanglingSymlinkAreRefused.)
+  write("target.csv", "old");
   fs::create_symlink("target.csv", dir_ / "link.csv");
   auto l = runCfplan("export tests/data/figure8_cfplan.csv --to csv -o '" + path("link.csv") + "'");
   EXPECT_EQ(l.exit_code, 0) << l.err;
@@ -188,6 +190,95 @@ TEST_F(RobustnessCli, AMissionNameNeverMakesAHiddenOrTooLongFileName) {
   EXPECT_NE(names[0].front(), '.') << names[0];
   EXPECT_LE(names[0].size(), 110u) << names[0];
   EXPECT_EQ(names[0].rfind("_._.._", 0), 0u) << names[0];
+}
+
+TEST_F(RobustnessCli, AFlightPlannedLongerThanADayIsAPlanningFailure) {
+  // The route at v_max is 23.3 h, under the up-front bound; the planned flight is 51 h. It
+  // was exit 2 (the compressed table found no rest to cut at); the mission was valid.
+  const std::string m = write("slow.yaml", "cfplan: 1\nlimits: {velocity: 0.001}\nstart: {position: [0, 0, 1]}\n"
+                                           "waypoints:\n  - {id: a, position: [42, 0, 1]}\n");
+  auto v = runCfplan("validate '" + m + "'");
+  EXPECT_EQ(v.exit_code, 0) << v.err;
+  auto s = runCfplan("solve '" + m + "' -o '" + path("out") + "'");
+  EXPECT_EQ(s.exit_code, 3) << s.err;
+  EXPECT_NE(s.err.find("the planned flight lasts"), std::string::npos) << s.err;
+  EXPECT_FALSE(fs::exists(path("out")));
+}
+
+TEST_F(RobustnessCli, ValidateAndSolveAgreeOnTheSolverAndMemoryBounds) {
+  for (const std::string& extra : {std::string("solver: {tsp: {population: 100000000}}\n"), std::string("output: {memory_bytes: 140}\n"),
+                                   std::string("output: {memory_bytes: 263}\n")}) {
+    const std::string m = write("m.yaml", kMissionTail + extra);
+    auto v = runCfplan("validate '" + m + "'");
+    EXPECT_EQ(v.exit_code, 2) << extra << v.out << v.err;
+    EXPECT_NE((v.out + v.err).find(extra.find("tsp") != std::string::npos ? "solver.tsp.population" : "output.memory_bytes"), std::string::npos);
+  }
+  const std::string ok = write("ok.yaml", kMissionTail + "output: {memory_bytes: 264}\nsolver: {tsp: {population: 10000, max_generations: 2}}\n");
+  EXPECT_EQ(runCfplan("validate '" + ok + "'").exit_code, 0);
+  auto s = runCfplan("solve --quiet '" + ok + "' -o '" + path("out") + "'");
+  EXPECT_EQ(s.exit_code, 0) << s.err;
+  EXPECT_EQ(runCfplan("export tests/data/figure8_cfplan.csv --to poly4d --memory-bytes 200 -o '" + path("x.poly4d") + "'").exit_code, 2);
+}
+
+TEST_F(RobustnessCli, CoordinatesBeyondTenKilometresAreNamedByValidate) {
+  const std::string m = write("far.yaml", "cfplan: 1\nstart: {position: [0, 0, 1]}\nwaypoints:\n  - {id: a, position: [1e300, 0, 1]}\n"
+                                          "  - {id: b, position: [1, 0, 1]}\n");
+  auto v = runCfplan("validate '" + m + "'");
+  EXPECT_EQ(v.exit_code, 2) << v.err;
+  EXPECT_NE((v.out + v.err).find("far.yaml:4:"), std::string::npos) << v.out << v.err;
+  EXPECT_NE((v.out + v.err).find("waypoints[0].position[0]"), std::string::npos) << v.out << v.err;
+  auto s = runCfplan("solve '" + m + "' -o '" + path("out") + "'");
+  EXPECT_EQ(s.exit_code, 2) << s.err;
+  EXPECT_EQ(s.err.find("must be finite"), std::string::npos) << s.err;  // the internal message it was
+}
+
+TEST_F(RobustnessCli, MoreWaypointsThanSupportedAreRefusedUpFront) {
+  std::ostringstream text;
+  text << "cfplan: 1\nstart: {position: [0, 0, 1]}\nwaypoints:\n";
+  for (int i = 0; i <= 10000; ++i) text << "  - {id: w" << i << ", position: [" << (i % 100) * 0.01 << ", " << (i / 100) * 0.01 << ", 1]}\n";
+  const std::string m = write("many.yaml", text.str());
+  for (const std::string& cmd : {std::string("validate"), std::string("order")}) {
+    auto r = runCfplan(cmd + " '" + m + "'");
+    EXPECT_EQ(r.exit_code, 2) << cmd << r.err;
+    EXPECT_NE((r.out + r.err).find("at most 10000 waypoints"), std::string::npos) << r.out << r.err;
+  }
+}
+
+TEST_F(RobustnessCli, ASecondYamlDocumentIsRefused) {
+  for (const std::string& tail : {std::string("---\nwaypoints: 3\n"), std::string("...\nsome text\n")}) {
+    const std::string m = write("two.yaml", kMissionTail + tail);
+    auto v = runCfplan("validate '" + m + "'");
+    EXPECT_EQ(v.exit_code, 2) << tail << v.out;
+    EXPECT_NE((v.out + v.err).find("two.yaml:6:1: error: a second YAML document"), std::string::npos) << v.out << v.err;
+  }
+  // An empty document after a trailing '---' holds nothing to ignore.
+  EXPECT_EQ(runCfplan("validate '" + write("trail.yaml", kMissionTail + "---\n") + "'").exit_code, 0);
+}
+
+TEST_F(RobustnessCli, ANulInAMeshPathIsNamedWithItsReason) {
+  const std::string m = write("nul.yaml", kMissionTail + "obstacles:\n  - {id: m, mesh: \"meshes/a\\0b.stl\"}\n");
+  auto v = runCfplan("validate '" + m + "'");
+  EXPECT_EQ(v.exit_code, 2);
+  EXPECT_NE((v.out + v.err).find("obstacles[0].mesh: expected a file name, got one holding a control character"), std::string::npos)
+      << v.out << v.err;
+}
+
+TEST_F(RobustnessCli, OutputsThroughADanglingSymlinkAreRefused) {
+  const fs::path elsewhere = dir_ / "elsewhere";
+  fs::create_symlink(elsewhere / "a" / "b", dir_ / "outlink");
+  auto s = runCfplan("solve --quiet missions/figure8.yaml -o '" + path("outlink") + "'");
+  EXPECT_EQ(s.exit_code, 4) << s.err;
+  EXPECT_NE(s.err.find("symbolic link"), std::string::npos) << s.err;
+  fs::create_symlink(elsewhere / "p" / "q.svg", dir_ / "plot.svg");
+  auto p = runCfplan("plot tests/data/figure8_cfplan.csv -o '" + path("plot.svg") + "'");
+  EXPECT_EQ(p.exit_code, 4) << p.err;
+  fs::create_symlink(elsewhere / "r" / "report.html", dir_ / "report.html");
+  auto c = runCfplan("check tests/data/figure8_cfplan.csv --report '" + path("report.html") + "'");
+  EXPECT_EQ(c.exit_code, 4) << c.err;
+  fs::create_symlink(elsewhere / "e" / "x.poly4d", dir_ / "x.poly4d");
+  auto e = runCfplan("export tests/data/figure8_cfplan.csv --to poly4d -o '" + path("x.poly4d") + "'");
+  EXPECT_EQ(e.exit_code, 4) << e.err;
+  EXPECT_FALSE(fs::exists(elsewhere)) << "a folder was created at a dangling link's target";
 }
 
 }  // namespace

@@ -141,6 +141,37 @@ TEST_F(SimulateCli, LogHoldsOneRowPer10Milliseconds) {
   EXPECT_EQ(rows, 501);  // 4 s of flight and 1 s of hold at 100 Hz, both ends included
 }
 
+TEST_F(SimulateCli, SeveralFilesLogIntoAFolderOrAPatternNeverBesideAFile) {
+  std::filesystem::copy_file(dir_ / "slow.csv", dir_ / "other.csv");
+  // A plain file name for two files is refused up front: no derived name beside it.
+  auto plain = runCfplan("simulate --quiet --log " + path("logs.csv") + " " + path("slow.csv") + " " + path("other.csv"));
+  EXPECT_EQ(plain.exit_code, 2) << plain.err;
+  EXPECT_NE(plain.err.find("a folder"), std::string::npos) << plain.err;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "logs-0.csv"));
+  auto devnull = runCfplan("simulate --quiet --log /dev/null " + path("slow.csv") + " " + path("other.csv"));
+  EXPECT_EQ(devnull.exit_code, 2) << devnull.err;
+  EXPECT_FALSE(std::filesystem::exists("/dev/null-0"));
+  auto folder = runCfplan("simulate --quiet --log " + path("logs") + "/ " + path("slow.csv") + " " + path("other.csv"));
+  ASSERT_EQ(folder.exit_code, 0) << folder.err;
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir_ / "logs" / "slow.csv.log.csv"));
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir_ / "logs" / "other.csv.log.csv"));
+  auto pattern = runCfplan("simulate --quiet --log " + path("run-{}.txt") + " " + path("slow.csv") + " " + path("other.csv"));
+  ASSERT_EQ(pattern.exit_code, 0) << pattern.err;
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir_ / "run-slow.csv.txt"));
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir_ / "run-other.csv.txt"));
+  auto across = runCfplan("simulate --quiet --log " + path("{}/x.csv") + " " + path("slow.csv") + " " + path("other.csv"));
+  EXPECT_EQ(across.exit_code, 2) << across.err;
+}
+
+TEST_F(SimulateCli, DanglingSymlinkAsTheLogIsRefused) {
+  const auto target = dir_ / "nowhere" / "deeper" / "log.csv";
+  std::filesystem::create_symlink(target, dir_ / "link.csv");
+  auto r = runCfplan("simulate --quiet --log " + path("link.csv") + " " + path("slow.csv"));
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_NE(r.err.find("symbolic link"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "nowhere"));
+}
+
 TEST_F(SimulateCli, ObstacleInThePathIsACrash) {
   write("wall.yaml",
         "cfplan: 1\nworkspace: {min: [-1, -1, 0], max: [3, 1, 2]}\nstart: {position: [0, 0, 1]}\n"

@@ -101,5 +101,22 @@ TEST_F(AtomicFile, ReadsRegularFilesOnlyAndBoundsTheSize) {
   EXPECT_THROW(readFile(path("big"), 4096), InputError);
 }
 
+TEST_F(AtomicFile, ADanglingSymlinkIsNeverWrittenThrough) {
+  const auto target = dir_ / "elsewhere" / "sub" / "out.txt";
+  std::filesystem::create_symlink(target, dir_ / "link.txt");
+  EXPECT_THROW(writeFileAtomically((dir_ / "link.txt").string(), "x"), OutputError);
+  // A dangling link as a folder of the output: not created at the link's target either.
+  std::filesystem::create_symlink(dir_ / "elsewhere" / "folder", dir_ / "outdir");
+  StagedFiles staged;
+  EXPECT_THROW(staged.stage((dir_ / "outdir" / "a" / "b.txt").string(), "x"), OutputError);
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "elsewhere"));
+  // A link to an existing file is written through, as before.
+  writeFileAtomically((dir_ / "real.txt").string(), "old");
+  std::filesystem::create_symlink(dir_ / "real.txt", dir_ / "good.txt");
+  writeFileAtomically((dir_ / "good.txt").string(), "new");
+  EXPECT_EQ(readFile((dir_ / "real.txt").string()), "new");
+  EXPECT_TRUE(std::filesystem::is_symlink(dir_ / "good.txt"));
+}
+
 }  // namespace
 }  // namespace cfplan
