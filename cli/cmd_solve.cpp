@@ -339,6 +339,10 @@ int runFleetSolve(Mission mission, const SolveOptions& o, const GlobalOptions& g
     e["pieces"] = d.plan->trajectory().size();
     e["length_m"] = d.plan->ordering.length_m;
     e["feasible"] = d.plan->certificate.report.feasible();
+    Json checks = Json::array();
+    for (const auto& c : d.plan->certificate.report.checks) checks.push_back(toJson(c));
+    e["checks"] = checks;
+    e["min_clearance_m"] = d.plan->certificate.min_clearance_m ? Json(*d.plan->certificate.min_clearance_m) : Json(nullptr);
     e["outputs"] = outputs;
     drone_json.push_back(e);
     report::Item item = reportItem(d.id, "feasible", d.plan->trajectory(), d.plan->certificate.report, w.metadata, d.mission.vehicle,
@@ -397,6 +401,19 @@ int runFleetSolve(Mission mission, const SolveOptions& o, const GlobalOptions& g
     }
     out << d.order.size() << " waypoints, " << fmt(d.plan->trajectory().duration_s()) << " s";
     if (d.start_delay_s > 0) out << ", starts " << fmt(d.start_delay_s) << " s late";
+    // Its order (the first ids of a long one: --json has them all) and its certified peaks.
+    constexpr std::size_t kIdsShown = 12;
+    out << "\n      order  ";
+    for (std::size_t i = 0; i < d.order.size() && i < kIdsShown; ++i) out << (i ? " " : "") << mission.waypoints[d.order[i]].id;
+    if (d.order.size() > kIdsShown) out << " ... (" << d.order.size() - kIdsShown << " more, see --json)";
+    out << "\n      peaks  ";
+    const char* sep = "";
+    for (const auto& c : d.plan->certificate.report.checks) {
+      if (c.name != "velocity" && c.name != "acceleration" && c.name != "tilt" && c.name != "motor_thrust_max") continue;
+      out << sep << c.name << " " << fmt(c.peak) << (c.lowerBound() ? " >= " : " <= ") << fmt(c.limit) << " " << c.unit;
+      sep = ", ";
+    }
+    if (d.plan->certificate.min_clearance_m) out << sep << "clearance " << fmt(*d.plan->certificate.min_clearance_m) << " m";
     out << "\n";
   }
   out << "  makespan   " << fmt(makespan) << " s";

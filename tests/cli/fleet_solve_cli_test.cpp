@@ -1,5 +1,6 @@
 // End-to-end `cfplan solve` of fleet missions: per-drone tables that certify alone, a fleet
 // manifest that `check` certifies separated, start delays that resolve a crossing, refusals.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -38,6 +39,16 @@ TEST_F(FleetSolve, EveryDronesTablesCertifyAndCheckAgreesOnTheManifest) {
   std::size_t visited = 0;
   for (const Json& d : doc["drones"]) visited += d["order"].size();
   EXPECT_EQ(visited, 4u);  // every waypoint flown once
+  for (const Json& d : doc["drones"]) {  // each drone's certified peaks, as a single solve gives
+    bool velocity = false;
+    for (const Json& c : d["checks"]) {
+      if (c["name"] != "velocity") continue;
+      velocity = true;
+      EXPECT_LE(c["peak"].get<double>(), c["limit"].get<double>());
+      EXPECT_GT(c["peak"].get<double>(), 0.1);
+    }
+    EXPECT_TRUE(velocity) << d.dump();
+  }
   EXPECT_EQ(doc["separation"]["verdict"], "satisfied");
   EXPECT_GT(doc["makespan_s"].get<double>(), 0.0);
   // The written files: each drone's table certifies alone, and the manifest certifies the fleet.
@@ -92,6 +103,20 @@ TEST_F(FleetSolve, OneDroneFleetFliesTheSingleDronePlan) {
   ASSERT_EQ(f.exit_code, 0) << f.err;
   ASSERT_EQ(p.exit_code, 0) << p.err;
   EXPECT_NEAR(Json::parse(f.out)["makespan_s"].get<double>(), Json::parse(p.out)["duration_s"].get<double>(), 1e-9);
+}
+
+TEST_F(FleetSolve, TheBundledFleetMissionSolvesAndCheckAgrees) {
+  const auto r = runCfplan("solve --json missions/fleet.yaml -o " + q("out"));
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const Json doc = Json::parse(r.out);
+  EXPECT_EQ(doc["drones"].size(), 3u);
+  for (const Json& d : doc["drones"]) {
+    if (d["id"] != "cf2") continue;
+    EXPECT_NE(std::find(d["order"].begin(), d["order"].end(), "door"), d["order"].end()) << "pinned waypoint moved";
+  }
+  const auto c = runCfplan("check --json " + q("out/fleet.fleet.json"));
+  EXPECT_EQ(c.exit_code, 0) << c.out << c.err;
+  EXPECT_EQ(Json::parse(c.out)["fleet"]["status"], "feasible");
 }
 
 }  // namespace
