@@ -96,6 +96,34 @@ struct ReportInput {
   std::vector<Item> items;      ///< drawn in this order (a batch puts failing files first)
 };
 
+/// Round axis ticks: every multiple of `step` in [lo, hi], the step 1, 2, 2.5 or 5 times a
+/// power of ten, the smallest that gives at most `max_ticks` (at least 2) values.
+struct Ticks {
+  double step = 1.0;
+  std::vector<double> values;
+};
+Ticks niceTicks(double lo, double hi, int max_ticks = 8);
+/// A tick's text: as many decimals as `step` needs ("2.5", "0.25", "14"), never "-0".
+std::string tickLabel(double value, double step);
+
+/// One meaning drawn in a colour of its own: waypoints by priority, start, finish, the
+/// markers. Okabe-Ito and Tol colours, told apart also with the commonest colour blindness.
+struct Meaning {
+  std::string key;     ///< "waypoint_1".."waypoint_4", "start", "finish", "violation", ...
+  std::string label;   ///< the legend's text
+  std::string colour;  ///< #rrggbb
+};
+const std::vector<Meaning>& meanings();
+/// The colour of a meaning's key ("#000000" for an unknown key).
+std::string meaningColour(const std::string& key);
+/// Waypoints of priority 4 and later share the fourth colour.
+std::string priorityKey(int priority);
+/// Several trajectories (a batch, a fleet) each get one of these, in turn.
+std::string trajectoryColour(std::size_t index);
+/// Speed as a fraction of the velocity limit (clamped to [0, 1]) to a colour of a
+/// perceptually even, colour-blind-safe map (dark violet, blue, green, yellow).
+std::string speedColour(double fraction);
+
 /// The self-contained HTML page.
 std::string htmlReport(const ReportInput& input);
 
