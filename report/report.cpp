@@ -13,6 +13,32 @@
 
 namespace cfplan::report {
 
+namespace {
+
+// The decimals a step's multiples need: 2.5 needs 1, 0.25 needs 2, 20 needs none.
+int decimalsOf(double step) {
+  step = std::abs(step);
+  int d = 0;
+  while (d < 17) {
+    const double scaled = step * std::pow(10.0, d);
+    if (std::round(scaled) >= 1.0 && std::abs(scaled - std::round(scaled)) <= 1e-6 * scaled) break;
+    ++d;
+  }
+  return d;
+}
+
+// k steps, as the decimal the label shows: 3 * 0.1 is 0.3, not 0.30000000000000004.
+double multiple(double k, double step, int decimals) {
+  const double v = k * step;
+  if (!(std::abs(v) < 1e15)) return v;
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  const double clean = std::strtod(buf, nullptr);
+  return clean == 0.0 ? 0.0 : clean;  // never -0
+}
+
+}  // namespace
+
 Ticks niceTicks(double lo, double hi, int max_ticks) {
   Ticks out;
   if (!std::isfinite(lo) || !std::isfinite(hi)) return out;
@@ -30,27 +56,18 @@ Ticks niceTicks(double lo, double hi, int max_ticks) {
     const double first = std::ceil(lo / step - 1e-9), last = std::floor(hi / step + 1e-9);
     if (last - first + 1 > max_ticks && m < 10.0) continue;
     out.step = step;
-    for (double k = first; k <= last; k += 1.0) {
-      char buf[32];
-      std::snprintf(buf, sizeof buf, "%.12g", k * step);  // 0.30000000000000004 is 0.3
-      const double v = std::strtod(buf, nullptr);
-      out.values.push_back(v == 0.0 ? 0.0 : v);
-    }
+    const int decimals = decimalsOf(step);
+    for (double k = first; k <= last; k += 1.0) out.values.push_back(multiple(k, step, decimals));
     break;
   }
   return out;
 }
 
 std::string tickLabel(double value, double step) {
-  int decimals = 0;
-  step = std::abs(step);
-  while (decimals < 9) {
-    const double scaled = step * std::pow(10.0, decimals);
-    if (std::abs(scaled - std::round(scaled)) <= 1e-6 * std::max(1.0, scaled)) break;
-    ++decimals;
-  }
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, value);
+  const int decimals = decimalsOf(step);
+  char buf[64];
+  if (!(std::abs(value) < 1e15)) std::snprintf(buf, sizeof buf, "%g", value);
+  else std::snprintf(buf, sizeof buf, "%.*f", decimals, value);
   std::string s = buf;
   if (s.find_first_not_of("-0.") == std::string::npos && s[0] == '-') s.erase(0, 1);  // "-0.0" is "0.0"
   return s;
@@ -508,10 +525,7 @@ Frame frameOf(const ReportInput& in) {
   if (f.hi.z() <= f.floor_z) f.hi.z() = f.floor_z + f.step;
   for (int a = 0; a < 3; ++a) {
     for (double k = std::ceil(f.lo[a] / f.step - 1e-9); k * f.step <= f.hi[a] + 1e-9 * f.step; k += 1.0) {
-      char buf[32];
-      std::snprintf(buf, sizeof buf, "%.12g", k * f.step);
-      const double v = std::strtod(buf, nullptr);
-      f.ticks[static_cast<std::size_t>(a)].push_back(v == 0.0 ? 0.0 : v);
+      f.ticks[static_cast<std::size_t>(a)].push_back(multiple(k, f.step, decimalsOf(f.step)));
     }
   }
   return f;
