@@ -812,13 +812,13 @@ std::string svgPicture(const ReportInput& in) {
   // The legend's entries, laid out in rows.
   struct Entry {
     std::string colour, text, cls;
-    bool line = false;
+    bool line = false, square = false;
   };
   std::vector<Entry> entries;
   for (const Meaning& m : present) {
-    if (m.key != "position") entries.push_back({m.colour, m.label, "legend-entry", false});
+    if (m.key != "position") entries.push_back({m.colour, m.label, "legend-entry", false, m.key == "start" || m.key == "finish"});
   }
-  if (!in.scene.obstacles.empty()) entries.push_back({kObstacleColour, "obstacle", "legend-line", false});
+  if (!in.scene.obstacles.empty()) entries.push_back({kObstacleColour, "obstacle", "legend-line", false, true});
   if (in.scene.route_W.size() > 1) entries.push_back({kRouteColour, "collision-free route", "legend-line", true});
   if (in.simulation && in.simulation->flown_W.size() > 1) entries.push_back({kFlownColour, "simulated flight", "legend-line", true});
   if (in.items.size() > 1) {
@@ -974,6 +974,8 @@ std::string svgPicture(const ReportInput& in) {
     if (e.line) {
       o << "<line x1=\"" << num(x) << "\" x2=\"" << num(x + 18) << "\" y1=\"" << num(y + 8) << "\" y2=\"" << num(y + 8) << "\" stroke=\"" << e.colour
         << "\" stroke-width=\"3\"/>";
+    } else if (e.square) {
+      o << "<rect x=\"" << num(x + 5) << "\" y=\"" << num(y + 4) << "\" width=\"8\" height=\"8\" fill=\"" << e.colour << "\"/>";
     } else {
       o << "<circle cx=\"" << num(x + 9) << "\" cy=\"" << num(y + 8) << "\" r=\"4.5\" fill=\"" << e.colour << "\" stroke=\"#000\" stroke-width=\"0.6\"/>";
     }
