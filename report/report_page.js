@@ -160,9 +160,13 @@
   }
   var pickable = [];
   // Unlit: each meaning is drawn in exactly its legend's colour.
-  function dot(p, colour, radius, group, title, shape) {
+  // On top: drawn after everything else and not hidden (a marker at an obstacle's surface
+  // would otherwise sit inside its translucent faces; "transparent" puts it in the pass
+  // after them, at full opacity).
+  function dot(p, colour, radius, group, title, shape, onTop) {
     var geometry = shape === "cube" ? new THREE.BoxGeometry(2 * radius, 2 * radius, 2 * radius) : new THREE.SphereGeometry(radius, 14, 10);
-    var m = new THREE.Mesh(geometry, new THREE.MeshBasicMaterial({ color: new THREE.Color(colour) }));
+    var m = new THREE.Mesh(geometry, new THREE.MeshBasicMaterial({ color: new THREE.Color(colour), depthTest: !onTop, transparent: !!onTop }));
+    if (onTop) m.renderOrder = 10;
     m.position.copy(v3(p));
     m.userData.title = title || "";
     group.add(m);
@@ -265,7 +269,7 @@
     g.setAttribute("color", new THREE.Float32BufferAttribute(colours, 3));
     layer("trajectories").add(new THREE.Line(g, new THREE.LineBasicMaterial({ vertexColors: true })));
     (traj.markers || []).forEach(function (mk) {
-      dot(mk.position, colourOf(mk.kind), (sizes[mk.kind] || 1) * dotSize, layer("markers"), traj.label + ": " + mk.label);
+      dot(mk.position, colourOf(mk.kind), (sizes[mk.kind] || 1) * dotSize, layer("markers"), traj.label + ": " + mk.label, "sphere", true);
     });
     var marker = dot(s[0].p, colourOf("position"), 1.7 * dotSize, layer("position"), "position at the slider's time: " + traj.label);
     marker.add(new THREE.Mesh(new THREE.SphereGeometry(1.7 * dotSize * 1.02, 10, 6), new THREE.MeshBasicMaterial({ color: 0x000000, wireframe: true })));
