@@ -921,23 +921,31 @@ std::string svgPicture(const ReportInput& in) {
         o << "\">" << title << "</polyline>\n";
         continue;
       }
-      // Coloured by speed: one polyline a run of samples in the same colour bin.
+      // Coloured by speed: one path a colour bin, a subpath a run of samples in it (a
+      // stop-and-go flight of 1000 pieces switches colour at almost every sample).
       const int bins = 16;
-      o << "<g class=\"trajectory\">" << title;
-      int open_bin = -1;
+      std::vector<std::string> paths(static_cast<std::size_t>(bins));
+      int previous_bin = -1;
+      std::string previous_point;
       for (int k = 0; k <= n; ++k) {
         const FlatState s = tr.state(tr.duration_s() * k / n);
         const auto [x, y] = P(s.position_W);
-        const std::string point = num(x) + "," + num(y) + " ";
+        const std::string point = num(x) + "," + num(y);
         const int bin = std::min(bins - 1, static_cast<int>(std::floor(std::clamp(s.velocity_W.norm() / limit, 0.0, 1.0) * bins)));
-        if (bin != open_bin) {
-          if (open_bin >= 0) o << point << "\"/>";
-          o << "<polyline fill=\"none\" stroke=\"" << speedColour((bin + 0.5) / bins) << "\" stroke-width=\"2\" points=\"";
-          open_bin = bin;
+        if (k > 0) {
+          std::string& d = paths[static_cast<std::size_t>(bin)];
+          if (bin != previous_bin) d += (d.empty() ? "M" : " M") + previous_point;
+          d += " " + point;
         }
-        o << point;
+        previous_bin = bin;
+        previous_point = point;
       }
-      o << "\"/></g>\n";
+      o << "<g class=\"trajectory\" fill=\"none\" stroke-width=\"2\" stroke-linecap=\"round\">" << title;
+      for (int bin = 0; bin < bins; ++bin) {
+        const std::string& d = paths[static_cast<std::size_t>(bin)];
+        if (!d.empty()) o << "<path stroke=\"" << speedColour((bin + 0.5) / bins) << "\" d=\"" << d << "\"/>";
+      }
+      o << "</g>\n";
     }
     if (in.simulation && in.simulation->flown_W.size() > 1) {
       o << "<polyline fill=\"none\" stroke=\"" << kFlownColour << "\" stroke-width=\"0.8\" points=\"";

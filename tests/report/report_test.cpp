@@ -218,10 +218,11 @@ TEST(Report, SpeedIsColouredAgainstTheVelocityLimitNotTheFlightsTopSpeed) {
   ReportInput fast = input("x");
   fast.limits.velocity_mps = 1.1;
   const std::string b = svgPicture(fast);
-  const std::string top = "stroke=\"" + speedColour(15.5 / 16) + "\" stroke-width=\"2\"";
+  const std::string top = "<path stroke=\"" + speedColour(15.5 / 16) + "\"";
   EXPECT_EQ(a.find(top), std::string::npos);
   EXPECT_NE(b.find(top), std::string::npos);
-  for (int bin = 8; bin < 16; ++bin) EXPECT_EQ(a.find("stroke=\"" + speedColour((bin + 0.5) / 16) + "\" stroke-width=\"2\""), std::string::npos) << bin;
+  for (int bin = 8; bin < 16; ++bin) EXPECT_EQ(a.find("<path stroke=\"" + speedColour((bin + 0.5) / 16) + "\""), std::string::npos) << bin;
+  EXPECT_NE(a.find("<path stroke=\"" + speedColour(0.5 / 16) + "\""), std::string::npos);  // it starts at rest
   EXPECT_NE(a.find("data-limit=\"2.5\""), std::string::npos);  // the colour bar's end
   EXPECT_NE(a.find("speed (m/s)"), std::string::npos);
   const auto doc = nlohmann::json::parse(dataIsland(slow));
