@@ -136,6 +136,14 @@ std::string num(double v) {
   return buf;
 }
 
+// Times the page computes with (the slider's end, a profile's time axis): to the microsecond.
+std::string precise(double v) {
+  if (!std::isfinite(v)) return "0";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
 std::string escapeXml(const std::string& s) {
   std::string out;
   for (char c : s) {
@@ -217,7 +225,7 @@ std::string chartSvg(const Chart& c, double width, double height, std::optional<
   std::ostringstream o;
   o << "<svg class=\"profile\" xmlns=\"http://www.w3.org/2000/svg\" width=\"" << num(width) << "\" height=\"" << num(height)
     << "\" viewBox=\"0 0 " << num(width) << " " << num(height) << "\" data-chart=\"" << escapeXml(c.key) << "\"";
-  if (cursor) o << " data-item=\"" << cursor->item << "\" data-x0=\"" << num(x0) << "\" data-x1=\"" << num(x1) << "\" data-t1=\"" << num(t_max) << "\"";
+  if (cursor) o << " data-item=\"" << cursor->item << "\" data-x0=\"" << num(x0) << "\" data-x1=\"" << num(x1) << "\" data-t1=\"" << precise(t_max) << "\"";
   o << " font-family=\"sans-serif\">";
   o << "<rect x=\"0\" y=\"0\" width=\"" << num(width) << "\" height=\"" << num(height) << "\" fill=\"#fff\"/>";
   o << "<text x=\"" << num(left) << "\" y=\"15\" font-size=\"12\" font-weight=\"bold\">" << escapeXml(c.title) << "</text>";
@@ -754,7 +762,7 @@ std::string htmlReport(const ReportInput& in) {
   o << "<h1>" << escapeXml(in.title) << "</h1>\n<p>" << in.items.size() << " trajector" << (in.items.size() == 1 ? "y" : "ies") << ", "
     << feasible << " feasible; vehicle " << escapeXml(in.vehicle.preset) << ", heading " << headingName(in.vehicle.heading) << ".</p>\n";
   o << "<div id=\"layers\"></div>\n<div id=\"scene\"></div>\n";
-  o << "<div id=\"timebar\"><label for=\"time-slider\">time</label><input type=\"range\" id=\"time-slider\" min=\"0\" max=\"" << num(longest)
+  o << "<div id=\"timebar\"><label for=\"time-slider\">time</label><input type=\"range\" id=\"time-slider\" min=\"0\" max=\"" << precise(longest)
     << "\" step=\"any\" value=\"0\"><output id=\"time-readout\" for=\"time-slider\">t = 0 s</output></div>\n";
   o << legendHtml(in);
   o << "<div id=\"tooltip\" hidden></div>\n";

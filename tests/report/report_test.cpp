@@ -252,6 +252,12 @@ TEST(Report, ProfilesHaveRoundTicksLabelledAxesAndPositionAndYaw) {
   EXPECT_EQ(count(html, "<line class=\"cursor\""), count(html, "<svg class=\"profile\""));
   EXPECT_NE(html.find("data-t1=\"14.89\""), std::string::npos);
   EXPECT_NE(html.find("id=\"time-slider\" min=\"0\" max=\"14.89\""), std::string::npos);
+  // The slider reaches the end of a long flight (not 4 digits short of it).
+  s.duration_s = 123.456789;
+  in.items[0].trajectory = Trajectory({s});
+  const std::string long_flight = htmlReport(in);
+  EXPECT_NE(long_flight.find("max=\"123.456789\""), std::string::npos);
+  EXPECT_NE(long_flight.find("data-t1=\"123.456789\""), std::string::npos);
 }
 
 TEST(Report, OneScaleForTheViewsAndTheSceneTickedInMetres) {
