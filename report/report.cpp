@@ -160,7 +160,7 @@ std::string escapeXml(const std::string& s) {
 
 Json vec(const Eigen::Vector3d& v) { return Json::array({v.x(), v.y(), v.z()}); }
 
-// Which trajectory a profile belongs to, and where its time axis lies, for the page's cursor.
+// Which trajectory a profile belongs to: the page's slider moves a cursor across it.
 struct CursorSlot {
   std::size_t item = 0;
 };

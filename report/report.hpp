@@ -3,6 +3,8 @@
 // scene drawn with Debian's three.js, embedded at build time, and a profile of every
 // limited quantity against its limit, as inline SVG) and a static SVG (top and side views
 // and the profiles) for READMEs and CI artefacts. A report loads nothing when viewed.
+// Both carry a scale (ticks in metres, one scale for x, y and z), a colour a meaning with a
+// legend, and speed coloured as a fraction of the velocity limit.
 // Everything drawn is also in the page's data island,
 // <script type="application/json" id="cfplan-data">, for tools and tests.
 #include <array>
@@ -127,8 +129,9 @@ std::string speedColour(double fraction);
 /// The self-contained HTML page.
 std::string htmlReport(const ReportInput& input);
 
-/// A static SVG: top (x-y) and side (x-z) views of the scene and the trajectories, and the
-/// profiles of the first trajectory against its limits.
+/// A static SVG: top (x-y) and side (x-z) views of the scene and the trajectories at one
+/// scale with ticks in metres, the legend (meanings, files and their verdicts, the speed
+/// colours), and the profiles against the limits (several files overlaid, a colour each).
 std::string svgPicture(const ReportInput& input);
 
 /// The data island's JSON text (what the page draws), as htmlReport embeds it.
