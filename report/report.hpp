@@ -3,6 +3,8 @@
 // scene drawn with Debian's three.js, embedded at build time, and a profile of every
 // limited quantity against its limit, as inline SVG) and a static SVG (top and side views
 // and the profiles) for READMEs and CI artefacts. A report loads nothing when viewed.
+// Both carry a scale (ticks in metres, one scale for x, y and z), a colour a meaning with a
+// legend, and speed coloured as a fraction of the velocity limit.
 // Everything drawn is also in the page's data island,
 // <script type="application/json" id="cfplan-data">, for tools and tests.
 #include <array>
@@ -96,11 +98,40 @@ struct ReportInput {
   std::vector<Item> items;      ///< drawn in this order (a batch puts failing files first)
 };
 
+/// Round axis ticks: every multiple of `step` in [lo, hi], the step 1, 2, 2.5 or 5 times a
+/// power of ten, the smallest that gives at most `max_ticks` (at least 2) values.
+struct Ticks {
+  double step = 1.0;
+  std::vector<double> values;
+};
+Ticks niceTicks(double lo, double hi, int max_ticks = 8);
+/// A tick's text: as many decimals as `step` needs ("2.5", "0.25", "14"), never "-0".
+std::string tickLabel(double value, double step);
+
+/// One meaning drawn in a colour of its own: waypoints by priority, start, finish, the
+/// markers. Okabe-Ito and Tol colours, told apart also with the commonest colour blindness.
+struct Meaning {
+  std::string key;     ///< "waypoint_1".."waypoint_4", "start", "finish", "violation", ...
+  std::string label;   ///< the legend's text
+  std::string colour;  ///< #rrggbb
+};
+const std::vector<Meaning>& meanings();
+/// The colour of a meaning's key ("#000000" for an unknown key).
+std::string meaningColour(const std::string& key);
+/// Waypoints of priority 4 and later share the fourth colour.
+std::string priorityKey(int priority);
+/// Several trajectories (a batch, a fleet) each get one of these, in turn.
+std::string trajectoryColour(std::size_t index);
+/// Speed as a fraction of the velocity limit (clamped to [0, 1]) to a colour of a
+/// perceptually even, colour-blind-safe map (dark violet, blue, green, yellow).
+std::string speedColour(double fraction);
+
 /// The self-contained HTML page.
 std::string htmlReport(const ReportInput& input);
 
-/// A static SVG: top (x-y) and side (x-z) views of the scene and the trajectories, and the
-/// profiles of the first trajectory against its limits.
+/// A static SVG: top (x-y) and side (x-z) views of the scene and the trajectories at one
+/// scale with ticks in metres, the legend (meanings, files and their verdicts, the speed
+/// colours), and the profiles against the limits (several files overlaid, a colour each).
 std::string svgPicture(const ReportInput& input);
 
 /// The data island's JSON text (what the page draws), as htmlReport embeds it.
