@@ -11,7 +11,9 @@ import cfplan  # PYTHONPATH=build/python (ctest sets it)
 
 SOURCE_DIR = pathlib.Path(os.environ.get("CFPLAN_SOURCE_DIR", pathlib.Path(__file__).resolve().parents[2]))
 CLI = pathlib.Path(os.environ.get("CFPLAN_BINARY", SOURCE_DIR / "build" / "cfplan"))
-MISSIONS = sorted((SOURCE_DIR / "missions").glob("*.yaml"))
+# Single-drone missions (the module plans those; fleet missions are solved by the CLI).
+MISSIONS = sorted(m for m in (SOURCE_DIR / "missions").glob("*.yaml") if "\nfleet:" not in m.read_text())
+FLEET_MISSIONS = sorted(m for m in (SOURCE_DIR / "missions").glob("*.yaml") if "\nfleet:" in m.read_text())
 
 # A small mission for the loops (a few tenths of a second per plan).
 SMALL_MISSION = """\
