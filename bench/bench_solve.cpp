@@ -3,6 +3,7 @@
 // among 50 mesh obstacles with more than 100,000 triangles. Prints per-stage times, the
 // flight time against the route length / speed limit, and the certified peaks.
 //   build/bench/bench_solve [--skip-stress]
+//   build/bench/bench_solve --fleet K --warehouse N   K drones share the warehouse (cfplan solve)
 #include <sys/resource.h>
 
 #include <chrono>
@@ -14,6 +15,9 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "cli/app.hpp"
 #include "cli/mission_reader.hpp"
 #include "planner/pipeline.hpp"
 #include "core/error.hpp"
@@ -83,6 +87,51 @@ std::string warehouseMission(const std::filesystem::path& dir, int n) {
   return (dir / (name + ".yaml")).string();
 }
 
+// The warehouse flown by `k` drones from pads along the hall's south wall, 1 m apart, as
+// `cfplan solve` plans a fleet mission (allocation, each flight certified, separation).
+std::string fleetWarehouseMission(const std::filesystem::path& dir, int n, int k) {
+  const std::string single = warehouseMission(dir, n);
+  std::ifstream in(single);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string m = text.str();
+  const std::string pad = "start: {position: [1, 1, 0]}\n";
+  std::ostringstream fleet;
+  fleet << "fleet:\n  drones:\n";
+  for (int d = 0; d < k; ++d) fleet << "    - {id: cf" << d + 1 << ", start: {position: [" << 1 + d << ", 0.6, 0]}}\n";
+  m.replace(m.find(pad), pad.size(), fleet.str());
+  m.replace(m.find("name: warehouse"), 15, "name: fleet" + std::to_string(k) + "-warehouse");
+  const std::string path = (dir / ("fleet" + std::to_string(k) + "-warehouse" + std::to_string(n) + ".yaml")).string();
+  std::ofstream(path) << m;
+  return path;
+}
+
+void runFleet(const std::string& path, const std::filesystem::path& out_dir) {
+  std::vector<std::string> args = {"cfplan", "solve", "--json", "--formats", "poly4d", path, "-o", out_dir.string()};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  std::ostringstream out, err;
+  const auto t0 = std::chrono::steady_clock::now();
+  const int code = cli::runMain(static_cast<int>(argv.size()), argv.data(), out, err);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (code != 0) {
+    std::printf("%s: exit %d: %s", path.c_str(), code, err.str().c_str());
+    return;
+  }
+  const nlohmann::json doc = nlohmann::json::parse(out.str());
+  std::size_t waypoints = 0;
+  for (const auto& d : doc["drones"]) waypoints += d["order"].size();
+  const double bound = doc["allocation"]["lower_bound"].get<double>();
+  std::printf("%-24s %3zu drones %4zu wps  makespan %7.2f s  bound %7.2f s (%s)  ratio %.3f  separation %.3f (>= 2)  %.1f s\n",
+              doc["mission"].get<std::string>().c_str(), doc["drones"].size(), waypoints, doc["makespan_s"].get<double>(), bound,
+              doc["allocation"]["lower_bound_name"].get<std::string>().c_str(), doc["makespan_s"].get<double>() / bound,
+              doc["separation"]["attained"].is_number() ? doc["separation"]["attained"].get<double>() : 0.0, seconds);
+  for (const auto& d : doc["drones"]) {
+    std::printf("%*s%-5s %4zu wps %7.2f s%s\n", 26, "", d["id"].get<std::string>().c_str(), d["order"].size(), d["duration_s"].get<double>(),
+                d["start_delay_s"].get<double>() > 0 ? (", starts " + std::to_string(d["start_delay_s"].get<double>()) + " s late").c_str() : "");
+  }
+}
+
 // With `csv_only`, the mission writes no firmware table, so no blob needs a hand-over at
 // rest: the same knots without the stops, which shows what those cost.
 double run(const std::string& path, bool csv_only = false) {
@@ -119,6 +168,7 @@ double run(const std::string& path, bool csv_only = false) {
 
 int main(int argc, char** argv) {
   bool stress = true, bundled = true;
+  int fleet = 0;
   std::vector<int> warehouses{50, 100, 200, 500, 1000};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -130,12 +180,20 @@ int main(int argc, char** argv) {
       for (std::string item; std::getline(list, item, ',');) warehouses.push_back(std::stoi(item));
       stress = bundled = false;
     }
+    if (a == "--fleet" && i + 1 < argc) fleet = std::stoi(argv[++i]);
     if (a == "--emit" && i + 1 < argc) {
       // Writes the warehouse missions into a folder and exits (for `cfplan solve`).
       const std::string out = argv[++i];
       for (int n : warehouses) std::printf("%s\n", warehouseMission(out, n).c_str());
       return 0;
     }
+  }
+  if (fleet > 0) {
+    // The makespan against the allocation's lower bound, the certified separation, the time.
+    const auto dir = std::filesystem::temp_directory_path() / "cfplan-bench-fleet";
+    for (int n : warehouses) runFleet(fleetWarehouseMission(dir, n, fleet), dir / "out");
+    std::filesystem::remove_all(dir);
+    return 0;
   }
   std::printf("%-16s %4s %4s %8s %7s %6s %6s %6s %7s %6s %7s  %s\n", "mission", "wps", "pcs", "flight s", "ratio", "read", "routes",
               "order", "traj", "verify", "total s", "optimiser");
