@@ -155,6 +155,7 @@ Allocation allocateWaypoints(const Mission& mission, const MissionWorld& world, 
   o.time_limit_s = options.time_limit_s.value_or(mission.solver.tsp.time_limit_s);
   o.population = mission.solver.tsp.population;
   o.max_generations = mission.solver.tsp.max_generations;
+  o.stagnation_generations = mission.solver.tsp.stagnation_generations;  // (was ignored for fleets)
   const solvers::MtspSummary s = solvers::solveMtsp(problem, o);
   Allocation a;
   a.objective = f.objective;

@@ -802,10 +802,16 @@ MtspSummary solveMtsp(const MtspProblem& problem, const MtspOptions& options) {
     populate();
     // A converged population is rebuilt around the best (restarts) a few times before the end.
     const int restart_every = std::max(100, stagnation / 5);
+    // A work budget that shrinks with the instance (a generation's local search costs about
+    // w): large fleets keep improving by crumbs until the clock cuts them, which made the
+    // result depend on the machine. The budget ends them the same way on every machine
+    // (10 drones, 500 waypoints: 5000 generations, about 40 s here); small instances end
+    // by stagnation long before it.
+    const int budget = options.max_generations > 0 ? options.max_generations : std::clamp(2'500'000 / std::max(1, md.w), 2500, 50000);
     int since = 0;
     why = MtspTermination::kStagnation;
     while (true) {
-      if (options.max_generations > 0 && generations >= options.max_generations) {
+      if (generations >= budget) {
         why = MtspTermination::kGenerationLimit;
         break;
       }

@@ -76,7 +76,7 @@ struct MtspOptions {
   std::uint64_t seed = 1;
   double time_limit_s = 10.0;           ///< safety net; <= 0 = none (a cut run may differ)
   int population = 0;                   ///< 0 = 12
-  int max_generations = 0;              ///< 0 = no limit
+  int max_generations = 0;              ///< 0 = automatic: 2.5e6 / waypoints, from 2500 to 50000
   /// Stop after this many offspring without a new best; 0 = chosen from the size
   /// (max(1000, 40 N), at most 5000). The population is rebuilt around the best after every
   /// fifth of it without improvement.
