@@ -382,9 +382,10 @@ std::string junitXml(const std::vector<FileResult>& results, const std::optional
 // The batch as pictures, failing files first (errors, violations, undecided, then feasible).
 void stageBatchReport(StagedFiles& staged, const std::string& path, const std::vector<FileResult>& results, const std::optional<Mission>& mission,
                       const Setting& setting, const std::vector<report::Marker>& extra_markers = {},
-                      const std::vector<std::string>& labels = {}) {
+                      const std::vector<std::string>& labels = {}, const std::string& fleet_verdict = "") {
   report::ReportInput in;
   in.title = "cfplan check: " + std::to_string(results.size()) + " file" + (results.size() == 1 ? "" : "s");
+  if (!fleet_verdict.empty()) in.title += "; the fleet: " + fleet_verdict;  // each file may pass while the fleet does not
   if (mission) in.scene = sceneOf(*mission);
   in.vehicle = setting.vehicle.value_or(*Vehicle::fromPreset("cf21"));
   in.limits = setting.limits.value_or(Limits{});
@@ -562,7 +563,19 @@ int runCheck(const CheckOptions& options, const GlobalOptions& g, std::ostream& 
   // passed beside a report that failed to write would mislead CI.
   StagedFiles outputs;
   if (!o.junit.empty()) outputs.stage(o.junit, junitXml(results, fleet_suite));
-  if (!o.report.empty()) stageBatchReport(outputs, o.report, results, mission, setting, closest_markers, names);
+  std::string fleet_verdict;
+  if (fleet_in) {
+    fleet_verdict = !separation ? "not certified (a drone's file has an error)"
+                    : separation->verdict == Verdict::kSatisfied ? "separated"
+                    : separation->verdict == Verdict::kViolated ? "too close"
+                                                                : "separation undecided";
+    if (separation && separation->has_pair) {
+      const fleet::PairSeparation& c = separation->closest;
+      fleet_verdict += " (closest " + names[c.first] + " / " + names[c.second] + ", scaled " + fmt(c.attained, 4) + " against 2, at t = " +
+                       fmt(c.time_s) + " s)";
+    }
+  }
+  if (!o.report.empty()) stageBatchReport(outputs, o.report, results, mission, setting, closest_markers, names, fleet_verdict);
   outputs.commit();
 
   if (g.json) {

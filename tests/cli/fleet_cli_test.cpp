@@ -202,5 +202,16 @@ TEST_F(FleetCli, JunitAndReportAppearTogetherOrNotAtAll) {
   EXPECT_LT(n.err.size(), 300u) << n.err;  // no 309-digit number
 }
 
+TEST_F(FleetCli, TheReportTitleCarriesTheFleetsVerdict) {
+  // Every file is feasible alone; the fleet is not: the page must say so.
+  const auto bad = runCfplan("check --fleet --report " + q("bad.html") + " " + q("a.csv") + " " + q("b.csv") + " " + q("c.csv"));
+  EXPECT_EQ(bad.exit_code, 1) << bad.err;
+  const std::string page = testing::slurp(path("bad.html"));
+  EXPECT_NE(page.find("the fleet: too close (closest "), std::string::npos);
+  const auto good = runCfplan("check --fleet --report " + q("good.html") + " " + q("a.csv") + " " + q("b.csv"));
+  EXPECT_EQ(good.exit_code, 0) << good.err;
+  EXPECT_NE(testing::slurp(path("good.html")).find("the fleet: separated (closest "), std::string::npos);
+}
+
 }  // namespace
 }  // namespace cfplan
