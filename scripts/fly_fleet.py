@@ -174,22 +174,31 @@ def print_steps(drones, out):
     out.write(f"t={end:<8.3f} land     every drone (the last trajectory has ended)\n")
 
 
-def emit_crazyswarm2(drones, folder, out):
-    plan = starts(drones)
-    table = [(d["id"], os.path.join(folder, d["files"]["csv"]), d["start"]) for d in drones]
-    for d in drones:
-        if "csv" not in d["files"]:
-            raise ManifestError(f"drone {d['id']}: files: Crazyswarm2 uploads the CSV, which the manifest does not list")
-    starts_table = [(delay, timescale, mask, [d["id"] for d in members], assigned) for (delay, timescale), members, mask, assigned in plan]
+def program_header(folder, host, plan, needs):
+    """The written program's docstring, and the end of the last flight (s after the first start)."""
+    for (_, _), members, _, _ in plan:
+        for d in members:
+            if needs not in d["files"]:
+                raise ManifestError(f"drone {d['id']}: files: {host} uploads the {needs} table, which the manifest does not list")
     end = max(delay + max(d["duration"] for d in members) for (delay, _), members, _, _ in plan)
-    out.write(f'''#!/usr/bin/env python3
-"""Fly the cfplan fleet {os.path.basename(folder)!r} with Crazyswarm2 (written by scripts/fly_fleet.py).
+    doc = f'''#!/usr/bin/env python3
+"""Fly the cfplan fleet {os.path.basename(folder)!r} with {host} (written by scripts/fly_fleet.py).
 
 The separation is certified for this timing only: every drone starts its trajectory at its
 delay after the first start, in absolute coordinates. Set ctrlMel.mass / ctrlLee.mass on
 board as `cfplan solve` says ("on board") before flying.
 """
-from crazyflie_py import Crazyswarm
+'''
+    return doc, end
+
+
+def emit_crazyswarm2(drones, folder, out):
+    plan = starts(drones)
+    header, end = program_header(folder, "Crazyswarm2", plan, "csv")
+    table = [(d["id"], os.path.join(folder, d["files"]["csv"]), d["start"]) for d in drones]
+    starts_table = [(delay, timescale, mask, [d["id"] for d in members], assigned) for (delay, timescale), members, mask, assigned in plan]
+    out.write(header)
+    out.write(f'''from crazyflie_py import Crazyswarm
 from crazyflie_py.uav_trajectory import Trajectory
 
 TRAJECTORY_ID = {TRAJECTORY_ID}
@@ -249,20 +258,11 @@ def parse_uris(items, drones):
 
 def emit_cflib(drones, folder, uris, out):
     plan = starts(drones)
-    for d in drones:
-        if "poly4d" not in d["files"]:
-            raise ManifestError(f"drone {d['id']}: files: cflib uploads the poly4d table, which the manifest does not list")
+    header, end = program_header(folder, "cflib", plan, "poly4d")
     table = {uris[d["id"]]: (d["id"], os.path.join(folder, d["files"]["poly4d"]), d["start"]) for d in drones}
     starts_table = [(delay, timescale, [uris[d["id"]] for d in members]) for (delay, timescale), members, _, _ in plan]
-    end = max(delay + max(d["duration"] for d in members) for (delay, _), members, _, _ in plan)
-    out.write(f'''#!/usr/bin/env python3
-"""Fly the cfplan fleet {os.path.basename(folder)!r} with cflib (written by scripts/fly_fleet.py).
-
-The separation is certified for this timing only: every drone starts its trajectory at its
-delay after the first start, in absolute coordinates. Set ctrlMel.mass / ctrlLee.mass on
-board as `cfplan solve` says ("on board") before flying.
-"""
-import struct
+    out.write(header)
+    out.write(f'''import struct
 import time
 
 import cflib.crtp

@@ -2,6 +2,7 @@
 programs it writes, run against recording stand-ins for crazyflie_py and cflib. Every
 drone uploads its own table, starts once, at its delay, in absolute coordinates, and
 lands after the last flight has ended."""
+import contextlib
 import csv
 import json
 import shutil
@@ -41,6 +42,21 @@ def with_delays(fleet, tmp_path, delays):
         d["start_delay_s"] = delays.get(d["id"], 0.0)
     (copy / "fleet.fleet.json").write_text(json.dumps(manifest))
     return copy / "fleet.fleet.json"
+
+
+@contextlib.contextmanager
+def stand_ins(modules):
+    """These modules in sys.modules for the time of the block (the hosts' libraries)."""
+    saved = {k: sys.modules.get(k) for k in modules}
+    sys.modules.update(modules)
+    try:
+        yield
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                sys.modules.pop(k, None)
+            else:
+                sys.modules[k] = v
 
 
 class Clock:
@@ -102,18 +118,10 @@ def run_crazyswarm2(program, names):
     crazyflie_py.Crazyswarm = Swarm
     uav = types.ModuleType("crazyflie_py.uav_trajectory")
     uav.Trajectory = Trajectory
-    saved = {k: sys.modules.get(k) for k in ("crazyflie_py", "crazyflie_py.uav_trajectory")}
-    sys.modules.update({"crazyflie_py": crazyflie_py, "crazyflie_py.uav_trajectory": uav})
-    try:
+    with stand_ins({"crazyflie_py": crazyflie_py, "crazyflie_py.uav_trajectory": uav}):
         namespace = {"__name__": "fleet_program"}
-        exec(compile(program, "program", "exec"), namespace)
-        return namespace, server, calls
-    finally:
-        for k, v in saved.items():
-            if v is None:
-                sys.modules.pop(k, None)
-            else:
-                sys.modules[k] = v
+        exec(compile(program, "program", "exec"), namespace)  # imports resolved here
+    return namespace, server, calls
 
 
 def crazyswarm2_calls(manifest, names, masks):
@@ -237,19 +245,11 @@ def test_cflib_program_uploads_the_poly4d_floats(fleet, tmp_path):
         "cflib.crazyflie.swarm": types.SimpleNamespace(CachedCfFactory=lambda rw_cache: None, Swarm=Swarm),
     }
     fake["cflib"].crtp = fake["cflib.crtp"]
-    saved = {k: sys.modules.get(k) for k in fake}
-    sys.modules.update(fake)
-    try:
+    with stand_ins(fake):
         namespace = {"__name__": "fleet_program"}
         exec(compile(program, "program", "exec"), namespace)
         namespace["time"] = types.SimpleNamespace(time=clock.time, sleep=clock.sleep)
         namespace["main"]()
-    finally:
-        for k, v in saved.items():
-            if v is None:
-                sys.modules.pop(k, None)
-            else:
-                sys.modules[k] = v
     for name, uri in uris.items():
         data = (out / f"fleet.{name}.poly4d").read_bytes()
         pieces = [struct.unpack_from("<33f", data, o) for o in range(0, len(data), 132)]
