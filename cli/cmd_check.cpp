@@ -180,31 +180,6 @@ std::pair<std::string, double> parseLimit(const std::string& text) {
   return {key, v};
 }
 
-// A hand-over must be at rest: the firmware holds the finished blob's end point at zero
-// velocity and acceleration until the next start arrives, so what the vehicle had there
-// becomes a step. The evaluator tests hold it to 1 cm/s; acceleration to the continuity
-// check's 0.5 m/s^2.
-constexpr double kHandoverSpeedLimit_mps = 0.01;
-constexpr double kHandoverAccelerationLimit_mps2 = 0.5;
-
-std::vector<LimitCheck> handoverChecks(const firmware::ManifestFlight& m, const Trajectory& flown) {
-  std::vector<std::size_t> pieces;
-  for (const auto& b : m.blobs) pieces.push_back(b.pieces);
-  LimitCheck speed{.name = "handover_speed", .limit = kHandoverSpeedLimit_mps, .unit = "m/s"};
-  LimitCheck accel{.name = "handover_acceleration", .limit = kHandoverAccelerationLimit_mps2, .unit = "m/s^2"};
-  auto worst = [](LimitCheck& c, double value, const firmware::Handover& h) {
-    if (value <= c.peak) return;
-    c.peak = c.attained = value;
-    c.time_s = h.time_s;
-    c.segment = h.join;
-  };
-  for (const firmware::Handover& h : firmware::handoversOf(flown, pieces)) {
-    worst(speed, h.speed_mps, h);
-    worst(accel, h.acceleration_mps2, h);
-  }
-  for (LimitCheck* c : {&speed, &accel}) c->verdict = c->peak <= c->limit ? Verdict::kSatisfied : Verdict::kViolated;
-  return {speed, accel};
-}
 
 FileResult checkOne(const std::string& path, const Setting& setting, const CheckOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -250,7 +225,7 @@ FileResult checkOne(const std::string& path, const Setting& setting, const Check
     }
     if (setting.world) r.report.checks.push_back(geometry::certifyClearance(flown, *setting.world, setting.required_clearance_m));
     if (loaded.manifest) {
-      for (const LimitCheck& c : handoverChecks(*loaded.manifest, flown)) r.report.checks.push_back(c);
+      for (const LimitCheck& c : firmware::handoverChecks(*loaded.manifest, flown)) r.report.checks.push_back(c);
     }
     r.firmware = firmwareFor(loaded, setting.firmware);
     if (r.firmware.failed) {

@@ -95,6 +95,28 @@ std::vector<Handover> handoversOf(const Trajectory& flight, const std::vector<st
   return out;
 }
 
+std::vector<LimitCheck> handoverChecks(const ManifestFlight& manifest, const Trajectory& flown) {
+  constexpr double kHandoverSpeedLimit_mps = 0.01;
+  constexpr double kHandoverAccelerationLimit_mps2 = 0.5;
+  std::vector<std::size_t> pieces;
+  for (const auto& b : manifest.blobs) pieces.push_back(b.pieces);
+  LimitCheck speed{.name = "handover_speed", .limit = kHandoverSpeedLimit_mps, .unit = "m/s"};
+  LimitCheck accel{.name = "handover_acceleration", .limit = kHandoverAccelerationLimit_mps2, .unit = "m/s^2"};
+  auto worst = [](LimitCheck& c, double value, const Handover& h) {
+    if (!(value <= c.peak)) {  // NaN counts as the worst
+      c.peak = c.attained = value;
+      c.time_s = h.time_s;
+      c.segment = h.join;
+    }
+  };
+  for (const Handover& h : handoversOf(flown, pieces)) {
+    worst(speed, h.speed_mps, h);
+    worst(accel, h.acceleration_mps2, h);
+  }
+  for (LimitCheck* c : {&speed, &accel}) c->verdict = c->peak <= c->limit ? Verdict::kSatisfied : Verdict::kViolated;
+  return {speed, accel};
+}
+
 ManifestFlight readManifest(const std::string& path, const std::string& content) {
   const Fields f(path);
   const Json doc = Json::parse(content, nullptr, false);

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/feasibility.hpp"
 #include "core/mission.hpp"
 #include "core/trajectory.hpp"
 #include "export/memory_plan.hpp"
@@ -75,5 +76,12 @@ ManifestFlight readManifest(const std::string& path, const std::string& content)
 
 /// Hand-overs of a flight made of consecutive blobs with these piece counts.
 std::vector<Handover> handoversOf(const Trajectory& flight, const std::vector<std::size_t>& blob_pieces);
+
+/// A hand-over must be at rest: the firmware holds a finished blob's end point at zero
+/// velocity until the next start arrives, so motion there becomes a step. The checks
+/// `handover_speed` (1 cm/s, what the evaluator tests hold it to) and
+/// `handover_acceleration` (0.5 m/s^2, the continuity check's) over every hand-over of
+/// `flown`, the manifest's blobs one after another.
+std::vector<LimitCheck> handoverChecks(const ManifestFlight& manifest, const Trajectory& flown);
 
 }  // namespace cfplan::firmware

@@ -69,27 +69,6 @@ Vehicle presetOrThrow(const std::string& name) {
   return *v;
 }
 
-// A hand-over must be at rest (cmd_check.cpp's rule): the firmware holds a finished blob's
-// end point at zero velocity until the next start arrives.
-std::vector<LimitCheck> handoverChecks(const firmware::ManifestFlight& m, const Trajectory& flown) {
-  std::vector<std::size_t> pieces;
-  for (const auto& b : m.blobs) pieces.push_back(b.pieces);
-  LimitCheck speed{.name = "handover_speed", .limit = 0.01, .unit = "m/s"};
-  LimitCheck accel{.name = "handover_acceleration", .limit = 0.5, .unit = "m/s^2"};
-  auto worst = [](LimitCheck& c, double value, const firmware::Handover& h) {
-    if (value <= c.peak) return;
-    c.peak = c.attained = value;
-    c.time_s = h.time_s;
-    c.segment = h.join;
-  };
-  for (const firmware::Handover& h : firmware::handoversOf(flown, pieces)) {
-    worst(speed, h.speed_mps, h);
-    worst(accel, h.acceleration_mps2, h);
-  }
-  for (LimitCheck* c : {&speed, &accel}) c->verdict = c->peak <= c->limit ? Verdict::kSatisfied : Verdict::kViolated;
-  return {speed, accel};
-}
-
 Report check(const TrajectoryHandle& t, const py::object& limits, const MissionHandle* mission, const std::optional<std::string>& heading,
              const py::object& offset, const std::optional<std::string>& vehicle_name, double timescale, bool fast) {
   if (t.trajectory.empty()) throw InputError(t.source + ": the trajectory has no pieces");
@@ -156,7 +135,7 @@ Report check(const TrajectoryHandle& t, const py::object& limits, const MissionH
   r.report = checkFeasibility(flown, vehicle, l, volume, feasibility);
   if (world) r.report.checks.push_back(geometry::certifyClearance(flown, *world, required_clearance));
   if (t.manifest) {
-    for (const LimitCheck& c : handoverChecks(*t.manifest, flown)) r.report.checks.push_back(c);
+    for (const LimitCheck& c : firmware::handoverChecks(*t.manifest, flown)) r.report.checks.push_back(c);
   }
   r.status = statusOf(r.report.overall());
   const std::string failed = r.report.failedNames();
