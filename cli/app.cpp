@@ -38,13 +38,16 @@ std::string checkFileName(std::string& value) {
 
 bool progressAllowed(const GlobalOptions& g) { return !g.json && !g.quiet && ::isatty(STDERR_FILENO) == 1; }
 
-int runMain(int argc, char** argv, std::ostream& out, std::ostream& err) {
+int runMain(int argc, char** argv, std::ostream& out, std::ostream& err) { return runMain(argc, argv, out, err, detectTerminal()); }
+
+int runMain(int argc, char** argv, std::ostream& out, std::ostream& err, const Terminal& terminal) {
   CLI::App app{"cfplan: plans Crazyflie trajectories from mission files: orders waypoints, optimises\n"
                "collision-free min-snap polynomials, certifies feasibility and exports firmware blobs."};
   app.set_version_flag("--version", std::string("cfplan ") + CFPLAN_VERSION);
   app.require_subcommand(1);
   app.fallthrough();  // global flags are accepted after the subcommand too
   RunState state;
+  state.global.terminal = terminal;
   app.add_flag("--json", state.global.json, "machine-readable result on stdout, nothing else on stdout");
   app.add_flag("-q,--quiet", state.global.quiet, "no summary and no progress; errors still go to stderr");
 
@@ -87,7 +90,7 @@ int runMain(int argc, char** argv, std::ostream& out, std::ostream& err) {
     }
     if (!known) {
       const std::string message = "unknown command '" + a + "'; the commands are " + names;
-      err << "cfplan: " << message << "\nRun 'cfplan --help' for usage.\n";
+      err << errorText(message) << "Run 'cfplan --help' for usage.\n";
       return fail(static_cast<int>(ExitCode::kInvalidInput), message);
     }
     break;
@@ -99,14 +102,14 @@ int runMain(int argc, char** argv, std::ostream& out, std::ostream& err) {
     return app.exit(e, out, err);  // --help (of the right subcommand) and --version
   } catch (const CLI::ParseError& e) {
     // Usage errors: the message, then a pointer to --help; exit code 2 as for any bad input.
-    err << "cfplan: " << e.what() << "\n";
+    err << errorText(e.what());
     err << "Run 'cfplan --help' (or 'cfplan COMMAND --help') for usage.\n";
     return fail(static_cast<int>(ExitCode::kInvalidInput), e.what());
   } catch (const Error& e) {
-    err << "cfplan: error: " << e.what() << "\n";
+    err << errorText(e.what());  // one prefix: a diagnostic names its place and severity already
     return fail(static_cast<int>(e.code()), e.what());
   } catch (const std::exception& e) {
-    err << "cfplan: internal error: " << e.what() << "\n";
+    err << "cfplan: error: internal error (a bug in cfplan): " << e.what() << "\n";
     return fail(70, std::string("internal error: ") + e.what());  // EX_SOFTWARE: a bug in cfplan, never a verdict about the input
   }
   return state.exit_code;

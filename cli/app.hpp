@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include "cli/terminal.hpp"
 #include "core/error.hpp"
 
 namespace CLI {
@@ -19,6 +20,7 @@ namespace cfplan::cli {
 struct GlobalOptions {
   bool json = false;   ///< machine-readable result on stdout, nothing else on stdout
   bool quiet = false;  ///< no summary, no progress
+  Terminal terminal;   ///< where stdout goes: colour and shortened lists on a terminal only
 };
 
 /// What a subcommand reports back to main: its exit code.
@@ -52,8 +54,10 @@ std::string checkPositiveNumber(std::string& value);
 /// A file name given to a flag: not empty, not a flag (`--junit --json`).
 std::string checkFileName(std::string& value);
 
-/// Runs the whole program; returns the process exit code. Never throws.
+/// Runs the whole program; returns the process exit code. Never throws. The first form
+/// detects the terminal (detectTerminal()); the second is told (tests).
 int runMain(int argc, char** argv, std::ostream& out, std::ostream& err);
+int runMain(int argc, char** argv, std::ostream& out, std::ostream& err, const Terminal& terminal);
 
 /// Comma-separated finite numbers ("0.12,0.3"); nothing when any item is not one.
 std::optional<std::vector<double>> parseNumberList(const std::string& text);

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "cli/app.hpp"
+#include "cli/check_text.hpp"
 #include "cli/flight_target.hpp"
 #include "cli/report_builder.hpp"
 #include "cli/fleet.hpp"
@@ -312,8 +313,12 @@ void printAdvice(std::ostream& out, const FileResult& r) {
   for (const auto& w : r.warnings) out << "  warning    " << w << "\n";
 }
 
-void printTable(std::ostream& out, const FileResult& r) {
-  out << r.file << ": " << statusName(r.status);
+void printTable(std::ostream& out, const FileResult& r, const Terminal& term) {
+  // Colour is added after the padding, so that the escape codes do not shift the columns.
+  auto padded = [&](const std::string& word, std::size_t width) {
+    return paintStatus(word, term) + std::string(word.size() < width ? width - word.size() : 1, ' ');
+  };
+  out << r.file << ": " << paintStatus(statusName(r.status), term);
   if (r.status == FileStatus::kError) {
     out << "\n  " << r.message << "\n";
     return;
@@ -321,11 +326,15 @@ void printTable(std::ostream& out, const FileResult& r) {
   out << " (" << r.pieces << " pieces, " << fmt(r.duration_s) << " s, vehicle " << r.vehicle << ", heading " << r.heading << ")\n";
   out << "  " << std::left << std::setw(18) << "check" << std::setw(10) << "kind" << std::setw(15) << "verdict" << std::right
       << std::setw(11) << "peak" << std::setw(11) << "limit" << std::setw(7) << " " << std::setw(10) << "at t (s)" << "\n";
-  for (const auto& c : r.report.checks) {
-    out << "  " << std::left << std::setw(18) << c.name << std::setw(10) << limitKind(c.name) << std::setw(15) << verdictName(c.verdict)
+  const LimitCheck* workspace = nullptr;
+  for (const auto& raw : r.report.checks) {
+    const LimitCheck c = forDisplay(raw, r.vehicle_used);  // thrust_min in newtons, as its name says
+    if (c.name == "workspace") workspace = &raw;
+    out << "  " << std::left << std::setw(18) << c.name << std::setw(10) << limitKind(c.name) << padded(verdictName(c.verdict), 15)
         << std::right << std::setw(11) << fmt(c.verdict == Verdict::kViolated ? c.attained : c.peak) << std::setw(11) << fmt(c.limit)
         << " " << std::left << std::setw(6) << c.unit << std::right << std::setw(10) << fmt(c.time_s) << "\n";
   }
+  if (workspace) out << "  " << workspaceNote(*workspace) << "\n";
   if (r.timescale.manifest_timescale || r.timescale.timescale != 1.0) out << "  " << timescaleLine(r.timescale) << "\n";
   if (r.firmware.failed) out << "  " << r.firmware.problem << "\n";
   else if (r.firmware.required) out << "  " << r.firmware.note << "\n";
@@ -531,7 +540,7 @@ int runCheck(const CheckOptions& options, const GlobalOptions& g, std::ostream& 
   }
   if (!g.quiet) {
     for (const auto& r : results) {
-      if (!r.timescale.warning.empty()) err << "cfplan check: warning: " << r.timescale.warning << "\n";
+      if (!r.timescale.warning.empty()) err << warningText(r.timescale.warning);
     }
   }
   // The fleet's separation, over what each drone flies as checked above.
@@ -621,9 +630,9 @@ int runCheck(const CheckOptions& options, const GlobalOptions& g, std::ostream& 
   } else {
     for (const auto& r : results) {
       if (r.status == FileStatus::kError) {
-        err << "cfplan check: error: " << r.message << "\n";
+        err << errorText(r.message);
       }
-      if (!g.quiet) printTable(out, r);
+      if (!g.quiet) printTable(out, r, g.terminal);
       if (!g.quiet) printAdvice(out, r);
     }
     if (!g.quiet && results.size() > 1) {

@@ -55,8 +55,8 @@ int runFleetOrder(const Mission& mission, const OrderOptions& o, const GlobalOpt
   const planner::Allocation a = planner::allocateWaypoints(mission, world, ao);
   if (progress) err << "\r\033[K" << std::flush;
   if (!g.json && !g.quiet) {
-    for (const auto& w : world.warnings) err << "cfplan: warning: " << w << "\n";
-    for (const auto& w : a.warnings) err << "cfplan: warning: " << w << "\n";
+    for (const auto& w : world.warnings) err << warningText(w);
+    for (const auto& w : a.warnings) err << warningText(w);
     for (const PadConflict& c : padConflicts(fleet)) {
       err << "cfplan: warning: " << o.mission << ": fleet: " << c.describe(fleet) << " (allocated anyway; solve refuses this fleet)\n";
     }
@@ -91,9 +91,10 @@ int runFleetOrder(const Mission& mission, const OrderOptions& o, const GlobalOpt
   out << o.mission << ": " << mission.waypoints.size() << " waypoints, " << a.drones.size() << " drones, objective "
       << fleetObjectiveName(a.objective) << "\n";
   for (const auto& d : a.drones) {
-    out << "  " << d.id << "  " << metres(d.length_m) << " m, " << seconds(d.flight_time_s) << " s:";
-    for (std::size_t i : d.order) out << " " << mission.waypoints[i].id;
-    out << (d.order.empty() ? " (no waypoints)" : "") << "\n";
+    std::vector<std::string> ids;
+    for (std::size_t i : d.order) ids.push_back(mission.waypoints[i].id);
+    if (ids.empty()) ids.push_back("(no waypoints)");
+    out << listLines("  " + d.id + "  " + metres(d.length_m) + " m, " + seconds(d.flight_time_s) + " s: ", ids, g.terminal, "ids") << "\n";
   }
   out << "  makespan  " << seconds(a.makespan_s) << " s (flight time estimate: rest-to-rest trapezoid per leg at the limits, plus holds)\n";
   out << "  longest   " << metres(a.longest_route_m) << " m, total " << metres(a.total_length_m) << " m\n";
@@ -112,7 +113,7 @@ int runOrder(const OrderOptions& o, const GlobalOptions& g, std::ostream& out, s
   // With obstacles the distances are the lengths of collision-free routes.
   const planner::MissionWorld world = planner::prepareWorld(mission, options.seed);
   if (!g.json && !g.quiet) {
-    for (const auto& w : world.warnings) err << "cfplan: warning: " << w << "\n";
+    for (const auto& w : world.warnings) err << warningText(w);
   }
   const solvers::TspProblem problem = planner::orderingProblem(mission, world);
   if (o.time_limit_s) options.time_limit_s = *o.time_limit_s;
@@ -171,8 +172,9 @@ int runOrder(const OrderOptions& o, const GlobalOptions& g, std::ostream& out, s
   if (g.quiet) return 0;
   out << o.mission << ": " << s.order.size() << (s.order.size() == 1 ? " waypoint" : " waypoints") << ", finish " << finishModeName(mission.finish.mode)
       << (as_given ? ", order as given" : "") << "\n";
-  out << "  order     ";
-  for (std::size_t i = 0; i < s.order.size(); ++i) out << (i ? " " : "") << id(s.order[i]);
+  std::vector<std::string> ids;
+  for (std::size_t node : s.order) ids.push_back(id(node));
+  out << listLines("  order     ", ids, g.terminal, "ids");
   out << "\n  length    " << metres(s.length_m) << " m\n";
   for (const auto& c : s.classes) {
     out << "  priority " << c.priority << "  " << metres(c.length_m) << " m (" << c.order.size()

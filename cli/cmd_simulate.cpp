@@ -159,7 +159,7 @@ int runSimulate(const SimulateOptions& o, const GlobalOptions& g, std::ostream& 
       if (loaded.trajectory.empty()) throw InputError(run.file + ": the trajectory has no pieces");
       run.timescale = timescaleFor(loaded, requested, requested_given);
       const double timescale = run.timescale.timescale;
-      if (!run.timescale.warning.empty() && !g.quiet) err << "cfplan simulate: warning: " << run.timescale.warning << "\n";
+      if (!run.timescale.warning.empty() && !g.quiet) err << warningText(run.timescale.warning);
       if (loaded.format == OutputFormat::kCompressed && timescale != 1.0) {
         throw InputError(run.file + ": --timescale: the firmware starts compressed trajectories only at timescale 1 (ENOEXEC otherwise)");
       }
@@ -182,7 +182,7 @@ int runSimulate(const SimulateOptions& o, const GlobalOptions& g, std::ostream& 
       run.duration_s = flown.duration_s();
       if (auto w = relativeStartWarning(flown, config.floor_z_m, mission_start)) {
         run.warnings.push_back(*w);
-        if (!g.json && !g.quiet) err << "cfplan simulate: warning: " << run.file << ": " << *w << "\n";  // before flying it
+        if (!g.json && !g.quiet) err << warningText(run.file + ": " + *w);  // before flying it
       }
       run.mass_advice = controllerMassAdvice(v);
       run.mass_json = controllerMassJson(v);
@@ -278,13 +278,13 @@ int runSimulate(const SimulateOptions& o, const GlobalOptions& g, std::ostream& 
   } else {
     for (const auto& r : runs) {
       if (r.error) {
-        err << "cfplan simulate: error: " << r.message << "\n";
+        err << errorText(r.message);
         if (!g.quiet) out << r.file << ": error\n  " << r.message << "\n";
         continue;
       }
       if (g.quiet) continue;
       const sim::SimulationResult& s = r.result;
-      out << std::setprecision(4) << r.file << ": " << sim::flightStatusName(s.status) << " (" << sim::controllerName(config.controller)
+      out << std::setprecision(4) << r.file << ": " << paintStatus(sim::flightStatusName(s.status), g.terminal) << " (" << sim::controllerName(config.controller)
           << ", vehicle " << r.vehicle << ", " << r.pieces << " pieces, " << r.duration_s << " s)\n";
       for (const auto& w : r.warnings) out << "  warning    " << w << "\n";
       if (r.mass_advice) out << "  on board   " << *r.mass_advice << "\n";

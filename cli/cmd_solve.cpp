@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "cli/app.hpp"
+#include "cli/check_text.hpp"
 #include "cli/fleet.hpp"
 #include "cli/flight_target.hpp"
 #include "cli/json_util.hpp"
@@ -119,6 +120,12 @@ std::string fmt(double v, int precision = 4) {
   std::ostringstream s;
   s << std::setprecision(precision) << v;
   return s.str();
+}
+
+// What the stages do not cover (reading the mission, the simulation): order + trajectory +
+// verify + export + other = total (routes are part of order).
+double otherTime_s(const planner::StageTimes& t) {
+  return std::max(0.0, t.total_s - (t.order_s + t.trajectory_s + t.verify_s + t.export_s));
 }
 
 // The compressed table's own flight (issue 21, one flight per format), or null.
@@ -422,7 +429,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
   Plan plan = planner::planMission(mission, plan_options);
   if (progress) err << "\r\033[K" << std::flush;
   if (!g.json && !g.quiet) {
-    for (const auto& warning : plan.warnings) err << "cfplan: warning: " << warning << "\n";
+    for (const auto& warning : plan.warnings) err << warningText(warning);
   }
 
   const auto t_export = std::chrono::steady_clock::now();
@@ -466,12 +473,18 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
     written.push_back(withFileContext(o.mission, path, [&] { return firmware::stageTrajectoryFile(staged, path, plan.trajectoryFor(f), f, w); }));
   }
   std::optional<SolveSimulation> simulation;
-  if (o.simulate || mission.output.simulate) simulation = simulatePlan(plan, mission);
+  double simulate_s = 0.0;  // not export: counted under "other"
+  if (o.simulate || mission.output.simulate) {
+    const auto t_sim = std::chrono::steady_clock::now();
+    simulation = simulatePlan(plan, mission);
+    simulate_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_sim).count();
+  }
   // The pictures: the scene, the route and the profiles against the certified peaks (and
   // the simulated flight against the plan).
   std::optional<std::string> report_path;
   if (mission.output.report) {
-    report_path = (std::filesystem::path(dir) / "report.html").string();
+    // NAME.report.html (was report.html, which the next mission solved into the folder overwrote).
+    report_path = (std::filesystem::path(dir) / (stemFor(mission) + ".report.html")).string();
     report::ReportInput in;
     in.title = "cfplan: " + mission.name;
     in.vehicle = mission.vehicle;
@@ -509,7 +522,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
   }
   // Says so when the flight fits one compressed blob but not one poly4d blob.
   const std::optional<std::string> advice = firmware::computeInfo(plan.trajectory(), w.memory).format_advice;
-  plan.times.export_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_export).count();
+  plan.times.export_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_export).count() - simulate_s;
 
   plan.times.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -555,6 +568,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
                   {"trajectory", plan.times.trajectory_s},
                   {"verify", plan.times.verify_s},
                   {"export", plan.times.export_s},
+                  {"other", otherTime_s(plan.times)},
                   {"total", plan.times.total_s}}},
                 {"outputs", outputs},
                 {"exported_checks", exported_checks},
@@ -573,9 +587,11 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
     return 0;
   }
   if (g.quiet) return 0;
-  out << o.mission << ": feasible, certified over the whole trajectory\n";
-  out << "  order      ";
-  for (std::size_t i = 0; i < plan.ordering.order.size(); ++i) out << (i ? " " : "") << mission.waypoints[plan.ordering.order[i]].id;
+  const Terminal& term = g.terminal;
+  out << o.mission << ": " << paintStatus("feasible", term) << ", certified over the whole trajectory\n";
+  std::vector<std::string> ids;
+  for (std::size_t i : plan.ordering.order) ids.push_back(mission.waypoints[i].id);
+  out << listLines("  order      ", ids, term, "ids");
   out << "\n  route      " << fmt(plan.ordering.length_m) << " m" << (mission.obstacles.empty() ? "" : " (around the obstacles)") << "\n";
   out << "  trajectory " << plan.trajectory().size() << " pieces, " << fmt(plan.trajectory().duration_s()) << " s";
   if (plan.optimised.knots.handover_stops > 0) out << " (" << plan.optimised.knots.handover_stops << " stops added for blob hand-overs at rest)";
@@ -594,24 +610,24 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
     out << "  flights    every file holds this flight, the compressed one too, with its " << plan.optimised.knots.handover_stops
         << " hand-over stops\n";
   }
-  out << "  peaks      ";
-  const char* sep = "";
-  for (const auto& c : plan.certificate.report.checks) {
-    if (c.name == "continuity" || c.name == "workspace") continue;
-    const bool lower = c.lowerBound();
-    out << sep << c.name << " " << fmt(c.peak) << (lower ? " >= " : " <= ") << fmt(c.limit) << " " << c.unit;
-    sep = ", ";
+  std::vector<std::string> peaks;
+  for (const auto& raw : plan.certificate.report.checks) {
+    if (raw.name == "continuity" || raw.name == "workspace") continue;
+    const LimitCheck c = forDisplay(raw, mission.vehicle);  // thrust_min in newtons, as its name says
+    peaks.push_back(c.name + " " + fmt(c.peak) + (c.lowerBound() ? " >= " : " <= ") + fmt(c.limit) + " " + c.unit);
   }
+  out << listLines("  peaks      ", peaks, term, "limits", ", ");
   if (plan.certificate.min_clearance_m) {
     out << "\n  clearance  " << fmt(*plan.certificate.min_clearance_m) << " m from the vehicle's surface to " << plan.certificate.min_clearance_obstacle
         << " at t = " << fmt(plan.certificate.min_clearance_time_s) << " s (required " << fmt(mission.clearance_m) << " m, certified)";
   }
-  out << "\n  outputs   ";
+  std::vector<std::string> files;
   for (const auto& r : written) {
-    for (const auto& f : r.files) out << " " << f.path << " (" << f.bytes << " B)";
-    if (r.manifest_path) out << " " << *r.manifest_path;
+    for (const auto& f : r.files) files.push_back(f.path + " (" + std::to_string(f.bytes) + " B)");
+    if (r.manifest_path) files.push_back(*r.manifest_path);
   }
-  if (report_path) out << " " << *report_path;
+  if (report_path) files.push_back(*report_path);
+  out << "\n" << listLines("  outputs    ", files, term, "files");
   if (const auto mass = controllerMassAdvice(mission.vehicle)) out << "\n  on board   " << *mass;
   if (advice) out << "\n  choice     " << *advice;
   for (const auto& r : written) {
@@ -622,9 +638,11 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
         << simulationSummaryLine(simulation->result, 0.15);
     if (!simulation->result.message.empty()) out << "; " << simulation->result.message;
   }
-  out << "\n  time       routes " << fmt(plan.times.routes_s, 3) << " s, order " << fmt(plan.times.order_s, 3) << " s, trajectory " << fmt(plan.times.trajectory_s, 3)
-      << " s, verify " << fmt(plan.times.verify_s, 3) << " s, export " << fmt(plan.times.export_s, 3) << " s, total "
-      << fmt(plan.times.total_s, 3) << " s\n";
+  // Additive: order (of which routes), trajectory, verify, export and the rest (reading the
+  // mission, simulating) add up to the total.
+  out << "\n  time       order " << fmt(plan.times.order_s, 3) << " s (routes " << fmt(plan.times.routes_s, 3) << " s of it), trajectory "
+      << fmt(plan.times.trajectory_s, 3) << " s, verify " << fmt(plan.times.verify_s, 3) << " s, export " << fmt(plan.times.export_s, 3)
+      << " s, other " << fmt(otherTime_s(plan.times), 3) << " s, total " << fmt(plan.times.total_s, 3) << " s\n";
   return 0;
 }
 
@@ -637,7 +655,7 @@ void setupSolve(CLI::App& app, RunState& state, std::ostream& out, std::ostream&
   cmd->add_option("--seed", o->seed, "random seed, an integer >= 0 (default: solver.seed)")->check(CLI::Validator(checkNonNegativeInteger, "UINT"));
   cmd->add_option("-o,--output", o->output_dir, "output folder (default: output.directory)");
   cmd->add_option("--formats", o->formats, "comma-separated formats, e.g. poly4d,csv,report (default: output.formats)");
-  cmd->add_flag("--no-report", o->no_report, "do not write report.html (the HTML report of the flight)");
+  cmd->add_flag("--no-report", o->no_report, "do not write NAME.report.html (the HTML report of the flight)");
   cmd->add_flag("--simulate", o->simulate, "also fly the result closed loop (Mellinger) and report it (or output.simulate: true)");
   cmd->callback([o, &state, &out, &err] { state.exit_code = runSolve(*o, state.global, out, err); });
 }

@@ -69,8 +69,8 @@ Json summaryJson(const Mission& m, std::size_t triangles) {
   return j;
 }
 
-void printSummary(std::ostream& out, const std::string& file, const Mission& m, std::size_t triangles) {
-  out << file << ": valid\n";
+void printSummary(std::ostream& out, const std::string& file, const Mission& m, std::size_t triangles, const Terminal& term) {
+  out << file << ": " << paintStatus("valid", term) << "\n";
   out << "  name        " << m.name << "\n";
   const Vehicle& v = m.vehicle;
   out << "  vehicle     " << v.preset << " (mass " << fmt(v.mass_kg) << " kg, controller mass " << fmt(v.controllerMass_kg()) << " kg, radius " << fmt(v.radius_m) << " m, motor thrust "
@@ -140,7 +140,7 @@ int runValidate(const ValidateOptions& o, const GlobalOptions& g, std::ostream& 
       entry["summary"] = r.mission ? summaryJson(*r.mission, r.mesh_triangles) : Json(nullptr);
       files.push_back(entry);
     } else if (r.mission && !g.quiet) {
-      printSummary(out, path, *r.mission, r.mesh_triangles);
+      printSummary(out, path, *r.mission, r.mesh_triangles, g.terminal);
     } else if (!r.mission) {
       err << path << ": invalid (" << r.diagnostics.errorCount() << " error" << (r.diagnostics.errorCount() == 1 ? "" : "s") << ")\n";
     }

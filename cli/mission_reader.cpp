@@ -16,6 +16,7 @@
 #include "core/error.hpp"
 #include "core/utf8.hpp"
 #include "geometry/mesh.hpp"
+#include "geometry/mesh_units.hpp"
 
 namespace cfplan::cli {
 namespace {
@@ -485,6 +486,7 @@ class Reader {
       };
       if (kind == "mesh") {
         MeshShape mesh;
+        std::optional<Eigen::Vector3d> mesh_extent;  // of the file, before its scale
         if (auto file = string(body, bpath)) {
           fs::path p(*file);
           if (p.is_relative()) p = folder_ / p;
@@ -494,6 +496,7 @@ class Reader {
             geometry::TriangleMesh loaded = geometry::readMesh(mesh.path, &report);
             triangles += loaded.triangles.size();
             for (const auto& w : report.warnings) warning(body, bpath, w);
+            if (!loaded.vertices.empty()) mesh_extent = loaded.boundsMax() - loaded.boundsMin();
           } catch (const Error& e) {
             error(body, bpath, e.what());
             ok = false;
@@ -517,6 +520,13 @@ class Reader {
         }
         opt_vec(o, "position", path, mesh.position_W);
         opt_vec(o, "rotation", path, mesh.rotation_rpy);
+        // CAD exports millimetres: a mesh tens of metres wide in a room is one (as a yaw of
+        // 90 is degrees). A warning: the mission stays valid, the points inside it are errors.
+        if (mesh_extent) {
+          if (auto hint = geometry::millimetreMeshHint(mesh_extent->cwiseProduct(mesh.scale), m.workspace)) {
+            warning(body, bpath, mesh.path + ": " + *hint);
+          }
+        }
         obstacle.shape = mesh;
       } else if (kind == "box") {
         BoxShape box;
