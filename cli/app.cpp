@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <map>
 #include <ostream>
 #include <sstream>
 #include <string>
@@ -38,6 +39,91 @@ std::string checkFileName(std::string& value) {
 
 bool progressAllowed(const GlobalOptions& g) { return !g.json && !g.quiet && ::isatty(STDERR_FILENO) == 1; }
 
+namespace {
+
+// What --help shows after each option instead of CLI11's type names (TEXT, FLOAT,
+// UINT:UINT): the thing to type, with its unit where it has one. Looked up by the command
+// and the option's first long name (or the positional's name), then by the name alone.
+const char* placeholderFor(const std::string& command, const std::string& name) {
+  static const std::map<std::string, const char*> by_command = {
+      {"plot.--output", "FILE.html|FILE.svg"},
+      {"export.--output", "FILE"},
+      {"solve.--output", "DIR"},
+      {"export.--timescale", "S"},
+      {"order.--seed", "N"},
+      {"solve.--seed", "N"},
+      {"simulate.--seed", "N"},
+  };
+  static const std::map<std::string, const char*> by_name = {
+      {"MISSION", "FILE"},
+      {"TRAJ", "FILE"},
+      {"--mission", "FILE"},
+      {"--junit", "FILE"},
+      {"--report", "FILE.html|FILE.svg"},
+      {"--log", "FILE.csv"},
+      {"--output", "PATH"},
+      {"--seed", "N"},
+      {"--jobs", "N"},
+      {"--time-limit", "SECONDS"},
+      {"--timescale", "S"},
+      {"--formats", "FORMAT,..."},
+      {"--to", "FORMAT"},
+      {"--from", "FORMAT"},
+      {"--vehicle", "NAME"},
+      {"--heading", "firmware|seed"},
+      {"--controller", "mellinger|lee"},
+      {"--motor-model", "first|second"},
+      {"--limit", "KEY=VALUE"},
+      {"--firmware", "YEAR.MONTH"},
+      {"--offset", "X,Y,Z"},
+      {"--wind", "X,Y,Z"},
+      {"--shard", "K/N"},
+      {"--separation", "RXY,RZ"},
+      {"--separation-margin", "M"},
+      {"--memory-bytes", "BYTES"},
+      {"--tolerance-mm", "MM"},
+      {"--yaw-tolerance-deg", "DEGREES"},
+      {"--symbol", "NAME"},
+      {"--initial-error", "M"},
+      {"--mass-scale", "K"},
+      {"--thrust-scale", "K"},
+      {"--controller-mass", "KG"},
+      {"--position-noise", "M"},
+      {"--velocity-noise", "M/S"},
+      {"--latency", "SECONDS"},
+      {"--motor-tau", "SECONDS"},
+      {"--tolerance", "M"},
+  };
+  if (auto it = by_command.find(command + "." + name); it != by_command.end()) return it->second;
+  if (auto it = by_name.find(name); it != by_name.end()) return it->second;
+  return nullptr;
+}
+
+// Replaces every option's type name by its placeholder; validators keep checking but no
+// longer append their names (":UINT", ":POSITIVE").
+void applyPlaceholders(CLI::App& app) {
+  for (CLI::App* sub : app.get_subcommands({})) {
+    for (CLI::Option* opt : sub->get_options()) {
+      if (opt->get_type_size() == 0) continue;  // a flag
+      const std::string name = opt->get_lnames().empty() ? opt->get_name() : "--" + opt->get_lnames().front();
+      const char* p = placeholderFor(sub->get_name(), name);
+      if (p == nullptr) continue;
+      opt->type_name(p);
+      for (int i = 0;; ++i) {
+        CLI::Validator* v = nullptr;
+        try {
+          v = opt->get_validator(i);
+        } catch (const CLI::OptionNotFound&) {
+          break;
+        }
+        v->description("");
+      }
+    }
+  }
+}
+
+}  // namespace
+
 int runMain(int argc, char** argv, std::ostream& out, std::ostream& err) { return runMain(argc, argv, out, err, detectTerminal()); }
 
 int runMain(int argc, char** argv, std::ostream& out, std::ostream& err, const Terminal& terminal) {
@@ -59,6 +145,8 @@ int runMain(int argc, char** argv, std::ostream& out, std::ostream& err, const T
   setupCheck(app, state, out, err);
   setupPlot(app, state, out, err);
   setupSimulate(app, state, out, err);
+
+  applyPlaceholders(app);
 
   // Every subcommand's --help also names the global flags (CLI11 lists only its own).
   for (CLI::App* sub : app.get_subcommands({})) {
