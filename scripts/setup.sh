@@ -39,4 +39,5 @@ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
 # CFPLAN_NO_BUILD=1: configure only (the caller builds the targets it needs).
 if [ "${CFPLAN_NO_BUILD:-0}" = "1" ]; then exit 0; fi
 # Two jobs: the machines this runs on have two cores; CGAL units need about 1 GiB each.
+echo "cfplan setup: building every target in $build" >&2
 cmake --build "$build" -j "${CFPLAN_JOBS:-2}"
