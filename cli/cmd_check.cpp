@@ -307,10 +307,10 @@ std::string describeFailure(const LimitCheck& c) {
 // After the table: the failed limits by kind, the timescale that fixes it, the warnings.
 void printAdvice(std::ostream& out, const FileResult& r) {
   if (r.status == FileStatus::kError) return;
-  if (!r.limit_summary.empty()) out << "  limits     " << r.limit_summary << "\n";
+  if (!r.limit_summary.empty()) out << wrapText("  limits     ", r.limit_summary) << "\n";
   const std::string fix = timescaleAdviceText(r.timescale_fix, r.compressed, r.blob_sequence);
-  if (!fix.empty()) out << "  fix        " << fix << "\n";
-  for (const auto& w : r.warnings) out << "  warning    " << w << "\n";
+  if (!fix.empty()) out << wrapText("  fix        ", fix) << "\n";
+  for (const auto& w : r.warnings) out << wrapText("  warning    ", w) << "\n";
 }
 
 void printTable(std::ostream& out, const FileResult& r, const Terminal& term) {
@@ -334,10 +334,10 @@ void printTable(std::ostream& out, const FileResult& r, const Terminal& term) {
         << std::right << std::setw(11) << fmt(c.verdict == Verdict::kViolated ? c.attained : c.peak) << std::setw(11) << fmt(c.limit)
         << " " << std::left << std::setw(6) << c.unit << std::right << std::setw(10) << fmt(c.time_s) << "\n";
   }
-  if (workspace) out << "  " << workspaceNote(*workspace) << "\n";
-  if (r.timescale.manifest_timescale || r.timescale.timescale != 1.0) out << "  " << timescaleLine(r.timescale) << "\n";
-  if (r.firmware.failed) out << "  " << r.firmware.problem << "\n";
-  else if (r.firmware.required) out << "  " << r.firmware.note << "\n";
+  if (workspace) out << wrapText("  ", workspaceNote(*workspace)) << "\n";
+  if (r.timescale.manifest_timescale || r.timescale.timescale != 1.0) out << wrapText("  ", timescaleLine(r.timescale)) << "\n";
+  if (r.firmware.failed) out << wrapText("  ", r.firmware.problem) << "\n";
+  else if (r.firmware.required) out << wrapText("  ", r.firmware.note) << "\n";
 }
 
 std::string junitXml(const std::vector<FileResult>& results, const std::optional<JunitSuite>& fleet_suite) {

@@ -124,11 +124,11 @@ void setupExport(CLI::App& app, RunState& state, std::ostream& out, std::ostream
       ->required();
   cmd->add_option("--from", o->from, "input format when the extension does not tell");
   cmd->add_option("--memory-bytes", o->memory_bytes, "trajectory memory, bytes (default 4096): longer flights are split into blobs of half of it")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(checkPositiveNumber, ""));
   cmd->add_option("--tolerance-mm", o->tolerance_mm, "compressed: refuse when the certified position deviation exceeds this (default 2)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(checkPositiveNumber, ""));
   cmd->add_option("--yaw-tolerance-deg", o->yaw_tolerance_deg, "compressed: the same for yaw, degrees (default 0.5)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(checkPositiveNumber, ""));
   cmd->add_option("--symbol", o->symbol, "header: C identifier prefix (default: the output file's stem)");
   cmd->add_flag("--manifest", o->manifest, "poly4d/compressed: write the manifest even when one blob suffices");
   cmd->add_option("--firmware", o->firmware,

@@ -100,11 +100,11 @@ void setupInfo(CLI::App& app, RunState& state, std::ostream& out, std::ostream& 
   cmd->add_option("TRAJ", o->input, "trajectory file: .csv, .bin/.poly4d, .cbin (compressed), .json, or a blob manifest (.manifest.json)")->required();
   cmd->add_option("--from", o->from, "input format when the extension does not tell");
   cmd->add_option("--memory-bytes", o->memory_bytes, "trajectory memory, bytes (default 4096): longer flights are split into blobs of half of it")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(checkPositiveNumber, ""));
   cmd->add_option("--tolerance-mm", o->tolerance_mm, "compressed tolerance used for the verdict (default 2)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(checkPositiveNumber, ""));
   cmd->add_option("--yaw-tolerance-deg", o->yaw_tolerance_deg, "compressed yaw tolerance, degrees (default 0.5)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(checkPositiveNumber, ""));
   cmd->callback([o, &state, &out] { state.exit_code = runInfo(*o, state.global, out); });
 }
 

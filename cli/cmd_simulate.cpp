@@ -286,9 +286,9 @@ int runSimulate(const SimulateOptions& o, const GlobalOptions& g, std::ostream& 
       const sim::SimulationResult& s = r.result;
       out << std::setprecision(4) << r.file << ": " << paintStatus(sim::flightStatusName(s.status), g.terminal) << " (" << sim::controllerName(config.controller)
           << ", vehicle " << r.vehicle << ", " << r.pieces << " pieces, " << r.duration_s << " s)\n";
-      for (const auto& w : r.warnings) out << "  warning    " << w << "\n";
-      if (r.mass_advice) out << "  on board   " << *r.mass_advice << "\n";
-      if (!s.message.empty()) out << "  why        " << s.message << "\n";
+      for (const auto& w : r.warnings) out << wrapText("  warning    ", w) << "\n";
+      if (r.mass_advice) out << wrapText("  on board   ", *r.mass_advice) << "\n";
+      if (!s.message.empty()) out << wrapText("  why        ", s.message) << "\n";
       out << "  position   max " << s.max_position_error_m << " m at t = " << s.max_position_error_time_s << " s, rms "
           << s.rms_position_error_m << " m, " << 100.0 * s.samples_over_tolerance_fraction << " % of samples above " << o.tolerance
           << " m\n";

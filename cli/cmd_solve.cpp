@@ -602,13 +602,16 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
     for (OutputFormat f : mission.output.formats) {
       if (f != OutputFormat::kCompressed) others += std::string(others.empty() ? "" : ", ") + formatName(f);
     }
-    out << "  flights    the compressed table holds its own, faster flight: " << c.trajectory.size() << " pieces, "
-        << fmt(c.trajectory.duration_s()) << " s, " << c.knots.handover_stops << " hand-over stops; " << (others.empty() ? "the report" : others)
-        << (others.empty() ? "" : " and the report") << " hold the flight above\n";
+    out << wrapText("  flights    ", "the compressed table holds its own, faster flight: " + std::to_string(c.trajectory.size()) + " pieces, " +
+                                        fmt(c.trajectory.duration_s()) + " s, " + std::to_string(c.knots.handover_stops) + " hand-over stops; " +
+                                        (others.empty() ? "the report" : others) + (others.empty() ? "" : " and the report") +
+                                        " hold the flight above")
+        << "\n";
   } else if (plan.optimised.knots.handover_stops > 0 &&
              std::find(mission.output.formats.begin(), mission.output.formats.end(), OutputFormat::kCompressed) != mission.output.formats.end()) {
-    out << "  flights    every file holds this flight, the compressed one too, with its " << plan.optimised.knots.handover_stops
-        << " hand-over stops\n";
+    out << wrapText("  flights    ", "every file holds this flight, the compressed one too, with its " +
+                                        std::to_string(plan.optimised.knots.handover_stops) + " hand-over stops")
+        << "\n";
   }
   std::vector<std::string> peaks;
   for (const auto& raw : plan.certificate.report.checks) {
@@ -618,8 +621,9 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
   }
   out << listLines("  peaks      ", peaks, term, "limits", ", ");
   if (plan.certificate.min_clearance_m) {
-    out << "\n  clearance  " << fmt(*plan.certificate.min_clearance_m) << " m from the vehicle's surface to " << plan.certificate.min_clearance_obstacle
-        << " at t = " << fmt(plan.certificate.min_clearance_time_s) << " s (required " << fmt(mission.clearance_m) << " m, certified)";
+    out << "\n"
+        << wrapText("  clearance  ", fmt(*plan.certificate.min_clearance_m) + " m from the vehicle's surface to " + plan.certificate.min_clearance_obstacle +
+                                         " at t = " + fmt(plan.certificate.min_clearance_time_s) + " s (required " + fmt(mission.clearance_m) + " m, certified)");
   }
   std::vector<std::string> files;
   for (const auto& r : written) {
@@ -628,15 +632,16 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
   }
   if (report_path) files.push_back(*report_path);
   out << "\n" << listLines("  outputs    ", files, term, "files");
-  if (const auto mass = controllerMassAdvice(mission.vehicle)) out << "\n  on board   " << *mass;
-  if (advice) out << "\n  choice     " << *advice;
+  if (const auto mass = controllerMassAdvice(mission.vehicle)) out << "\n" << wrapText("  on board   ", *mass);
+  if (advice) out << "\n" << wrapText("  choice     ", *advice);
   for (const auto& r : written) {
-    if (r.requires_firmware) out << "\n  firmware   " << formatName(r.files.front().format) << " " << r.firmware_note;
+    if (r.requires_firmware) out << "\n" << wrapText("  firmware   ", std::string(formatName(r.files.front().format)) + " " + r.firmware_note);
   }
   if (simulation) {
-    out << "\n  simulation " << sim::flightStatusName(simulation->result.status) << " (mellinger, " << simulation->table << "): "
-        << simulationSummaryLine(simulation->result, 0.15);
-    if (!simulation->result.message.empty()) out << "; " << simulation->result.message;
+    std::string line = paintStatus(sim::flightStatusName(simulation->result.status), term) + " (mellinger, " + simulation->table +
+                       "): " + simulationSummaryLine(simulation->result, 0.15);
+    if (!simulation->result.message.empty()) line += "; " + simulation->result.message;
+    out << "\n" << wrapText("  simulation ", line);
   }
   // Additive: order (of which routes), trajectory, verify, export and the rest (reading the
   // mission, simulating) add up to the total.

@@ -47,6 +47,17 @@ std::string listLines(const std::string& label, const std::vector<std::string>& 
   return out;
 }
 
+std::string wrapText(const std::string& label, const std::string& text) {
+  std::vector<std::string> words;
+  std::istringstream in(text);
+  for (std::string w; in >> w;) words.push_back(w);
+  if (label.size() >= 4) return listLines(label, words, Terminal{}, "words");
+  // A short label: wrap as if it were 4 wide, then put the label back on the first line.
+  const std::string wide(4, ' ');
+  std::string out = listLines(wide, words, Terminal{}, "words");
+  return label + out.substr(wide.size());
+}
+
 std::string paintStatus(std::string_view word, const Terminal& terminal) {
   if (!terminal.colour) return std::string(word);
   const char* code = nullptr;

@@ -33,6 +33,12 @@ inline constexpr std::size_t kMaxListLines = 4;
 std::string listLines(const std::string& label, const std::vector<std::string>& items, const Terminal& terminal,
                       std::string_view noun = "items", std::string_view separator = " ");
 
+/// A sentence after its label, wrapped at word boundaries like a list (never shortened:
+/// prose cut short would say something else). No final newline.
+/// Continuation lines are indented to the label's width, and by at least 4 spaces (so that a
+/// continuation never looks like a table row, which starts with 2).
+std::string wrapText(const std::string& label, const std::string& text);
+
 /// A verdict or status word in its colour on a colour terminal: green for feasible /
 /// satisfied / tracked / valid, red for infeasible / violated / lost / crashed / error,
 /// yellow for indeterminate; anything else, or no colour, as it is.

@@ -202,7 +202,7 @@ TEST_F(BlobCli, ManifestsRecordTheirTimescaleAndCheckSimulateAndTheHostScriptFol
   EXPECT_DOUBLE_EQ(file["duration_s"].get<double>(), 240.0);
   EXPECT_TRUE(file["warnings"].empty()) << file["warnings"];
   const auto text = runCfplan("check " + manifest);
-  EXPECT_NE(text.out.find("timescale 2 (the manifest's recorded timescale)"), std::string::npos) << text.out;
+  EXPECT_NE(testing::unwrapped(text.out).find("timescale 2 (the manifest's recorded timescale)"), std::string::npos) << text.out;
 
   const auto mismatch = runCfplan("check --json --timescale 1 " + manifest);
   const auto f1 = nlohmann::json::parse(mismatch.out)["files"][0];
@@ -281,7 +281,7 @@ waypoints:
     }
   }
   const auto text = runCfplan("solve " + q("yaw1.yaml") + " -o " + q("new"));
-  EXPECT_NE(text.out.find("compressed needs firmware >= 2026.08"), std::string::npos) << text.out;
+  EXPECT_NE(testing::unwrapped(text.out).find("compressed needs firmware >= 2026.08"), std::string::npos) << text.out;
 
   const std::string table = q("new/yaw1.compressed");
   const auto old_check = runCfplan("check --json --limit velocity=5 --limit acceleration=10 --firmware 2025.02 " + table);
@@ -392,7 +392,7 @@ TEST_F(BlobCli, TheCompressedTableHoldsItsOwnFasterFlightWhenPoly4dNeedsStops) {
   EXPECT_NEAR(json("out/mower.poly4d.manifest.json")["duration_s"].get<double>(), shared, 1e-3);
   EXPECT_EQ(runCfplan("check --quiet --mission " + q("mower.yaml") + " " + q("out/mower.compressed")).exit_code, 0);
   const auto text = runCfplan("solve --no-report " + q("mower.yaml") + " -o " + q("out"));
-  EXPECT_NE(text.out.find("the compressed table holds its own, faster flight"), std::string::npos) << text.out;
+  EXPECT_NE(testing::unwrapped(text.out).find("the compressed table holds its own, faster flight"), std::string::npos) << text.out;
   // Compressed alone: the flight is planned for it in the first place, no second one.
   const auto alone = runCfplan("solve --json --no-report --formats compressed " + q("mower.yaml") + " -o " + q("alone"));
   ASSERT_EQ(alone.exit_code, 0) << alone.err;

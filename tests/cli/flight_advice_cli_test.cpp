@@ -62,7 +62,8 @@ TEST_F(FlightAdviceCli, InfeasibleFileGetsTheSmallestCertifiedTimescale) {
   EXPECT_EQ(runCfplan("check --timescale 2.18 " + q("fast.csv")).exit_code, 1);
   // The text says the same.
   const auto text = runCfplan("check " + q("fast.csv"));
-  EXPECT_NE(text.out.find("fly it with startTrajectory(..., timescale=2.19) or check --timescale 2.19"), std::string::npos) << text.out;
+  EXPECT_NE(testing::unwrapped(text.out).find("fly it with startTrajectory(..., timescale=2.19) or check --timescale 2.19"), std::string::npos)
+      << text.out;
 }
 
 TEST_F(FlightAdviceCli, ChecksSayWhoseLimitTheyAre) {
@@ -150,7 +151,8 @@ TEST_F(FlightAdviceCli, SimulateFliesTheFirmwareDefaultControllerMassAndSaysWhat
   EXPECT_TRUE(told["controller_mass_advice"].is_null());
   EXPECT_TRUE(flag["controller_mass_advice"].is_null());
   const auto text = runCfplan("simulate --controller lee --mission " + heavy + " " + q("slow.csv"));
-  EXPECT_NE(text.out.find("the firmware default 0.029 kg is 10 % light: Lee tracks 14.5 cm low"), std::string::npos) << text.out;
+  EXPECT_NE(testing::unwrapped(text.out).find("the firmware default 0.029 kg is 10 % light: Lee tracks 14.5 cm low"), std::string::npos)
+      << text.out;
 }
 
 TEST_F(FlightAdviceCli, SolveSaysWhatToSetOnBoard) {

@@ -116,17 +116,30 @@ solver: {seed: 5}
     EXPECT_EQ(slurp(e.path().string()), slurp(other.string())) << e.path().filename();
     ++compared;
   }
-  EXPECT_EQ(compared, 6);  // the five formats and report.html
+  EXPECT_EQ(compared, 6);  // the five formats and repeat.report.html
 }
 
 TEST_F(SolveCli, ReportFollowsOutputFormatsAndNoReport) {
   write("m.yaml", "cfplan: 1\nstart: {position: [0, 0, 1]}\nwaypoints: [{id: a, position: [1, 0, 1]}]\noutput: {formats: [csv]}\n");
   ASSERT_EQ(runCfplan("solve --quiet '" + path("m.yaml") + "' -o '" + path("a") + "'").exit_code, 0);
-  EXPECT_FALSE(fs::exists(dir_ / "a" / "report.html"));
+  EXPECT_FALSE(fs::exists(dir_ / "a" / "m.report.html"));
   ASSERT_EQ(runCfplan("solve --quiet --formats csv,report '" + path("m.yaml") + "' -o '" + path("b") + "'").exit_code, 0);
-  EXPECT_TRUE(fs::exists(dir_ / "b" / "report.html"));
+  EXPECT_TRUE(fs::exists(dir_ / "b" / "m.report.html"));
+  EXPECT_FALSE(fs::exists(dir_ / "b" / "report.html"));  // the name before issue 24
   ASSERT_EQ(runCfplan("solve --quiet --no-report --formats csv,report '" + path("m.yaml") + "' -o '" + path("c") + "'").exit_code, 0);
-  EXPECT_FALSE(fs::exists(dir_ / "c" / "report.html"));
+  EXPECT_FALSE(fs::exists(dir_ / "c" / "m.report.html"));
+}
+
+// Two missions solved into one folder keep a report each (report.html was overwritten).
+TEST_F(SolveCli, TwoMissionsInOneFolderKeepTheirReports) {
+  write("one.yaml", "cfplan: 1\nstart: {position: [0, 0, 1]}\nwaypoints: [{id: a, position: [1, 0, 1]}]\noutput: {formats: [csv, report]}\n");
+  write("two.yaml", "cfplan: 1\nstart: {position: [0, 0, 1]}\nwaypoints: [{id: b, position: [0, 1, 1]}]\noutput: {formats: [csv, report]}\n");
+  ASSERT_EQ(runCfplan("solve --quiet '" + path("one.yaml") + "' -o '" + path("out") + "'").exit_code, 0);
+  ASSERT_EQ(runCfplan("solve --quiet '" + path("two.yaml") + "' -o '" + path("out") + "'").exit_code, 0);
+  const std::string one = slurp(path("out/one.report.html")), two = slurp(path("out/two.report.html"));
+  EXPECT_NE(one.find("cfplan: one"), std::string::npos);
+  EXPECT_NE(two.find("cfplan: two"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "report.html"));
 }
 
 TEST_F(SolveCli, HoldsYawTargetsAndPrioritiesAreRespected) {
@@ -190,11 +203,11 @@ std::map<std::string, std::string> treeOf(const fs::path& root) {
 // The fourth output (json) cannot be written: a folder is in its place. The three before it
 // must not replace the earlier run's files, and no new file may appear.
 TEST_F(SolveCli, AFailingOutputLeavesThePreviousOutputsUntouched) {
-  for (const char* failing : {"figure8.json", "report.html"}) {
+  for (const char* failing : {"figure8.json", "figure8.report.html"}) {
     fs::remove_all(path("out"));
     fs::create_directories(path("out"));
     for (const char* ext : {".poly4d", ".compressed", ".csv", ".h"}) write(std::string("out/figure8") + ext, std::string("earlier ") + ext);
-    write("out/report.html", "earlier report");
+    write("out/figure8.report.html", "earlier report");
     fs::remove(path(std::string("out/") + failing));
     fs::create_directories(path(std::string("out/") + failing + "/inside"));
     const auto before = treeOf(path("out"));

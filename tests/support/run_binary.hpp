@@ -25,6 +25,23 @@ inline std::string slurp(const std::string& path) {
   return s.str();
 }
 
+/// The text with wrapped summary lines joined again: a newline followed by 4 or more spaces
+/// (a continuation line) becomes one space.
+inline std::string unwrapped(const std::string& text) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '\n' && text.compare(i + 1, 4, "    ") == 0) {
+      std::size_t j = i + 1;
+      while (j < text.size() && text[j] == ' ') ++j;
+      out += ' ';
+      i = j - 1;
+      continue;
+    }
+    out += text[i];
+  }
+  return out;
+}
+
 /// Runs `cfplan <args>` (args are passed to /bin/sh as written) from `cwd`.
 inline RunResult runCfplan(const std::string& args, const std::string& cwd = CFPLAN_SOURCE_DIR) {
   namespace fs = std::filesystem;
