@@ -29,6 +29,17 @@ output: {formats: [poly4d, compressed, csv]}
 """
 
 
+def cli_error_text(message):
+    """What the CLI prints on stderr for an error whose message is `message`: one prefix per
+    line. A line that names its place and severity already (a mission's diagnostics,
+    "file:3:1: error: ...") is printed as it is; any other gets "cfplan: error: "."""
+    lines = []
+    for line in message.split("\n"):
+        placed = ": error: " in line or ": warning: " in line
+        lines.append(line if placed or line[:1] in (" ", "\t") else "cfplan: error: " + line)
+    return "\n".join(lines) + "\n"
+
+
 def run_cli(*args, check=True):
     """Runs the cfplan binary; returns (exit code, stdout, stderr)."""
     p = subprocess.run([str(CLI), *map(str, args)], capture_output=True, text=True)

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import cfplan
-from conftest import SMALL_MISSION, SOURCE_DIR
+from conftest import SMALL_MISSION, SOURCE_DIR, cli_error_text
 
 BAD_MISSION = """\
 cfplan: 1
@@ -41,7 +41,7 @@ def test_errors_are_the_cli_s_messages(tmp_path, cli):
     assert code == 2
     with pytest.raises(cfplan.InputError) as e:
         cfplan.Mission.load(str(path))
-    assert "cfplan: error: " + str(e.value) + "\n" == err
+    assert cli_error_text(str(e.value)) == err
     assert e.value.exit_code == 2
     assert isinstance(e.value, cfplan.Error) and isinstance(e.value, ValueError)
     keys = {d["key"] for d in e.value.diagnostics}

@@ -6,7 +6,7 @@ import time
 import pytest
 
 import cfplan
-from conftest import SMALL_MISSION, SOURCE_DIR
+from conftest import SMALL_MISSION, SOURCE_DIR, cli_error_text
 
 # A waypoint shut in a closed box: no route reaches it.
 CAGED = """\
@@ -104,7 +104,7 @@ def test_a_point_in_an_obstacle_is_an_input_error(tmp_path, cli):
     assert code == 2
     with pytest.raises(cfplan.InputError) as e:
         cfplan.plan(cfplan.Mission.load(str(path)))
-    assert "cfplan: error: " + str(e.value) + "\n" == err
+    assert cli_error_text(str(e.value)) == err
     assert "crate" in str(e.value)
 
 
@@ -116,7 +116,7 @@ def test_an_unreachable_point_is_a_planning_error(tmp_path, cli):
     with pytest.raises(cfplan.PlanningError) as e:
         cfplan.plan(cfplan.Mission.load(str(path)))
     assert e.value.exit_code == 3 and isinstance(e.value, cfplan.Error) and not isinstance(e.value, ValueError)
-    assert "cfplan: error: " + str(e.value) + "\n" == err
+    assert cli_error_text(str(e.value)) == err
     assert "no collision-free route reaches waypoint 'inside'" in str(e.value)
 
 

@@ -149,11 +149,11 @@ def main():
         return SKIP
     work = tempfile.mkdtemp(prefix="cfplan-browser-")
     try:
-        # 1. a solved mission with obstacles writes report.html beside its outputs
+        # 1. a solved mission with obstacles writes NAME.report.html beside its outputs
         r = run([cfplan, "solve", "--quiet", os.path.join(source, "missions", "narrow_gap.yaml"), "-o", os.path.join(work, "gap")])
         expect(r.returncode == 0, "solve failed: " + r.stderr)
         solved = json.load(open(os.path.join(work, "gap", "narrow-gap.json")))
-        check_page(browser, os.path.join(work, "gap", "report.html"), [solved["pieces"]])
+        check_page(browser, os.path.join(work, "gap", "narrow-gap.report.html"), [solved["pieces"]])
         # 2. Crazyswarm's figure-8 CSV with cfplan plot
         csv = os.path.join(source, "tests", "data", "figure8_cfplan.csv")
         html = os.path.join(work, "figure8.html")
