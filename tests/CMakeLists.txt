@@ -33,6 +33,10 @@ if(Python3_FOUND)
   add_test(NAME ReportInBrowser COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/report/browser_test.py
            $<TARGET_FILE:cfplan> ${PROJECT_SOURCE_DIR})
   set_tests_properties(ReportInBrowser PROPERTIES SKIP_RETURN_CODE 77 LABELS report TIMEOUT 600)
+  # Every cfplan command in README.md's sh blocks, with the exit code the README gives it.
+  add_test(NAME ReadmeExamples COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/readme_test.py
+           $<TARGET_FILE:cfplan> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(ReadmeExamples PROPERTIES LABELS readme TIMEOUT 300)
 endif()
 cfplan_add_test_folder(sim cfplan_sim cfplan_export)  # export only to read the test data
 cfplan_add_test_folder(planner cfplan_planner)
