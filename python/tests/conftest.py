@@ -34,7 +34,7 @@ def cli_error_text(message):
     line. A line that names its place and severity already (a mission's diagnostics,
     "file:3:1: error: ...") is printed as it is; any other gets "cfplan: error: "."""
     lines = []
-    for line in message.split("\n"):
+    for line in message.splitlines():
         placed = ": error: " in line or ": warning: " in line
         lines.append(line if placed or line[:1] in (" ", "\t") else "cfplan: error: " + line)
     return "\n".join(lines) + "\n"
