@@ -406,7 +406,14 @@ int runFleetSolve(Mission mission, const SolveOptions& o, const GlobalOptions& g
 
 int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, std::ostream& err) {
   const auto t0 = std::chrono::steady_clock::now();
-  Mission mission = loadMissionOrThrow(o.mission);
+  // The mission's warnings (a yaw in degrees, a mesh in millimetres) are said here too, not
+  // only by validate: solve is often the first command run on a new mission.
+  MissionReadResult read = readMission(o.mission);
+  if (!read.mission) throw InputError(read.diagnostics.format());
+  if (!g.json && !g.quiet) {
+    for (const Diagnostic& d : read.diagnostics.items()) err << d.format() << "\n";
+  }
+  Mission mission = std::move(*read.mission);
   if (mission.fleet) return runFleetSolve(std::move(mission), o, g, out, err);
   if (!o.formats.empty()) mission.output.formats = parseFormats(o.formats, &mission.output.report);
   if (o.no_report) mission.output.report = false;

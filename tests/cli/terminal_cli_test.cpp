@@ -271,6 +271,7 @@ TEST_F(MillimetreMeshes, APointInsideAMeshInMillimetresSaysSo) {
   EXPECT_EQ(solve.exit_code, 2);
   EXPECT_NE(solve.err.find("waypoint 'a' is inside obstacle 'crate'"), std::string::npos) << solve.err;
   EXPECT_NE(solve.err.find("is this mesh in millimetres? use scale: 0.001"), std::string::npos) << solve.err;
+  EXPECT_NE(solve.err.find("warning: obstacles[0].mesh: "), std::string::npos) << solve.err;  // solve warns too
   const auto validate = runCfplan("validate '" + mm + "'");
   EXPECT_EQ(validate.exit_code, 2);
   EXPECT_NE(validate.err.find("warning: obstacles[0].mesh: "), std::string::npos) << validate.err;
