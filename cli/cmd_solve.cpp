@@ -19,6 +19,7 @@
 #include "planner/pipeline.hpp"
 #include "cli/report_builder.hpp"
 #include "cli/simulation_run.hpp"
+#include "cli/text.hpp"
 #include "cli/flight_advice.hpp"
 #include "core/error.hpp"
 #include "export/info.hpp"
@@ -41,6 +42,25 @@ struct SolveOptions {
   bool no_report = false;
   bool simulate = false;  // or output.simulate: fly the result in the simulator too
 };
+
+// A planned flight the formats cannot hold (longer than the firmware's clock, no rest to cut
+// its blobs at) is the planner's failure, exit 3, not invalid input: the mission was valid.
+template <typename F>
+auto asPlanningFailure(F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const InputError& e) {
+    throw PlanningError(std::string(e.what()) + " (the planned flight cannot be exported as it is)");
+  }
+}
+
+// The planner's flight must be one the firmware's float32 clock and every reader accept.
+void refuseUnexportableDuration(const Mission& mission, const Trajectory& flight) {
+  if (flight.duration_s() <= kMaxFlightDuration_s) return;
+  throw PlanningError(mission.file + ": the planned flight lasts " + fmt(flight.duration_s(), 6) + " s (" + fmt(flight.duration_s() / 3600.0, 3) +
+                      " h) at the mission's limits, more than the " + fmt(kMaxFlightDuration_s / 3600.0, 3) +
+                      " h any firmware table can hold; raise limits.velocity / limits.acceleration or bring the waypoints closer");
+}
 
 // The flight as the Crazyflie flies it (the first firmware table written, else the curve),
 // with Mellinger, Crazyswarm2's default, and no perturbation.
@@ -114,12 +134,6 @@ std::vector<OutputFormat> parseFormats(const std::string& list, bool* report) {
   }
   if (out.empty() && !*report) throw InputError("--formats: expected at least one format");
   return out;
-}
-
-std::string fmt(double v, int precision = 4) {
-  std::ostringstream s;
-  s << std::setprecision(precision) << v;
-  return s.str();
 }
 
 // What the stages do not cover (reading the mission, the simulation): order + trajectory +
@@ -206,6 +220,7 @@ int runFleetSolve(Mission mission, const SolveOptions& o, const GlobalOptions& g
       say("planning " + d.id);
       try {
         d.plan = planner::planMission(d.mission, plan_options);
+        refuseUnexportableDuration(d.mission, d.plan->trajectory());
       } catch (const Error& e) {
         throw Error(e.code(), d.id + ": " + e.what());
       }
@@ -311,7 +326,7 @@ int runFleetSolve(Mission mission, const SolveOptions& o, const GlobalOptions& g
     for (OutputFormat f : mission.output.formats) {
       const std::string path = (std::filesystem::path(dir) / (drone_stem + extensionOf(f))).string();
       const firmware::WriteResult r =
-          withFileContext(o.mission, path, [&] { return firmware::stageTrajectoryFile(staged, path, d.plan->trajectoryFor(f), f, w); });
+          asPlanningFailure([&] { return withFileContext(o.mission, path, [&] { return firmware::stageTrajectoryFile(staged, path, d.plan->trajectoryFor(f), f, w); }); });
       for (const auto& file : r.files) outputs.push_back({{"format", formatName(f)}, {"path", file.path}, {"bytes", file.bytes}});
       if (f != OutputFormat::kHeader) {
         const std::string named_file = r.manifest_path ? *r.manifest_path : r.files.front().path;
@@ -331,6 +346,10 @@ int runFleetSolve(Mission mission, const SolveOptions& o, const GlobalOptions& g
     e["pieces"] = d.plan->trajectory().size();
     e["length_m"] = d.plan->ordering.length_m;
     e["feasible"] = d.plan->certificate.report.feasible();
+    Json checks = Json::array();
+    for (const auto& c : d.plan->certificate.report.checks) checks.push_back(toJson(c));
+    e["checks"] = checks;
+    e["min_clearance_m"] = d.plan->certificate.min_clearance_m ? Json(*d.plan->certificate.min_clearance_m) : Json(nullptr);
     e["outputs"] = outputs;
     drone_json.push_back(e);
     report::Item item = reportItem(d.id, "feasible", d.plan->trajectory(), d.plan->certificate.report, w.metadata, d.mission.vehicle,
@@ -389,6 +408,19 @@ int runFleetSolve(Mission mission, const SolveOptions& o, const GlobalOptions& g
     }
     out << d.order.size() << " waypoints, " << fmt(d.plan->trajectory().duration_s()) << " s";
     if (d.start_delay_s > 0) out << ", starts " << fmt(d.start_delay_s) << " s late";
+    // Its order (the first ids of a long one: --json has them all) and its certified peaks.
+    constexpr std::size_t kIdsShown = 12;
+    out << "\n      order  ";
+    for (std::size_t i = 0; i < d.order.size() && i < kIdsShown; ++i) out << (i ? " " : "") << mission.waypoints[d.order[i]].id;
+    if (d.order.size() > kIdsShown) out << " ... (" << d.order.size() - kIdsShown << " more, see --json)";
+    out << "\n      peaks  ";
+    const char* sep = "";
+    for (const auto& c : d.plan->certificate.report.checks) {
+      if (c.name != "velocity" && c.name != "acceleration" && c.name != "tilt" && c.name != "motor_thrust_max") continue;
+      out << sep << c.name << " " << fmt(c.peak) << (c.lowerBound() ? " >= " : " <= ") << fmt(c.limit) << " " << c.unit;
+      sep = ", ";
+    }
+    if (d.plan->certificate.min_clearance_m) out << sep << "clearance " << fmt(*d.plan->certificate.min_clearance_m) << " m";
     out << "\n";
   }
   out << "  makespan   " << fmt(makespan) << " s";
@@ -435,6 +467,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
   if (progress) plan_options.progress = [&err](const std::string& s) { err << "\r\033[K" << s << "..." << std::flush; };
   Plan plan = planner::planMission(mission, plan_options);
   if (progress) err << "\r\033[K" << std::flush;
+  refuseUnexportableDuration(mission, plan.trajectory());
   if (!g.json && !g.quiet) {
     for (const auto& warning : plan.warnings) err << warningText(warning);
   }
@@ -461,7 +494,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
     // (Clearance is a property of the path, which the rounding moves by the certified
     // quantisation bound at most; the dynamic limits are re-certified here.)
     const std::string path = (std::filesystem::path(dir) / (stemFor(mission) + extensionOf(f))).string();
-    const FeasibilityReport r = checkFeasibility(withFileContext(o.mission, path, [&] { return asFlown(plan.trajectoryFor(f), f, mission); }),
+    const FeasibilityReport r = checkFeasibility(asPlanningFailure([&] { return withFileContext(o.mission, path, [&] { return asFlown(plan.trajectoryFor(f), f, mission); }); }),
                                                  mission.vehicle, mission.limits, mission.flightVolume());
     exported_checks.push_back({{"format", formatName(f)}, {"feasible", r.feasible()}});
     if (!r.feasible()) {
@@ -477,7 +510,8 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
   std::vector<firmware::WriteResult> written;
   for (OutputFormat f : mission.output.formats) {
     const std::string path = (std::filesystem::path(dir) / (stemFor(mission) + extensionOf(f))).string();
-    written.push_back(withFileContext(o.mission, path, [&] { return firmware::stageTrajectoryFile(staged, path, plan.trajectoryFor(f), f, w); }));
+    written.push_back(asPlanningFailure(
+        [&] { return withFileContext(o.mission, path, [&] { return firmware::stageTrajectoryFile(staged, path, plan.trajectoryFor(f), f, w); }); }));
   }
   std::optional<SolveSimulation> simulation;
   double simulate_s = 0.0;  // not export: counted under "other"
