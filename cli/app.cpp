@@ -60,7 +60,7 @@ const char* placeholderFor(const std::string& command, const std::string& name) 
       {"--mission", "FILE"},
       {"--junit", "FILE"},
       {"--report", "FILE.html|FILE.svg"},
-      {"--log", "FILE.csv"},
+      {"--log", "FILE.csv|DIR/"},
       {"--output", "PATH"},
       {"--seed", "N"},
       {"--jobs", "N"},
