@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <map>
 #include <ostream>
 #include <sstream>
 #include <string>
@@ -38,13 +39,101 @@ std::string checkFileName(std::string& value) {
 
 bool progressAllowed(const GlobalOptions& g) { return !g.json && !g.quiet && ::isatty(STDERR_FILENO) == 1; }
 
-int runMain(int argc, char** argv, std::ostream& out, std::ostream& err) {
+namespace {
+
+// What --help shows after each option instead of CLI11's type names (TEXT, FLOAT,
+// UINT:UINT): the thing to type, with its unit where it has one. Looked up by the command
+// and the option's first long name (or the positional's name), then by the name alone.
+const char* placeholderFor(const std::string& command, const std::string& name) {
+  static const std::map<std::string, const char*> by_command = {
+      {"plot.--output", "FILE.html|FILE.svg"},
+      {"export.--output", "FILE"},
+      {"solve.--output", "DIR"},
+      {"export.--timescale", "S"},
+      {"order.--seed", "N"},
+      {"solve.--seed", "N"},
+      {"simulate.--seed", "N"},
+  };
+  static const std::map<std::string, const char*> by_name = {
+      {"MISSION", "FILE"},
+      {"TRAJ", "FILE"},
+      {"--mission", "FILE"},
+      {"--junit", "FILE"},
+      {"--report", "FILE.html|FILE.svg"},
+      {"--log", "FILE.csv|DIR/"},
+      {"--output", "PATH"},
+      {"--seed", "N"},
+      {"--jobs", "N"},
+      {"--time-limit", "SECONDS"},
+      {"--timescale", "S"},
+      {"--formats", "FORMAT,..."},
+      {"--to", "FORMAT"},
+      {"--from", "FORMAT"},
+      {"--vehicle", "NAME"},
+      {"--heading", "firmware|seed"},
+      {"--controller", "mellinger|lee"},
+      {"--motor-model", "first|second"},
+      {"--limit", "KEY=VALUE"},
+      {"--firmware", "YEAR.MONTH"},
+      {"--offset", "X,Y,Z"},
+      {"--wind", "X,Y,Z"},
+      {"--shard", "K/N"},
+      {"--separation", "RXY,RZ"},
+      {"--separation-margin", "M"},
+      {"--memory-bytes", "BYTES"},
+      {"--tolerance-mm", "MM"},
+      {"--yaw-tolerance-deg", "DEGREES"},
+      {"--symbol", "NAME"},
+      {"--initial-error", "M"},
+      {"--mass-scale", "K"},
+      {"--thrust-scale", "K"},
+      {"--controller-mass", "KG"},
+      {"--position-noise", "M"},
+      {"--velocity-noise", "M/S"},
+      {"--latency", "SECONDS"},
+      {"--motor-tau", "SECONDS"},
+      {"--tolerance", "M"},
+  };
+  if (auto it = by_command.find(command + "." + name); it != by_command.end()) return it->second;
+  if (auto it = by_name.find(name); it != by_name.end()) return it->second;
+  return nullptr;
+}
+
+// Replaces every option's type name by its placeholder; validators keep checking but no
+// longer append their names (":UINT", ":POSITIVE").
+void applyPlaceholders(CLI::App& app) {
+  for (CLI::App* sub : app.get_subcommands({})) {
+    for (CLI::Option* opt : sub->get_options()) {
+      if (opt->get_type_size() == 0) continue;  // a flag
+      const std::string name = opt->get_lnames().empty() ? opt->get_name() : "--" + opt->get_lnames().front();
+      const char* p = placeholderFor(sub->get_name(), name);
+      if (p == nullptr) continue;
+      opt->type_name(p);
+      for (int i = 0;; ++i) {
+        CLI::Validator* v = nullptr;
+        try {
+          v = opt->get_validator(i);
+        } catch (const CLI::OptionNotFound&) {
+          break;
+        }
+        v->description("");
+      }
+    }
+  }
+}
+
+}  // namespace
+
+int runMain(int argc, char** argv, std::ostream& out, std::ostream& err) { return runMain(argc, argv, out, err, detectTerminal()); }
+
+int runMain(int argc, char** argv, std::ostream& out, std::ostream& err, const Terminal& terminal) {
   CLI::App app{"cfplan: plans Crazyflie trajectories from mission files: orders waypoints, optimises\n"
                "collision-free min-snap polynomials, certifies feasibility and exports firmware blobs."};
   app.set_version_flag("--version", std::string("cfplan ") + CFPLAN_VERSION);
   app.require_subcommand(1);
   app.fallthrough();  // global flags are accepted after the subcommand too
   RunState state;
+  state.global.terminal = terminal;
   app.add_flag("--json", state.global.json, "machine-readable result on stdout, nothing else on stdout");
   app.add_flag("-q,--quiet", state.global.quiet, "no summary and no progress; errors still go to stderr");
 
@@ -56,6 +145,8 @@ int runMain(int argc, char** argv, std::ostream& out, std::ostream& err) {
   setupCheck(app, state, out, err);
   setupPlot(app, state, out, err);
   setupSimulate(app, state, out, err);
+
+  applyPlaceholders(app);
 
   // Every subcommand's --help also names the global flags (CLI11 lists only its own).
   for (CLI::App* sub : app.get_subcommands({})) {
@@ -87,7 +178,7 @@ int runMain(int argc, char** argv, std::ostream& out, std::ostream& err) {
     }
     if (!known) {
       const std::string message = "unknown command '" + a + "'; the commands are " + names;
-      err << "cfplan: " << message << "\nRun 'cfplan --help' for usage.\n";
+      err << errorText(message) << "Run 'cfplan --help' for usage.\n";
       return fail(static_cast<int>(ExitCode::kInvalidInput), message);
     }
     break;
@@ -99,14 +190,14 @@ int runMain(int argc, char** argv, std::ostream& out, std::ostream& err) {
     return app.exit(e, out, err);  // --help (of the right subcommand) and --version
   } catch (const CLI::ParseError& e) {
     // Usage errors: the message, then a pointer to --help; exit code 2 as for any bad input.
-    err << "cfplan: " << e.what() << "\n";
+    err << errorText(e.what());
     err << "Run 'cfplan --help' (or 'cfplan COMMAND --help') for usage.\n";
     return fail(static_cast<int>(ExitCode::kInvalidInput), e.what());
   } catch (const Error& e) {
-    err << "cfplan: error: " << e.what() << "\n";
+    err << errorText(e.what());  // one prefix: a diagnostic names its place and severity already
     return fail(static_cast<int>(e.code()), e.what());
   } catch (const std::exception& e) {
-    err << "cfplan: internal error: " << e.what() << "\n";
+    err << "cfplan: error: internal error (a bug in cfplan): " << e.what() << "\n";
     return fail(70, std::string("internal error: ") + e.what());  // EX_SOFTWARE: a bug in cfplan, never a verdict about the input
   }
   return state.exit_code;

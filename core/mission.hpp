@@ -186,7 +186,7 @@ struct OutputSettings {
   /// each half must hold a piece. Checked by the mission reader and the CLI alike.
   static constexpr std::size_t kMinMemoryBytes = 264;
   static constexpr std::size_t kMaxMemoryBytes = std::size_t{1} << 30;
-  bool report = true;                  ///< solve writes report.html (formats: [..., report])
+  bool report = true;                  ///< solve writes NAME.report.html (formats: [..., report])
   bool simulate = false;               ///< `solve` also flies the result in the simulator
   /// output.firmware: the Crazyflie firmware release the tables are for (default: the
   /// current one); solve refuses what it cannot fly.
