@@ -1,0 +1,508 @@
+#include "planner/fit.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <string>
+
+#include <Eigen/Dense>
+
+#include "core/error.hpp"
+
+namespace cfplan::planner {
+namespace {
+
+constexpr int kN = kPolynomialCoefficients;  // 8
+constexpr int kStates = 4;                   // position and its first three derivatives per knot
+constexpr int kStencilHalf = 7;              // derivative estimates: up to 15 neighbouring points
+constexpr int kMinRowsPerPiece = 12;         // least-squares rows per piece (> 8: full rank)
+// Greedy spans are taken to this fraction of the tolerance, leaving room for the C3
+// coupling of the global fit; merging afterwards removes the knots it did not need.
+constexpr double kGreedyFraction = 0.5;
+
+using Vec4 = Eigen::Matrix<double, 4, 1>;  // x, y, z, yaw
+
+// The septic Hermite basis on u in [0, 1]: column m of kHermite() gives the ascending
+// coefficients in u of the polynomial whose scaled end states s = (h^d p^(d)(0), d = 0..3,
+// h^d p^(d)(h), d = 0..3) are the unit vector m.
+const Eigen::Matrix<double, kN, kN>& hermite() {
+  static const Eigen::Matrix<double, kN, kN> m = [] {
+    Eigen::Matrix<double, kN, kN> c = Eigen::Matrix<double, kN, kN>::Zero();  // c * q = s
+    for (int d = 0; d < kStates; ++d) {
+      double f = 1.0;
+      for (int i = 2; i <= d; ++i) f *= i;
+      c(d, d) = f;  // q^(d)(0) = d! q_d
+      for (int j = d; j < kN; ++j) {
+        double falling = 1.0;  // j! / (j - d)!
+        for (int i = 0; i < d; ++i) falling *= j - i;
+        c(kStates + d, j) = falling;  // q^(d)(1)
+      }
+    }
+    return Eigen::Matrix<double, kN, kN>(c.fullPivLu().inverse());
+  }();
+  return m;
+}
+
+// The segment of duration h between scaled-free states a (at 0) and b (at h): states[d] is
+// the d-th derivative of (x, y, z, yaw).
+Segment hermiteSegment(const std::array<Vec4, kStates>& a, const std::array<Vec4, kStates>& b, double h) {
+  const auto& m = hermite();
+  Segment s;
+  s.duration_s = h;
+  for (int axis = 0; axis < kAxisCount; ++axis) {
+    Eigen::Matrix<double, kN, 1> st;
+    double hd = 1.0;
+    for (int d = 0; d < kStates; ++d) {
+      st(d) = hd * a[static_cast<std::size_t>(d)](axis);
+      st(kStates + d) = hd * b[static_cast<std::size_t>(d)](axis);
+      hd *= h;
+    }
+    const Eigen::Matrix<double, kN, 1> q = m * st;
+    double hj = 1.0;
+    for (int j = 0; j < kN; ++j) {
+      s.axes[static_cast<std::size_t>(axis)].c[static_cast<std::size_t>(j)] = q(j) / hj;
+      hj *= h;
+    }
+  }
+  return s;
+}
+
+struct Samples {
+  std::vector<double> t;   // from 0
+  std::vector<Vec4> value;  // x, y, z, yaw (unwrapped)
+};
+
+// Derivatives 0..3 at every point from a least-squares polynomial of degree <= 7 over a
+// window of up to 15 consecutive points (exact for data that are one polynomial of degree 7
+// there, and it amplifies noise less than the 8-point interpolant would). Of the windows
+// that hold the point, the one the polynomial follows best is taken, ties to the most
+// centred: where the data are pieces of polynomials (a trajectory's samples), a window
+// inside one piece is exact and one across a join is not. Derivative 0 is the point.
+struct Estimates {
+  std::vector<std::array<Vec4, kStates>> states;
+  // Points where the data stop being one polynomial and start another (both windows that
+  // end and start there are exact, the ones across it are not): a trajectory's joins.
+  std::vector<std::size_t> joins;
+};
+
+Estimates estimateStates(const Samples& s) {
+  const int n = static_cast<int>(s.t.size());
+  const int m = std::min(n, 2 * kStencilHalf + 1);
+  const int degree = std::min(7, m - 1);
+  struct Window {
+    Eigen::MatrixXd coefficients;  // (degree + 1) x 4, in u = (t - centre) / scale
+    double centre = 0.0, scale = 1.0, residual = 0.0;
+    bool exact = false;
+  };
+  std::vector<Window> windows(static_cast<std::size_t>(n - m + 1));
+  for (int lo = 0; lo + m <= n; ++lo) {
+    Window& w = windows[static_cast<std::size_t>(lo)];
+    w.centre = s.t[static_cast<std::size_t>(lo + m / 2)];
+    w.scale = s.t[static_cast<std::size_t>(lo + m - 1)] - s.t[static_cast<std::size_t>(lo)];
+    Eigen::MatrixXd v(m, degree + 1);
+    Eigen::MatrixXd y(m, kAxisCount);
+    for (int r = 0; r < m; ++r) {
+      const std::size_t k = static_cast<std::size_t>(lo + r);
+      const double u = (s.t[k] - w.centre) / w.scale;
+      double p = 1.0;
+      for (int j = 0; j <= degree; ++j) {
+        v(r, j) = p;
+        p *= u;
+      }
+      y.row(r) = s.value[k].transpose();
+    }
+    w.coefficients = v.colPivHouseholderQr().solve(y);
+    // The residual, in metres (yaw counted as radians), relative to nothing: windows of one
+    // file are compared with each other only.
+    w.residual = (v * w.coefficients - y).norm();
+    w.exact = w.residual <= 1e-11 * (1.0 + y.cwiseAbs().maxCoeff());
+  }
+  Estimates e;
+  std::vector<std::array<Vec4, kStates>>& out = e.states;
+  out.resize(static_cast<std::size_t>(n));
+  if (m == 2 * kStencilHalf + 1) {
+    for (int i = m - 1; i + m - 1 < n; ++i) {
+      bool join = windows[static_cast<std::size_t>(i - m + 1)].exact && windows[static_cast<std::size_t>(i)].exact;
+      for (int lo = i - m + 2; join && lo < i; ++lo) join = !windows[static_cast<std::size_t>(lo)].exact;
+      if (join) e.joins.push_back(static_cast<std::size_t>(i));
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    int best = -1;
+    double best_score = std::numeric_limits<double>::infinity();
+    const int first = std::max(0, i - m + 1), last = std::min(i, n - m);
+    for (int lo = first; lo <= last; ++lo) {
+      const Window& w = windows[static_cast<std::size_t>(lo)];
+      const double off_centre = std::abs(i - (lo + m / 2)) / static_cast<double>(std::max(1, m / 2));
+      const double score = (w.residual + 1e-12) * (1.0 + 0.25 * off_centre);
+      if (score < best_score) {
+        best_score = score;
+        best = lo;
+      }
+    }
+    const Window& w = windows[static_cast<std::size_t>(best)];
+    const double u0 = (s.t[static_cast<std::size_t>(i)] - w.centre) / w.scale;
+    auto& st = out[static_cast<std::size_t>(i)];
+    st[0] = s.value[static_cast<std::size_t>(i)];
+    double sd = 1.0;
+    for (int d = 1; d < kStates; ++d) {
+      sd *= w.scale;
+      Vec4 sum = Vec4::Zero();
+      for (int j = d; j <= degree; ++j) {
+        double falling = 1.0;
+        for (int q = 0; q < d; ++q) falling *= j - q;
+        sum += w.coefficients.row(j).transpose() * (falling * std::pow(u0, j - d));
+      }
+      st[static_cast<std::size_t>(d)] = sum / sd;
+    }
+  }
+  return e;
+}
+
+// Bernstein control points of a degree-7 polynomial over [0, h]: b_i = sum_{k<=i} C(i,k)/C(7,k) c_k h^k.
+std::array<double, kN> bernstein(const Polynomial& p, double h) {
+  static const auto ratio = [] {
+    std::array<std::array<double, kN>, kN> r{};
+    auto binom = [](int n, int k) {
+      double b = 1.0;
+      for (int i = 1; i <= k; ++i) b = b * (n - k + i) / i;
+      return b;
+    };
+    for (int i = 0; i < kN; ++i) {
+      for (int k = 0; k <= i; ++k) r[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)] = binom(i, k) / binom(kPolynomialDegree, k);
+    }
+    return r;
+  }();
+  std::array<double, kN> a{}, b{};
+  double hk = 1.0;
+  for (int k = 0; k < kN; ++k) {
+    a[static_cast<std::size_t>(k)] = p.c[static_cast<std::size_t>(k)] * hk;
+    hk *= h;
+  }
+  for (std::size_t i = 0; i < kN; ++i) {
+    double sum = 0.0;
+    for (std::size_t k = 0; k <= i; ++k) sum += ratio[i][k] * a[k];
+    b[i] = sum;
+  }
+  return b;
+}
+
+// The certified bound of |d| (x, y, z) and |d_yaw| over [0, h] for the difference segment d,
+// with a margin for the rounding of the conversion (relative to the magnitudes involved).
+DeviationBound segmentBound(const Segment& fit_part, const Segment& ref) {
+  Segment d;
+  double magnitude = 0.0;
+  for (std::size_t a = 0; a < kAxisCount; ++a) {
+    for (std::size_t k = 0; k < kN; ++k) {
+      d.axes[a].c[k] = fit_part.axes[a].c[k] - ref.axes[a].c[k];
+    }
+  }
+  const double h = ref.duration_s;
+  std::array<std::array<double, kN>, kAxisCount> b{};
+  for (std::size_t a = 0; a < kAxisCount; ++a) {
+    b[a] = bernstein(d.axes[a], h);
+    const auto bf = bernstein(fit_part.axes[a], h), br = bernstein(ref.axes[a], h);
+    for (std::size_t k = 0; k < kN; ++k) magnitude = std::max({magnitude, std::abs(bf[k]), std::abs(br[k])});
+  }
+  // Each control point is a sum of at most 16 rounded products of that magnitude.
+  const double margin = 64.0 * std::numeric_limits<double>::epsilon() * magnitude;
+  DeviationBound out;
+  for (std::size_t k = 0; k < kN; ++k) {
+    out.position_m = std::max(out.position_m, std::sqrt(b[0][k] * b[0][k] + b[1][k] * b[1][k] + b[2][k] * b[2][k]));
+    out.yaw_rad = std::max(out.yaw_rad, std::abs(b[3][k]));
+  }
+  out.position_m += margin;
+  out.yaw_rad += margin;
+  return out;
+}
+
+// Banded Cholesky of a symmetric positive definite matrix of half-bandwidth kBand, stored
+// row-wise as band[i][j - i + kBand] for j in [i - kBand, i].
+constexpr int kBand = 2 * kStates - 1;
+
+class BandedSystem {
+ public:
+  explicit BandedSystem(int n) : n_(n), band_(static_cast<std::size_t>(n) * (kBand + 1), 0.0), rhs_(static_cast<std::size_t>(n), Vec4::Zero()) {}
+  double& at(int i, int j) { return band_[static_cast<std::size_t>(i) * (kBand + 1) + static_cast<std::size_t>(j - i + kBand)]; }  // j <= i
+  Vec4& rhs(int i) { return rhs_[static_cast<std::size_t>(i)]; }
+
+  // Solves with a Jacobi scaling (the unknowns mix metres and metres per second cubed) and
+  // a tiny ridge so that a rounding-level rank loss cannot stop the fit.
+  std::vector<Vec4> solve() {
+    std::vector<double> scale(static_cast<std::size_t>(n_));
+    for (int i = 0; i < n_; ++i) scale[static_cast<std::size_t>(i)] = at(i, i) > 0 ? 1.0 / std::sqrt(at(i, i)) : 1.0;
+    for (int i = 0; i < n_; ++i) {
+      for (int j = std::max(0, i - kBand); j <= i; ++j) at(i, j) *= scale[static_cast<std::size_t>(i)] * scale[static_cast<std::size_t>(j)];
+      at(i, i) += 1e-13;
+      rhs(i) *= scale[static_cast<std::size_t>(i)];
+    }
+    for (int i = 0; i < n_; ++i) {
+      for (int j = std::max(0, i - kBand); j <= i; ++j) {
+        double sum = at(i, j);
+        for (int k = std::max(0, i - kBand); k < j; ++k) sum -= at(i, k) * at(j, k);
+        if (i == j) {
+          at(i, i) = std::sqrt(std::max(sum, 1e-300));
+        } else {
+          at(i, j) = sum / at(j, j);
+        }
+      }
+    }
+    std::vector<Vec4> x(static_cast<std::size_t>(n_));
+    for (int i = 0; i < n_; ++i) {
+      Vec4 sum = rhs(i);
+      for (int k = std::max(0, i - kBand); k < i; ++k) sum -= at(i, k) * x[static_cast<std::size_t>(k)];
+      x[static_cast<std::size_t>(i)] = sum / at(i, i);
+    }
+    for (int i = n_ - 1; i >= 0; --i) {
+      Vec4 sum = x[static_cast<std::size_t>(i)];
+      for (int k = i + 1; k <= std::min(n_ - 1, i + kBand); ++k) sum -= at(k, i) * x[static_cast<std::size_t>(k)];
+      x[static_cast<std::size_t>(i)] = sum / at(i, i);
+    }
+    for (int i = 0; i < n_; ++i) x[static_cast<std::size_t>(i)] *= scale[static_cast<std::size_t>(i)];
+    return x;
+  }
+
+ private:
+  int n_;
+  std::vector<double> band_;
+  std::vector<Vec4> rhs_;
+};
+
+class Fitter {
+ public:
+  Fitter(Samples samples, const FitOptions& options) : s_(std::move(samples)), options_(options) {
+    const Estimates e = estimateStates(s_);
+    const auto& states = e.states;
+    joins_ = e.joins;
+    for (std::size_t i = 0; i + 1 < s_.t.size(); ++i) {
+      reference_.push_back(hermiteSegment(states[i], states[i + 1], s_.t[i + 1] - s_.t[i]));
+    }
+  }
+
+  const std::vector<Segment>& reference() const { return reference_; }
+  const std::vector<std::size_t>& joins() const { return joins_; }
+  std::size_t points() const { return s_.t.size(); }
+
+  // The least-squares C3 fit of the reference with pieces between consecutive `knots`
+  // (point indices, front first, back last): the end states of every piece are the unknowns.
+  std::vector<Segment> fit(const std::vector<std::size_t>& knots) const {
+    const int pieces = static_cast<int>(knots.size()) - 1;
+    BandedSystem sys(kStates * (pieces + 1));
+    const auto& m = hermite();
+    for (int p = 0; p < pieces; ++p) {
+      const std::size_t a = knots[static_cast<std::size_t>(p)], b = knots[static_cast<std::size_t>(p) + 1];
+      const double t0 = s_.t[a], h = s_.t[b] - t0;
+      const std::size_t intervals = b - a;
+      const std::size_t rows = std::max<std::size_t>(1, (kMinRowsPerPiece + intervals - 1) / intervals);
+      auto addRow = [&](double u, const Vec4& target) {
+        std::array<double, kN> w{};  // weight of each scaled end state
+        std::array<double, kN> powers{};
+        double pu = 1.0;
+        for (int j = 0; j < kN; ++j) {
+          powers[static_cast<std::size_t>(j)] = pu;
+          pu *= u;
+        }
+        for (int col = 0; col < kN; ++col) {
+          double sum = 0.0;
+          for (int j = 0; j < kN; ++j) sum += m(j, col) * powers[static_cast<std::size_t>(j)];
+          w[static_cast<std::size_t>(col)] = sum * std::pow(h, col % kStates);
+        }
+        const int base = kStates * p;  // unknowns base..base+7
+        for (int r = 0; r < kN; ++r) {
+          sys.rhs(base + r) += w[static_cast<std::size_t>(r)] * target;
+          for (int c = 0; c <= r; ++c) sys.at(base + r, base + c) += w[static_cast<std::size_t>(r)] * w[static_cast<std::size_t>(c)];
+        }
+      };
+      for (std::size_t i = a; i < b; ++i) {
+        const Segment& ref = reference_[i];
+        for (std::size_t r = 0; r < rows; ++r) {
+          const double local = ref.duration_s * static_cast<double>(r) / static_cast<double>(rows);
+          const double t = s_.t[i] + local;
+          Vec4 target = r == 0 ? s_.value[i] : Vec4(ref.axes[0].evaluate(local), ref.axes[1].evaluate(local), ref.axes[2].evaluate(local), ref.axes[3].evaluate(local));
+          addRow((t - t0) / h, target);
+        }
+      }
+      addRow(1.0, s_.value[b]);
+    }
+    const std::vector<Vec4> x = sys.solve();
+    std::vector<Segment> out;
+    for (int p = 0; p < pieces; ++p) {
+      std::array<Vec4, kStates> sa, sb;
+      for (int d = 0; d < kStates; ++d) {
+        sa[static_cast<std::size_t>(d)] = x[static_cast<std::size_t>(kStates * p + d)];
+        sb[static_cast<std::size_t>(d)] = x[static_cast<std::size_t>(kStates * (p + 1) + d)];
+      }
+      const std::size_t a = knots[static_cast<std::size_t>(p)], b = knots[static_cast<std::size_t>(p) + 1];
+      out.push_back(hermiteSegment(sa, sb, s_.t[b] - s_.t[a]));
+    }
+    return out;
+  }
+
+  // The certified bound of piece `piece` (over points a..b) against the reference.
+  DeviationBound pieceBound(const Segment& piece, std::size_t a, std::size_t b) const {
+    DeviationBound worst;
+    for (std::size_t i = a; i < b; ++i) {
+      const DeviationBound d = segmentBound(piece.part(s_.t[i] - s_.t[a], reference_[i].duration_s), reference_[i]);
+      worst.position_m = std::max(worst.position_m, d.position_m);
+      worst.yaw_rad = std::max(worst.yaw_rad, d.yaw_rad);
+    }
+    return worst;
+  }
+
+  bool within(const DeviationBound& d, double fraction) const {
+    return d.position_m <= fraction * options_.tolerance_m && d.yaw_rad <= fraction * options_.yaw_tolerance_rad;
+  }
+
+  // Per piece: within the tolerance?
+  std::vector<bool> check(const std::vector<std::size_t>& knots, const std::vector<Segment>& pieces) const {
+    std::vector<bool> ok(pieces.size());
+    for (std::size_t p = 0; p < pieces.size(); ++p) ok[p] = within(pieceBound(pieces[p], knots[p], knots[p + 1]), 1.0);
+    return ok;
+  }
+
+  // The largest b in (a, last] such that one free piece on points a..b stays within
+  // `fraction` of the tolerance (at least a + 1: a single interval is the reference itself).
+  std::size_t longestSpan(std::size_t a, double fraction, std::size_t last) const {
+    auto fits = [&](std::size_t b) {
+      const std::vector<std::size_t> k = {a, b};
+      return within(pieceBound(fit(k).front(), a, b), fraction);
+    };
+    std::size_t good = a + 1, step = 1;
+    std::size_t bad = last + 1;
+    while (good < last) {
+      const std::size_t next = std::min(last, good + step);
+      if (!fits(next)) {
+        bad = next;
+        break;
+      }
+      good = next;
+      step *= 2;
+    }
+    while (bad - good > 1) {
+      const std::size_t mid = good + (bad - good) / 2;
+      (fits(mid) ? good : bad) = mid;
+    }
+    return good;
+  }
+
+ private:
+  Samples s_;
+  FitOptions options_;
+  std::vector<Segment> reference_;
+  std::vector<std::size_t> joins_;
+};
+
+}  // namespace
+
+FitResult fitTimedPoints(const std::vector<TimedPoint>& points, const FitOptions& options) {
+  if (points.size() < 2) throw InputError("fit: " + std::to_string(points.size()) + " timed point(s), expected at least 2");
+  if (!(options.tolerance_m > 0) || !(options.yaw_tolerance_rad > 0)) throw InputError("fit: the tolerances must be positive");
+  FitResult result;
+  result.start_time_s = points.front().t_s;
+  Samples s;
+  double wrap = 0.0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const TimedPoint& p = points[i];
+    if (!std::isfinite(p.t_s) || !p.p_W.allFinite() || !std::isfinite(p.yaw_rad)) {
+      throw InputError("fit: point " + std::to_string(i) + " is not finite");
+    }
+    if (i > 0) {
+      if (!(p.t_s > points[i - 1].t_s)) throw InputError("fit: point " + std::to_string(i) + ": time does not increase");
+      // Yaw from mocap wraps at +-pi: between two yaws in [-pi, pi], a jump above pi is a
+      // wrap, not a turn in one sample (a yaw outside that range is taken as it is).
+      const double jump = p.yaw_rad + wrap - s.value.back()(3);
+      constexpr double kPi = std::numbers::pi * (1.0 + 1e-9);
+      if (std::abs(jump) > std::numbers::pi && std::abs(p.yaw_rad) <= kPi && std::abs(points[i - 1].yaw_rad) <= kPi) {
+        wrap -= 2 * std::numbers::pi * std::round(jump / (2 * std::numbers::pi));
+        result.yaw_unwrapped = true;
+      }
+    }
+    s.t.push_back(p.t_s - result.start_time_s);
+    s.value.push_back(Vec4(p.p_W.x(), p.p_W.y(), p.p_W.z(), p.yaw_rad + wrap));
+  }
+  const Fitter fitter(std::move(s), options);
+  const std::size_t last = fitter.points() - 1;
+
+  // 1. Knots at the joins the data show (where they stop being one polynomial: the samples
+  //    of a trajectory), then greedy spans between them, each the longest that one piece
+  //    follows within half the tolerance.
+  std::vector<std::size_t> knots = {0};
+  std::vector<std::size_t> stops = fitter.joins();
+  stops.push_back(last);
+  for (std::size_t stop : stops) {
+    while (knots.back() < stop) knots.push_back(std::min(stop, fitter.longestSpan(knots.back(), kGreedyFraction, stop)));
+  }
+  // 2. The global C3 fit; a piece above the tolerance is split at its middle point (with
+  //    a knot at every point the fit is the reference itself, so this ends).
+  std::vector<Segment> pieces = fitter.fit(knots);
+  for (std::vector<bool> ok = fitter.check(knots, pieces); std::find(ok.begin(), ok.end(), false) != ok.end(); ok = fitter.check(knots, pieces)) {
+    std::vector<std::size_t> refined = {knots.front()};
+    for (std::size_t p = 0; p + 1 < knots.size(); ++p) {
+      if (!ok[p] && knots[p + 1] - knots[p] > 1) refined.push_back(knots[p] + (knots[p + 1] - knots[p]) / 2);
+      refined.push_back(knots[p + 1]);
+    }
+    if (refined.size() == knots.size()) break;  // (every failing piece is one interval: rounding)
+    knots = std::move(refined);
+    pieces = fitter.fit(knots);
+  }
+  // 3. Fewer pieces: remove each interior knot whose removal keeps every piece within the
+  //    tolerance, trying the shortest pairs of pieces first.
+  for (bool removed = true; removed && knots.size() > 2;) {
+    removed = false;
+    std::vector<std::size_t> candidates;  // point indices of the interior knots
+    for (std::size_t k = 1; k + 1 < knots.size(); ++k) candidates.push_back(k);
+    std::stable_sort(candidates.begin(), candidates.end(),
+                     [&](std::size_t x, std::size_t y) { return knots[x + 1] - knots[x - 1] < knots[y + 1] - knots[y - 1]; });
+    for (std::size_t& k : candidates) k = knots[k];
+    for (std::size_t point : candidates) {
+      std::vector<std::size_t> fewer;
+      for (std::size_t k : knots) {
+        if (k != point) fewer.push_back(k);
+      }
+      std::vector<Segment> trial = fitter.fit(fewer);
+      const std::vector<bool> ok = fitter.check(fewer, trial);
+      if (std::find(ok.begin(), ok.end(), false) == ok.end()) {
+        knots = std::move(fewer);
+        pieces = std::move(trial);
+        removed = true;
+      }
+    }
+  }
+
+  for (std::size_t p = 0; p < pieces.size(); ++p) {
+    const DeviationBound d = fitter.pieceBound(pieces[p], knots[p], knots[p + 1]);
+    result.deviation_bound_m = std::max(result.deviation_bound_m, d.position_m);
+    result.yaw_deviation_bound_rad = std::max(result.yaw_deviation_bound_rad, d.yaw_rad);
+  }
+  result.trajectory = Trajectory(pieces);
+  result.reference = Trajectory(fitter.reference());
+  result.knots = knots;
+  for (std::size_t p = 0; p < pieces.size(); ++p) {
+    for (std::size_t i = knots[p]; i <= knots[p + 1]; ++i) {
+      const Eigen::Vector3d e = pieces[p].position(result.reference.startTime(i) - result.reference.startTime(knots[p])) - points[i].p_W;
+      result.max_point_residual_m = std::max(result.max_point_residual_m, e.norm());
+    }
+  }
+  return result;
+}
+
+DeviationBound certifiedDeviation(const Trajectory& fit, const Trajectory& reference) {
+  DeviationBound worst;
+  for (std::size_t i = 0; i < reference.size(); ++i) {
+    const double r0 = reference.startTime(i), h = reference.segment(i).duration_s;
+    const std::size_t k = fit.segmentIndexAt(r0 + 0.5 * h);
+    const double from = r0 - fit.startTime(k);
+    const double tol = 1e-9 * std::max(1.0, fit.duration_s());
+    if (from < -tol || r0 + h > fit.startTime(k + 1) + tol) {
+      throw LogicError("certifiedDeviation: reference interval " + std::to_string(i) + " crosses a join of the fit");
+    }
+    const DeviationBound d = segmentBound(fit.segment(k).part(std::max(0.0, from), h), reference.segment(i));
+    worst.position_m = std::max(worst.position_m, d.position_m);
+    worst.yaw_rad = std::max(worst.yaw_rad, d.yaw_rad);
+  }
+  return worst;
+}
+
+}  // namespace cfplan::planner

@@ -1,0 +1,55 @@
+#pragma once
+// `cfplan fit`: timed points to the fewest C3-continuous degree-7 pieces within a certified
+// deviation bound (docs/fit.md states the contract).
+//
+// The curve the points describe is their reference interpolant R: on each interval between
+// consecutive points, the degree-7 Hermite polynomial that matches the two points and the
+// first three derivatives estimated there (a local least-squares degree-7 polynomial over
+// up to 15 neighbouring points). R passes through every point and is C3.
+//
+// The fit F has its knots at sample times. Between two consecutive samples both F and R are
+// one polynomial of degree 7, so F - R is one too: the distance |F(t) - R(t)| is at most the
+// largest norm of its Bernstein control points on that interval (convex-hull property), and
+// at the points themselves (the interval ends) the bound is the exact residual. The
+// certified deviation is the largest of these bounds over all intervals, with a rounding
+// margin; the same holds for yaw with its own tolerance.
+#include <cstddef>
+#include <vector>
+
+#include "core/timed_point.hpp"
+#include "core/trajectory.hpp"
+
+namespace cfplan::planner {
+
+struct FitOptions {
+  double tolerance_m = 1e-3;          ///< certified bound on the position deviation
+  double yaw_tolerance_rad = 1e-3;    ///< certified bound on the yaw deviation
+};
+
+struct FitResult {
+  /// The fitted flight in time from the first point (t = points.front().t_s is 0).
+  Trajectory trajectory;
+  /// The reference interpolant R, one piece per interval, in the same time.
+  Trajectory reference;
+  double start_time_s = 0.0;          ///< the first point's time, subtracted
+  double deviation_bound_m = 0.0;     ///< certified: max |F - R| over the whole flight
+  double yaw_deviation_bound_rad = 0.0;
+  double max_point_residual_m = 0.0;  ///< max |F(t_i) - p_i| over the points (evaluated)
+  std::vector<std::size_t> knots;     ///< point indices where pieces start and end (front 0, back N-1)
+  bool yaw_unwrapped = false;         ///< a jump above pi between points was taken as a wrap
+};
+
+/// Fits `points` (at least 2, strictly increasing times; yaw already in radians). Yaw jumps
+/// larger than pi between consecutive points are unwrapped first (mocap yaw wraps at +-pi).
+/// Deterministic. Throws InputError for fewer than 2 points or non-increasing times.
+FitResult fitTimedPoints(const std::vector<TimedPoint>& points, const FitOptions& options = {});
+
+/// The certified bounds of `fit` against `reference` (both in the same time, knots of `fit`
+/// at joins of `reference`): {position m, yaw rad}. What fitTimedPoints reports.
+struct DeviationBound {
+  double position_m = 0.0;
+  double yaw_rad = 0.0;
+};
+DeviationBound certifiedDeviation(const Trajectory& fit, const Trajectory& reference);
+
+}  // namespace cfplan::planner
