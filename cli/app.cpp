@@ -56,6 +56,7 @@ int runMain(int argc, char** argv, std::ostream& out, std::ostream& err) {
   setupCheck(app, state, out, err);
   setupPlot(app, state, out, err);
   setupSimulate(app, state, out, err);
+  setupFit(app, state, out, err);
 
   // Every subcommand's --help also names the global flags (CLI11 lists only its own).
   for (CLI::App* sub : app.get_subcommands({})) {

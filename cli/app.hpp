@@ -72,5 +72,6 @@ void setupSolve(CLI::App& app, RunState& state, std::ostream& out, std::ostream&
 void setupCheck(CLI::App& app, RunState& state, std::ostream& out, std::ostream& err);
 void setupPlot(CLI::App& app, RunState& state, std::ostream& out, std::ostream& err);
 void setupSimulate(CLI::App& app, RunState& state, std::ostream& out, std::ostream& err);
+void setupFit(CLI::App& app, RunState& state, std::ostream& out, std::ostream& err);
 
 }  // namespace cfplan::cli

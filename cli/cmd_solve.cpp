@@ -14,6 +14,7 @@
 #include "cli/flight_target.hpp"
 #include "cli/json_util.hpp"
 #include "cli/mission_reader.hpp"
+#include "cli/plan_output.hpp"
 #include "planner/firmware_tables.hpp"
 #include "planner/pipeline.hpp"
 #include "cli/report_builder.hpp"
@@ -40,80 +41,6 @@ struct SolveOptions {
   bool no_report = false;
   bool simulate = false;  // or output.simulate: fly the result in the simulator too
 };
-
-// The flight as the Crazyflie flies it (the first firmware table written, else the curve),
-// with Mellinger, Crazyswarm2's default, and no perturbation.
-struct SolveSimulation {
-  std::string table;
-  sim::SimulationResult result;
-};
-
-SolveSimulation simulatePlan(const Plan& plan, const Mission& mission) {
-  SolveSimulation s{"trajectory", {}};
-  Trajectory flown = plan.trajectory();
-  for (OutputFormat f : mission.output.formats) {
-    if (f != OutputFormat::kPoly4d && f != OutputFormat::kCompressed) continue;
-    flown = asFlown(plan.trajectoryFor(f), f, mission);
-    s.table = formatName(f);
-    break;
-  }
-  sim::SimulationConfig config;
-  config.record_log = mission.output.report;  // the report draws the flown path
-  std::shared_ptr<const geometry::CollisionWorld> world;
-  if (!mission.obstacles.empty()) world = std::make_shared<const geometry::CollisionWorld>(geometry::CollisionWorld::fromMission(mission));
-  applyMission(config, mission, world, mission.vehicle.radius_m);
-  Vehicle v = mission.vehicle;
-  v.heading = HeadingConvention::kFirmware;  // what the controllers fly
-  s.result = sim::simulate(flown, v, config);
-  return s;
-}
-
-const char* extensionOf(OutputFormat f) {
-  switch (f) {
-    case OutputFormat::kPoly4d: return ".poly4d";
-    case OutputFormat::kCompressed: return ".compressed";
-    case OutputFormat::kCsv: return ".csv";
-    case OutputFormat::kJson: return ".json";
-    case OutputFormat::kHeader: return ".h";
-  }
-  return "";
-}
-
-// File stem from the mission name: ASCII letters, digits, '-', '_' and '.' only, never a
-// leading '.' (name '../../x' gave the hidden '.._.._x') and at most 100 bytes, so that
-// NAME-<k>.compressed.manifest.json stays far below the 255-byte file name limit.
-std::string stemFor(const Mission& m) {
-  constexpr std::size_t kMaxStem = 100;
-  std::string s;
-  for (char c : m.name) {
-    const auto u = static_cast<unsigned char>(c);
-    s += (u < 0x80 && (std::isalnum(u) || c == '-' || c == '_' || c == '.')) ? c : '_';
-  }
-  if (s.size() > kMaxStem) s.resize(kMaxStem);
-  if (!s.empty() && s[0] == '.') s[0] = '_';
-  return s.empty() ? "trajectory" : s;
-}
-
-std::vector<OutputFormat> parseFormats(const std::string& list, bool* report) {
-  std::vector<OutputFormat> out;
-  std::stringstream ss(list);
-  std::string item;
-  *report = false;
-  while (std::getline(ss, item, ',')) {
-    // 'poly4d, csv' as a shell user types it: spaces around the names do not matter.
-    const auto first = item.find_first_not_of(" \t"), last = item.find_last_not_of(" \t");
-    item = first == std::string::npos ? std::string() : item.substr(first, last - first + 1);
-    if (item == "report") {
-      *report = true;
-      continue;
-    }
-    auto f = parseOutputFormat(item);
-    if (!f) throw InputError("--formats: unknown format '" + item + "', expected poly4d, compressed, csv, json, header or report");
-    if (std::find(out.begin(), out.end(), *f) == out.end()) out.push_back(*f);
-  }
-  if (out.empty() && !*report) throw InputError("--formats: expected at least one format");
-  return out;
-}
 
 std::string fmt(double v, int precision = 4) {
   std::ostringstream s;
@@ -407,13 +334,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
   const std::string dir = o.output_dir.empty() ? mission.output.directory : o.output_dir;
   // Refused before planning (exit 2, like any unusable argument): an existing file where the
   // output folder should be would only fail at the end, after minutes of solving.
-  {
-    std::error_code ec;
-    if (std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec)) {
-      throw InputError((o.output_dir.empty() ? o.mission + ": output.directory " : std::string("-o ")) + dir +
-                       ": exists and is not a folder; solve writes several files into a folder");
-    }
-  }
+  requireOutputFolder(dir, o.output_dir.empty() ? o.mission + ": output.directory" : std::string("-o"));
 
   planner::PlanOptions plan_options;
   plan_options.seed = o.seed;
@@ -426,89 +347,14 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
   }
 
   const auto t_export = std::chrono::steady_clock::now();
-  firmware::WriteOptions w;
-  w.metadata.mission_name = mission.name;
-  w.metadata.vehicle_preset = mission.vehicle.preset;
-  w.metadata.vehicle = mission.vehicle;
-  w.metadata.limits = mission.limits;
-  w.metadata.seed = o.seed.value_or(mission.solver.seed);
-  w.memory.memory_bytes = mission.output.memory_bytes;
-  w.memory.source = o.mission;  // a refused split names the mission
-  w.memory.firmware = mission.output.firmware;
-  w.header_symbol = "cfplan_" + stemFor(mission);
-  for (char& c : w.header_symbol) {
-    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-  }
-  // What the Crazyflie flies is the firmware table, not the double-precision trajectory:
-  // decode each firmware format as the firmware would and certify that too.
-  Json exported_checks = Json::array();
-  for (OutputFormat f : mission.output.formats) {
-    if (f != OutputFormat::kPoly4d && f != OutputFormat::kCompressed) continue;
-    // (Clearance is a property of the path, which the rounding moves by the certified
-    // quantisation bound at most; the dynamic limits are re-certified here.)
-    const std::string path = (std::filesystem::path(dir) / (stemFor(mission) + extensionOf(f))).string();
-    const FeasibilityReport r = checkFeasibility(withFileContext(o.mission, path, [&] { return asFlown(plan.trajectoryFor(f), f, mission); }),
-                                                 mission.vehicle, mission.limits, mission.flightVolume());
-    exported_checks.push_back({{"format", formatName(f)}, {"feasible", r.feasible()}});
-    if (!r.feasible()) {
-      const std::string failed = r.failedNames();
-      throw PlanningError(o.mission + ": the " + formatName(f) + " table is not certified after the format's rounding (" + failed +
-                          "); raise solver.trajectory.limit_margin");
-    }
-  }
-  // All outputs or none: every file (formats, blobs, manifests, the report) is staged
-  // beside its target first and renamed only when all are staged; a failure on any
-  // leaves the previous run's outputs as they were.
-  StagedFiles staged;
-  std::vector<firmware::WriteResult> written;
-  for (OutputFormat f : mission.output.formats) {
-    const std::string path = (std::filesystem::path(dir) / (stemFor(mission) + extensionOf(f))).string();
-    written.push_back(withFileContext(o.mission, path, [&] { return firmware::stageTrajectoryFile(staged, path, plan.trajectoryFor(f), f, w); }));
-  }
-  std::optional<SolveSimulation> simulation;
-  if (o.simulate || mission.output.simulate) simulation = simulatePlan(plan, mission);
-  // The pictures: the scene, the route and the profiles against the certified peaks (and
-  // the simulated flight against the plan).
-  std::optional<std::string> report_path;
-  if (mission.output.report) {
-    report_path = (std::filesystem::path(dir) / "report.html").string();
-    report::ReportInput in;
-    in.title = "cfplan: " + mission.name;
-    in.vehicle = mission.vehicle;
-    in.limits = mission.limits;
-    in.scene = sceneOf(mission, plan.ordering.order, plan.routeW());
-    std::optional<geometry::CollisionWorld> world;
-    if (!mission.obstacles.empty()) world = geometry::CollisionWorld::fromMission(mission);
-    std::vector<double> blob_starts;
-    for (const firmware::WriteResult& r : written) {
-      if (r.blobs > 1 && blob_starts.empty()) {
-        for (const auto& b : r.blob_starts_s) blob_starts.push_back(b);
-      }
-    }
-    in.items.push_back(reportItem(mission.name, "feasible", plan.trajectory(), plan.certificate.report, w.metadata, mission.vehicle,
-                                  world ? &*world : nullptr, mission.clearance_m, blob_starts));
-    if (simulation) {
-      report::SimulationTrace t;
-      t.controller = "mellinger";
-      t.status = sim::flightStatusName(simulation->result.status);
-      t.max_position_error_m = simulation->result.max_position_error_m;
-      t.rms_position_error_m = simulation->result.rms_position_error_m;
-      for (const sim::LogSample& l : simulation->result.log) {
-        t.t_s.push_back(l.t_s);
-        t.flown_W.push_back(l.state.p_W);
-        t.position_error_m.push_back((l.state.p_W - l.reference_W).norm());
-      }
-      in.simulation = std::move(t);
-    }
-    withFileContext(o.mission, *report_path, [&] { stageReport(staged, *report_path, in); });
-  }
-  try {
-    staged.commit();
-  } catch (const Error& e) {
-    throw Error(e.code(), o.mission + ": " + e.what());  // the message names the output
-  }
-  // Says so when the flight fits one compressed blob but not one poly4d blob.
-  const std::optional<std::string> advice = firmware::computeInfo(plan.trajectory(), w.memory).format_advice;
+  const PlanOutputs outputs_written =
+      writePlanOutputs(plan, mission, o.mission, dir, o.seed.value_or(mission.solver.seed), o.simulate || mission.output.simulate,
+                       {plan.ordering.order, plan.routeW()});
+  const std::vector<firmware::WriteResult>& written = outputs_written.written;
+  const Json& exported_checks = outputs_written.exported_checks;
+  const std::optional<std::string>& report_path = outputs_written.report_path;
+  const std::optional<std::string>& advice = outputs_written.format_advice;
+  const std::optional<PlanSimulation>& simulation = outputs_written.simulation;
   plan.times.export_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_export).count();
 
   plan.times.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
