@@ -1,0 +1,63 @@
+// `cfplan fit` benchmarks (issue 25): 1000 timed points to the fewest C3 degree-7 pieces
+// within a certified tolerance; the target is at most 1 s per fit. Counters: the pieces and
+// the certified deviation (mm) against the tolerance (mm).
+//   figure8  Crazyswarm's figure-8 (x = sin(2 pi t / T), y = 0.5 sin(4 pi t / T)), T = 10 s, 100 Hz
+//   mocap    a wandering flight (sums of sines) at 100 Hz with 0.1 mm of noise, as a good mocap system records it
+//   keyframe the same flight at 10 Hz over 100 s (a Blender export of a long take)
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "planner/fit.hpp"
+
+namespace {
+
+using cfplan::TimedPoint;
+
+constexpr int kPoints = 1000;
+
+Eigen::Vector3d wander(double t) {
+  return {1.5 * std::sin(0.31 * t) + 0.4 * std::sin(1.13 * t + 1.0), 1.2 * std::sin(0.23 * t + 0.5) + 0.3 * std::cos(0.97 * t),
+          1.2 + 0.4 * std::sin(0.41 * t + 2.0)};
+}
+
+std::vector<TimedPoint> shape(int kind) {
+  std::vector<TimedPoint> out;
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 1e-4);
+  for (int i = 0; i < kPoints; ++i) {
+    if (kind == 0) {
+      const double t = i / 100.0, w = 2 * std::numbers::pi / 10.0;
+      out.push_back({t, {std::sin(w * t), 0.5 * std::sin(2 * w * t), 1.0}, 0.0});
+    } else if (kind == 1) {
+      const double t = i / 100.0;
+      out.push_back({t, wander(t) + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)), 0.3 * std::sin(0.2 * t)});
+    } else {
+      const double t = i / 10.0;
+      out.push_back({t, wander(t), 0.3 * std::sin(0.2 * t)});
+    }
+  }
+  return out;
+}
+
+void BM_Fit(benchmark::State& state) {
+  const std::vector<TimedPoint> points = shape(static_cast<int>(state.range(0)));
+  const double tolerance_m = 1e-3 * std::pow(10.0, -static_cast<double>(state.range(1)) + 1.0);  // 10, 1, 0.1 mm
+  cfplan::planner::FitResult fit;
+  for (auto _ : state) {
+    fit = cfplan::planner::fitTimedPoints(points, {.tolerance_m = tolerance_m, .yaw_tolerance_rad = tolerance_m});
+    benchmark::DoNotOptimize(fit.trajectory.size());
+  }
+  state.counters["points"] = static_cast<double>(points.size());
+  state.counters["pieces"] = static_cast<double>(fit.trajectory.size());
+  state.counters["tolerance_mm"] = tolerance_m * 1e3;
+  state.counters["bound_mm"] = fit.deviation_bound_m * 1e3;
+  state.SetLabel(state.range(0) == 0 ? "figure8" : state.range(0) == 1 ? "mocap" : "keyframe");
+}
+BENCHMARK(BM_Fit)->ArgsProduct({{0, 1, 2}, {0, 1, 2}})->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
