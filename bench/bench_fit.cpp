@@ -4,6 +4,7 @@
 //   figure8  Crazyswarm's figure-8 (x = sin(2 pi t / T), y = 0.5 sin(4 pi t / T)), T = 10 s, 100 Hz
 //   mocap    a wandering flight (sums of sines) at 100 Hz with 0.1 mm of noise, as a good mocap system records it
 //   keyframe the same flight at 10 Hz over 100 s (a Blender export of a long take)
+// and the scaling to 10 000 and 100 000 points of the mocap flight.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -23,11 +24,11 @@ Eigen::Vector3d wander(double t) {
           1.2 + 0.4 * std::sin(0.41 * t + 2.0)};
 }
 
-std::vector<TimedPoint> shape(int kind) {
+std::vector<TimedPoint> shape(int kind, int count = kPoints) {
   std::vector<TimedPoint> out;
   std::mt19937 rng(11);
   std::normal_distribution<double> noise(0.0, 1e-4);
-  for (int i = 0; i < kPoints; ++i) {
+  for (int i = 0; i < count; ++i) {
     if (kind == 0) {
       const double t = i / 100.0, w = 2 * std::numbers::pi / 10.0;
       out.push_back({t, {std::sin(w * t), 0.5 * std::sin(2 * w * t), 1.0}, 0.0});
@@ -57,6 +58,20 @@ void BM_Fit(benchmark::State& state) {
   state.SetLabel(state.range(0) == 0 ? "figure8" : state.range(0) == 1 ? "mocap" : "keyframe");
 }
 BENCHMARK(BM_Fit)->ArgsProduct({{0, 1, 2}, {0, 1, 2}})->Unit(benchmark::kMillisecond);
+
+// Scaling: a 1000 s mocap recording (100 000 points) at 1 mm.
+void BM_FitLongRecording(benchmark::State& state) {
+  const std::vector<TimedPoint> points = shape(1, static_cast<int>(state.range(0)));
+  cfplan::planner::FitResult fit;
+  for (auto _ : state) {
+    fit = cfplan::planner::fitTimedPoints(points);
+    benchmark::DoNotOptimize(fit.trajectory.size());
+  }
+  state.counters["points"] = static_cast<double>(points.size());
+  state.counters["pieces"] = static_cast<double>(fit.trajectory.size());
+  state.counters["bound_mm"] = fit.deviation_bound_m * 1e3;
+}
+BENCHMARK(BM_FitLongRecording)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 

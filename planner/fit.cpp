@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <string>
 
 #include <Eigen/Dense>
@@ -228,6 +229,21 @@ class BandedSystem {
   double& at(int i, int j) { return band_[static_cast<std::size_t>(i) * (kBand + 1) + static_cast<std::size_t>(j - i + kBand)]; }  // j <= i
   Vec4& rhs(int i) { return rhs_[static_cast<std::size_t>(i)]; }
 
+  // Unknown i takes `value`: its couplings move to the right-hand side.
+  void fix(int i, const Vec4& value) {
+    for (int r = i + 1; r <= std::min(n_ - 1, i + kBand); ++r) {
+      rhs(r) -= at(r, i) * value;
+      at(r, i) = 0.0;
+    }
+    for (int c = std::max(0, i - kBand); c < i; ++c) {
+      rhs(c) -= at(i, c) * value;
+      at(i, c) = 0.0;
+    }
+    at(i, i) = 1.0;
+    rhs(i) = value;
+    fixed_.push_back(i);
+  }
+
   // Solves with a Jacobi scaling (the unknowns mix metres and metres per second cubed) and
   // a tiny ridge so that a rounding-level rank loss cannot stop the fit.
   std::vector<Vec4> solve() {
@@ -235,7 +251,7 @@ class BandedSystem {
     for (int i = 0; i < n_; ++i) scale[static_cast<std::size_t>(i)] = at(i, i) > 0 ? 1.0 / std::sqrt(at(i, i)) : 1.0;
     for (int i = 0; i < n_; ++i) {
       for (int j = std::max(0, i - kBand); j <= i; ++j) at(i, j) *= scale[static_cast<std::size_t>(i)] * scale[static_cast<std::size_t>(j)];
-      at(i, i) += 1e-13;
+      if (std::find(fixed_.begin(), fixed_.end(), i) == fixed_.end()) at(i, i) += 1e-13;
       rhs(i) *= scale[static_cast<std::size_t>(i)];
     }
     for (int i = 0; i < n_; ++i) {
@@ -268,7 +284,19 @@ class BandedSystem {
   int n_;
   std::vector<double> band_;
   std::vector<Vec4> rhs_;
+  std::vector<int> fixed_;
 };
+
+using States = std::array<Vec4, kStates>;
+
+// Derivatives 0..3 of a segment at local time t.
+States statesOf(const Segment& s, double t) {
+  States out;
+  for (int d = 0; d < kStates; ++d) {
+    for (int a = 0; a < kAxisCount; ++a) out[static_cast<std::size_t>(d)](a) = s.axes[static_cast<std::size_t>(a)].evaluate(t, d);
+  }
+  return out;
+}
 
 class Fitter {
  public:
@@ -286,8 +314,10 @@ class Fitter {
   std::size_t points() const { return s_.t.size(); }
 
   // The least-squares C3 fit of the reference with pieces between consecutive `knots`
-  // (point indices, front first, back last): the end states of every piece are the unknowns.
-  std::vector<Segment> fit(const std::vector<std::size_t>& knots) const {
+  // (point indices, front first, back last): the end states of every piece are the
+  // unknowns, except the first and last knot's when given (a window inside a longer fit).
+  std::vector<Segment> fit(const std::vector<std::size_t>& knots, const std::optional<States>& first = std::nullopt,
+                           const std::optional<States>& last = std::nullopt) const {
     const int pieces = static_cast<int>(knots.size()) - 1;
     BandedSystem sys(kStates * (pieces + 1));
     const auto& m = hermite();
@@ -325,6 +355,10 @@ class Fitter {
         }
       }
       addRow(1.0, s_.value[b]);
+    }
+    for (int d = 0; d < kStates; ++d) {
+      if (first) sys.fix(d, (*first)[static_cast<std::size_t>(d)]);
+      if (last) sys.fix(kStates * pieces + d, (*last)[static_cast<std::size_t>(d)]);
     }
     const std::vector<Vec4> x = sys.solve();
     std::vector<Segment> out;
@@ -447,25 +481,34 @@ FitResult fitTimedPoints(const std::vector<TimedPoint>& points, const FitOptions
     knots = std::move(refined);
     pieces = fitter.fit(knots);
   }
-  // 3. Fewer pieces: remove each interior knot whose removal keeps every piece within the
-  //    tolerance, trying the shortest pairs of pieces first.
+  // 3. Fewer pieces: remove each interior knot whose removal keeps the pieces around it
+  //    within the tolerance, trying the shortest pairs of pieces first. The pieces within
+  //    kRefitWindow of the knot are fitted again between the fixed states of their
+  //    neighbours (C3 kept), so a trial costs the same however long the flight is.
+  constexpr std::size_t kRefitWindow = 3;
   for (bool removed = true; removed && knots.size() > 2;) {
     removed = false;
-    std::vector<std::size_t> candidates;  // point indices of the interior knots
+    std::vector<std::size_t> candidates;  // knot positions, then their point indices
     for (std::size_t k = 1; k + 1 < knots.size(); ++k) candidates.push_back(k);
     std::stable_sort(candidates.begin(), candidates.end(),
                      [&](std::size_t x, std::size_t y) { return knots[x + 1] - knots[x - 1] < knots[y + 1] - knots[y - 1]; });
     for (std::size_t& k : candidates) k = knots[k];
     for (std::size_t point : candidates) {
-      std::vector<std::size_t> fewer;
-      for (std::size_t k : knots) {
-        if (k != point) fewer.push_back(k);
+      const std::size_t k = static_cast<std::size_t>(std::lower_bound(knots.begin(), knots.end(), point) - knots.begin());
+      const std::size_t lo = k > kRefitWindow ? k - kRefitWindow : 0;
+      const std::size_t hi = std::min(knots.size() - 1, k + kRefitWindow);
+      std::vector<std::size_t> window;
+      for (std::size_t i = lo; i <= hi; ++i) {
+        if (i != k) window.push_back(knots[i]);
       }
-      std::vector<Segment> trial = fitter.fit(fewer);
-      const std::vector<bool> ok = fitter.check(fewer, trial);
+      const std::optional<States> first = lo > 0 ? std::optional<States>(statesOf(pieces[lo - 1], pieces[lo - 1].duration_s)) : std::nullopt;
+      const std::optional<States> last = hi + 1 < knots.size() ? std::optional<States>(statesOf(pieces[hi], 0.0)) : std::nullopt;
+      std::vector<Segment> trial = fitter.fit(window, first, last);
+      const std::vector<bool> ok = fitter.check(window, trial);
       if (std::find(ok.begin(), ok.end(), false) == ok.end()) {
-        knots = std::move(fewer);
-        pieces = std::move(trial);
+        pieces.erase(pieces.begin() + static_cast<std::ptrdiff_t>(lo), pieces.begin() + static_cast<std::ptrdiff_t>(hi));
+        pieces.insert(pieces.begin() + static_cast<std::ptrdiff_t>(lo), trial.begin(), trial.end());
+        knots.erase(knots.begin() + static_cast<std::ptrdiff_t>(k));
         removed = true;
       }
     }
