@@ -122,7 +122,7 @@ int runFit(const FitOptions& o, const GlobalOptions& g, std::ostream& out, std::
   const planner::FitResult fit = planner::fitTimedPoints(points.points, {o.tolerance_m, o.yaw_tolerance_rad});
   const double fit_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_fit).count();
   if (fit.yaw_unwrapped) warnings.push_back("yaw wraps at +-pi in the file: unwrapped (the flight turns the short way)");
-  if (fit.start_time_s != 0.0) warnings.push_back("the first point is at t = " + fmt(fit.start_time_s, 10) + " s: the flight starts there (t = 0)");
+  if (fit.start_time_s != 0.0) warnings.push_back("the first point is at t = " + fmt(fit.start_time_s, 15) + " s: the flight starts there (t = 0)");
 
   // The timing: as given, or the fastest uniform timescale that certifies (--retime).
   const auto t_verify = std::chrono::steady_clock::now();

@@ -172,6 +172,7 @@ TimedPoints readTimedPoints(std::string_view text, const std::string& source) {
       if (static_cast<std::size_t>(c) >= fields.size()) {
         throw InputError(at + ": missing (" + std::to_string(fields.size()) + " values, expected at least " + std::to_string(columns_needed) + ")");
       }
+      if (fields[static_cast<std::size_t>(c)].empty()) throw InputError(at + ": empty, expected a number");
       const std::optional<double> v = number(fields[static_cast<std::size_t>(c)]);
       if (!v) throw InputError(at + ": `" + printable(fields[static_cast<std::size_t>(c)]) + "` is not a number");
       if (!std::isfinite(*v)) throw InputError(at + ": " + printable(fields[static_cast<std::size_t>(c)]) + " is not a finite number");
