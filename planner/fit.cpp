@@ -309,8 +309,17 @@ class Fitter {
     }
   }
 
+  // A curve whose states at the sample times are known (a shape): the reference is their
+  // Hermite interpolant, with no joins.
+  Fitter(Samples samples, const std::vector<States>& states, const FitOptions& options) : s_(std::move(samples)), options_(options) {
+    for (std::size_t i = 0; i + 1 < s_.t.size(); ++i) {
+      reference_.push_back(hermiteSegment(states[i], states[i + 1], s_.t[i + 1] - s_.t[i]));
+    }
+  }
+
   const std::vector<Segment>& reference() const { return reference_; }
   const std::vector<std::size_t>& joins() const { return joins_; }
+  const Samples& samples() const { return s_; }
   std::size_t points() const { return s_.t.size(); }
 
   // The least-squares C3 fit of the reference with pieces between consecutive `knots`
@@ -428,35 +437,8 @@ class Fitter {
   std::vector<std::size_t> joins_;
 };
 
-}  // namespace
-
-FitResult fitTimedPoints(const std::vector<TimedPoint>& points, const FitOptions& options) {
-  if (points.size() < 2) throw InputError("fit: " + std::to_string(points.size()) + " timed point(s), expected at least 2");
-  if (!(options.tolerance_m > 0) || !(options.yaw_tolerance_rad > 0)) throw InputError("fit: the tolerances must be positive");
-  FitResult result;
-  result.start_time_s = points.front().t_s;
-  Samples s;
-  double wrap = 0.0;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const TimedPoint& p = points[i];
-    if (!std::isfinite(p.t_s) || !p.p_W.allFinite() || !std::isfinite(p.yaw_rad)) {
-      throw InputError("fit: point " + std::to_string(i) + " is not finite");
-    }
-    if (i > 0) {
-      if (!(p.t_s > points[i - 1].t_s)) throw InputError("fit: point " + std::to_string(i) + ": time does not increase");
-      // Yaw from mocap wraps at +-pi: between two yaws in [-pi, pi], a jump above pi is a
-      // wrap, not a turn in one sample (a yaw outside that range is taken as it is).
-      const double jump = p.yaw_rad + wrap - s.value.back()(3);
-      constexpr double kPi = std::numbers::pi * (1.0 + 1e-9);
-      if (std::abs(jump) > std::numbers::pi && std::abs(p.yaw_rad) <= kPi && std::abs(points[i - 1].yaw_rad) <= kPi) {
-        wrap -= 2 * std::numbers::pi * std::round(jump / (2 * std::numbers::pi));
-        result.yaw_unwrapped = true;
-      }
-    }
-    s.t.push_back(p.t_s - result.start_time_s);
-    s.value.push_back(Vec4(p.p_W.x(), p.p_W.y(), p.p_W.z(), p.yaw_rad + wrap));
-  }
-  const Fitter fitter(std::move(s), options);
+// Steps 1 to 3 of the knot search (fit.hpp) on `fitter`, and the result's bounds.
+void searchKnots(const Fitter& fitter, FitResult& result) {
   const std::size_t last = fitter.points() - 1;
 
   // 1. Knots at the joins the data show (where they stop being one polynomial: the samples
@@ -524,10 +506,42 @@ FitResult fitTimedPoints(const std::vector<TimedPoint>& points, const FitOptions
   result.knots = knots;
   for (std::size_t p = 0; p < pieces.size(); ++p) {
     for (std::size_t i = knots[p]; i <= knots[p + 1]; ++i) {
-      const Eigen::Vector3d e = pieces[p].position(result.reference.startTime(i) - result.reference.startTime(knots[p])) - points[i].p_W;
+      const Eigen::Vector3d e = pieces[p].position(result.reference.startTime(i) - result.reference.startTime(knots[p])) -
+                                fitter.samples().value[i].head<3>();
       result.max_point_residual_m = std::max(result.max_point_residual_m, e.norm());
     }
   }
+}
+
+}  // namespace
+
+FitResult fitTimedPoints(const std::vector<TimedPoint>& points, const FitOptions& options) {
+  if (points.size() < 2) throw InputError("fit: " + std::to_string(points.size()) + " timed point(s), expected at least 2");
+  if (!(options.tolerance_m > 0) || !(options.yaw_tolerance_rad > 0)) throw InputError("fit: the tolerances must be positive");
+  FitResult result;
+  result.start_time_s = points.front().t_s;
+  Samples s;
+  double wrap = 0.0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const TimedPoint& p = points[i];
+    if (!std::isfinite(p.t_s) || !p.p_W.allFinite() || !std::isfinite(p.yaw_rad)) {
+      throw InputError("fit: point " + std::to_string(i) + " is not finite");
+    }
+    if (i > 0) {
+      if (!(p.t_s > points[i - 1].t_s)) throw InputError("fit: point " + std::to_string(i) + ": time does not increase");
+      // Yaw from mocap wraps at +-pi: between two yaws in [-pi, pi], a jump above pi is a
+      // wrap, not a turn in one sample (a yaw outside that range is taken as it is).
+      const double jump = p.yaw_rad + wrap - s.value.back()(3);
+      constexpr double kPi = std::numbers::pi * (1.0 + 1e-9);
+      if (std::abs(jump) > std::numbers::pi && std::abs(p.yaw_rad) <= kPi && std::abs(points[i - 1].yaw_rad) <= kPi) {
+        wrap -= 2 * std::numbers::pi * std::round(jump / (2 * std::numbers::pi));
+        result.yaw_unwrapped = true;
+      }
+    }
+    s.t.push_back(p.t_s - result.start_time_s);
+    s.value.push_back(Vec4(p.p_W.x(), p.p_W.y(), p.p_W.z(), p.yaw_rad + wrap));
+  }
+  searchKnots(Fitter(std::move(s), options), result);
   return result;
 }
 
