@@ -12,6 +12,7 @@
 #include <random>
 
 #include "planner/fit.hpp"
+#include "planner/shapes.hpp"
 
 namespace {
 
@@ -72,6 +73,35 @@ void BM_FitLongRecording(benchmark::State& state) {
   state.counters["bound_mm"] = fit.deviation_bound_m * 1e3;
 }
 BENCHMARK(BM_FitLongRecording)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// Shapes (the legs of issue 25) at 1 mm, bound against the exact curve: an orbit of 0.8 m,
+// 2 turns at 0.5 m/s facing the centre, and a 2 m figure-8 of period 8 s, 2 turns.
+void BM_FitShape(benchmark::State& state) {
+  cfplan::planner::Shape shape;
+  if (state.range(0) == 0) {
+    cfplan::planner::OrbitShape o;
+    o.center_W = {1, 2, 1};
+    o.radius_m = 0.8;
+    o.turns = 2;
+    o.speed_mps = 0.5;
+    shape = o;
+  } else {
+    cfplan::planner::Figure8Shape f;
+    f.turns = 2;
+    shape = f;
+  }
+  cfplan::planner::ShapeFit fit;
+  for (auto _ : state) {
+    fit = cfplan::planner::fitShape(shape);
+    benchmark::DoNotOptimize(fit.fit.trajectory.size());
+  }
+  state.counters["pieces"] = static_cast<double>(fit.fit.trajectory.size());
+  state.counters["samples"] = static_cast<double>(fit.fit.reference.size() + 1);
+  state.counters["bound_mm"] = fit.deviation_bound_m * 1e3;
+  state.counters["remainder_mm"] = fit.remainder_bound_m * 1e3;
+  state.SetLabel(state.range(0) == 0 ? "orbit" : "figure8");
+}
+BENCHMARK(BM_FitShape)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -545,6 +545,23 @@ FitResult fitTimedPoints(const std::vector<TimedPoint>& points, const FitOptions
   return result;
 }
 
+FitResult fitCurveSamples(const std::vector<CurveSample>& samples, const FitOptions& options) {
+  if (samples.size() < 2) throw InputError("fit: " + std::to_string(samples.size()) + " curve sample(s), expected at least 2");
+  if (!(options.tolerance_m > 0) || !(options.yaw_tolerance_rad > 0)) throw InputError("fit: the tolerances must be positive");
+  Samples s;
+  std::vector<States> states;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    if (i > 0 && !(samples[i].t_s > samples[i - 1].t_s)) throw InputError("fit: curve sample " + std::to_string(i) + ": time does not increase");
+    s.t.push_back(samples[i].t_s);
+    s.value.push_back(samples[i].derivatives[0]);
+    states.push_back(samples[i].derivatives);
+  }
+  FitResult result;
+  result.start_time_s = samples.front().t_s;
+  searchKnots(Fitter(std::move(s), states, options), result);
+  return result;
+}
+
 DeviationBound certifiedDeviation(const Trajectory& fit, const Trajectory& reference) {
   DeviationBound worst;
   for (std::size_t i = 0; i < reference.size(); ++i) {

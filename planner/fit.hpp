@@ -13,6 +13,7 @@
 // at the points themselves (the interval ends) the bound is the exact residual. The
 // certified deviation is the largest of these bounds over all intervals, with a rounding
 // margin; the same holds for yaw with its own tolerance.
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -43,6 +44,18 @@ struct FitResult {
 /// larger than pi between consecutive points are unwrapped first (mocap yaw wraps at +-pi).
 /// Deterministic. Throws InputError for fewer than 2 points or non-increasing times.
 FitResult fitTimedPoints(const std::vector<TimedPoint>& points, const FitOptions& options = {});
+
+/// One sample of a curve known exactly (a shape): derivatives 0..3 of (x, y, z, yaw) at t_s.
+struct CurveSample {
+  double t_s = 0.0;
+  std::array<Eigen::Vector4d, 4> derivatives{};
+};
+
+/// The knot search of fitTimedPoints on a curve given by exact samples (times from 0,
+/// strictly increasing): the reference is the degree-7 Hermite interpolant of the samples'
+/// derivatives, so its own distance to the curve is the Hermite remainder, which the caller
+/// bounds (planner/shapes). deviation_bound_m is against that reference.
+FitResult fitCurveSamples(const std::vector<CurveSample>& samples, const FitOptions& options = {});
 
 /// The certified bounds of `fit` against `reference` (both in the same time, knots of `fit`
 /// at joins of `reference`): {position m, yaw rad}. What fitTimedPoints reports.
