@@ -83,8 +83,11 @@ std::optional<double> fastestCertifiedScale(const Trajectory& t, const Mission& 
 
 int runFit(const FitOptions& o, const GlobalOptions& g, std::ostream& out, std::ostream& err) {
   const auto t0 = std::chrono::steady_clock::now();
-  if (!(o.tolerance_m > 0) || !std::isfinite(o.tolerance_m)) throw InputError("--tolerance: expected a positive number of metres");
-  if (!(o.yaw_tolerance_rad > 0) || !std::isfinite(o.yaw_tolerance_rad)) throw InputError("--yaw-tolerance: expected a positive number of radians");
+  // (Below a micrometre the rounding of the certificate and of the float32 tables dominates.)
+  if (!(o.tolerance_m >= 1e-6) || !std::isfinite(o.tolerance_m)) throw InputError("--tolerance " + fmt(o.tolerance_m) + ": expected at least 1e-6 m");
+  if (!(o.yaw_tolerance_rad >= 1e-6) || !std::isfinite(o.yaw_tolerance_rad)) {
+    throw InputError("--yaw-tolerance " + fmt(o.yaw_tolerance_rad) + ": expected at least 1e-6 rad");
+  }
   // The vehicle, limits, workspace, obstacles and output settings: a mission's, else the
   // defaults (cf21) with --vehicle and --limit on top, as in check.
   Mission mission;

@@ -22,10 +22,11 @@ constexpr int kMinRowsPerPiece = 12;         // least-squares rows per piece (> 
 // Greedy spans are taken to this fraction of the tolerance, leaving room for the C3
 // coupling of the global fit; merging afterwards removes the knots it did not need.
 constexpr double kGreedyFraction = 0.5;
+constexpr double kMinTolerance = 1e-6;  // m and rad
 
 using Vec4 = Eigen::Matrix<double, 4, 1>;  // x, y, z, yaw
 
-// The septic Hermite basis on u in [0, 1]: column m of kHermite() gives the ascending
+// The septic Hermite basis on u in [0, 1]: column m of hermite() gives the ascending
 // coefficients in u of the polynomial whose scaled end states s = (h^d p^(d)(0), d = 0..3,
 // h^d p^(d)(h), d = 0..3) are the unit vector m.
 const Eigen::Matrix<double, kN, kN>& hermite() {
@@ -320,6 +321,7 @@ class Fitter {
   const std::vector<Segment>& reference() const { return reference_; }
   const std::vector<std::size_t>& joins() const { return joins_; }
   const Samples& samples() const { return s_; }
+  const FitOptions& tolerance() const { return options_; }
   std::size_t points() const { return s_.t.size(); }
 
   // The least-squares C3 fit of the reference with pieces between consecutive `knots`
@@ -437,6 +439,12 @@ class Fitter {
   std::vector<std::size_t> joins_;
 };
 
+void requireTolerances(const FitOptions& o) {
+  if (!(o.tolerance_m >= kMinTolerance) || !(o.yaw_tolerance_rad >= kMinTolerance) || !std::isfinite(o.tolerance_m) || !std::isfinite(o.yaw_tolerance_rad)) {
+    throw InputError("fit: the tolerances must be at least 1e-6 (m, rad): below it the rounding of the certificate and of the firmware's float32 tables dominates");
+  }
+}
+
 // Steps 1 to 3 of the knot search (fit.hpp) on `fitter`, and the result's bounds.
 void searchKnots(const Fitter& fitter, FitResult& result) {
   const std::size_t last = fitter.points() - 1;
@@ -450,16 +458,33 @@ void searchKnots(const Fitter& fitter, FitResult& result) {
   for (std::size_t stop : stops) {
     while (knots.back() < stop) knots.push_back(std::min(stop, fitter.longestSpan(knots.back(), kGreedyFraction, stop)));
   }
-  // 2. The global C3 fit; a piece above the tolerance is split at its middle point (with
-  //    a knot at every point the fit is the reference itself, so this ends).
+  // 2. The global C3 fit; a piece above the tolerance is split at its middle point, and a
+  //    failing piece of one interval splits its neighbours (its end states are shared with
+  //    them). With a knot at every point the fit is the reference itself, so this ends; a
+  //    fit still above the tolerance then (rounding) takes that knot at every point.
   std::vector<Segment> pieces = fitter.fit(knots);
   for (std::vector<bool> ok = fitter.check(knots, pieces); std::find(ok.begin(), ok.end(), false) != ok.end(); ok = fitter.check(knots, pieces)) {
+    std::vector<bool> split(ok.size(), false);
+    for (std::size_t p = 0; p < ok.size(); ++p) {
+      if (ok[p]) continue;
+      if (knots[p + 1] - knots[p] > 1) {
+        split[p] = true;
+      } else {
+        if (p > 0) split[p - 1] = true;
+        if (p + 1 < ok.size()) split[p + 1] = true;
+      }
+    }
     std::vector<std::size_t> refined = {knots.front()};
     for (std::size_t p = 0; p + 1 < knots.size(); ++p) {
-      if (!ok[p] && knots[p + 1] - knots[p] > 1) refined.push_back(knots[p] + (knots[p + 1] - knots[p]) / 2);
+      if (split[p] && knots[p + 1] - knots[p] > 1) refined.push_back(knots[p] + (knots[p + 1] - knots[p]) / 2);
       refined.push_back(knots[p + 1]);
     }
-    if (refined.size() == knots.size()) break;  // (every failing piece is one interval: rounding)
+    if (refined.size() == knots.size()) {
+      knots.resize(fitter.points());
+      for (std::size_t i = 0; i < knots.size(); ++i) knots[i] = i;
+      pieces = fitter.reference();
+      break;
+    }
     knots = std::move(refined);
     pieces = fitter.fit(knots);
   }
@@ -501,6 +526,9 @@ void searchKnots(const Fitter& fitter, FitResult& result) {
     result.deviation_bound_m = std::max(result.deviation_bound_m, d.position_m);
     result.yaw_deviation_bound_rad = std::max(result.yaw_deviation_bound_rad, d.yaw_rad);
   }
+  if (result.deviation_bound_m > fitter.tolerance().tolerance_m || result.yaw_deviation_bound_rad > fitter.tolerance().yaw_tolerance_rad) {
+    throw LogicError("fit: the knot search ended above the tolerance");
+  }
   result.trajectory = Trajectory(pieces);
   result.reference = Trajectory(fitter.reference());
   result.knots = knots;
@@ -517,7 +545,7 @@ void searchKnots(const Fitter& fitter, FitResult& result) {
 
 FitResult fitTimedPoints(const std::vector<TimedPoint>& points, const FitOptions& options) {
   if (points.size() < 2) throw InputError("fit: " + std::to_string(points.size()) + " timed point(s), expected at least 2");
-  if (!(options.tolerance_m > 0) || !(options.yaw_tolerance_rad > 0)) throw InputError("fit: the tolerances must be positive");
+  requireTolerances(options);
   FitResult result;
   result.start_time_s = points.front().t_s;
   Samples s;
@@ -547,7 +575,7 @@ FitResult fitTimedPoints(const std::vector<TimedPoint>& points, const FitOptions
 
 FitResult fitCurveSamples(const std::vector<CurveSample>& samples, const FitOptions& options) {
   if (samples.size() < 2) throw InputError("fit: " + std::to_string(samples.size()) + " curve sample(s), expected at least 2");
-  if (!(options.tolerance_m > 0) || !(options.yaw_tolerance_rad > 0)) throw InputError("fit: the tolerances must be positive");
+  requireTolerances(options);
   Samples s;
   std::vector<States> states;
   for (std::size_t i = 0; i < samples.size(); ++i) {

@@ -23,8 +23,8 @@
 namespace cfplan::planner {
 
 struct FitOptions {
-  double tolerance_m = 1e-3;          ///< certified bound on the position deviation
-  double yaw_tolerance_rad = 1e-3;    ///< certified bound on the yaw deviation
+  double tolerance_m = 1e-3;          ///< certified bound on the position deviation (>= 1e-6)
+  double yaw_tolerance_rad = 1e-3;    ///< certified bound on the yaw deviation (>= 1e-6)
 };
 
 struct FitResult {
@@ -33,7 +33,7 @@ struct FitResult {
   /// The reference interpolant R, one piece per interval, in the same time.
   Trajectory reference;
   double start_time_s = 0.0;          ///< the first point's time, subtracted
-  double deviation_bound_m = 0.0;     ///< certified: max |F - R| over the whole flight
+  double deviation_bound_m = 0.0;     ///< certified: max |F - R| over the whole flight (<= the tolerance)
   double yaw_deviation_bound_rad = 0.0;
   double max_point_residual_m = 0.0;  ///< max |F(t_i) - p_i| over the points (evaluated)
   std::vector<std::size_t> knots;     ///< point indices where pieces start and end (front 0, back N-1)

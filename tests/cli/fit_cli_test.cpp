@@ -127,6 +127,10 @@ TEST_F(FitCli, BrokenFilesExitTwoNamingFileLineAndField) {
     EXPECT_NE(r.err.find(file + (c.expected[0] == ':' ? "" : ": ") + c.expected), std::string::npos) << c.name << ": " << r.err;
   }
   EXPECT_FALSE(fs::exists(path("out")));
+  write("ok.csv", "t,x,y,z\n0,0,0,1\n1,1,0,1\n");
+  const auto tiny = runCfplan("fit " + q("ok.csv") + " -o " + q("out") + " --tolerance 1e-9");
+  EXPECT_EQ(tiny.exit_code, 2);
+  EXPECT_NE(tiny.err.find("--tolerance 1e-09: expected at least 1e-6 m"), std::string::npos) << tiny.err;
   const auto missing = runCfplan("fit " + q("nope.csv"));
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.err.find("nope.csv"), std::string::npos) << missing.err;
