@@ -149,6 +149,11 @@ int runFit(const FitOptions& o, const GlobalOptions& g, std::ostream& out, std::
     warnings.push_back("the flight starts moving (" + fmt(first.velocity_W.norm()) +
                        " m/s): the vehicle jumps to that speed when it starts; record or keyframe a rest first");
   }
+  const FlatState end = plan.optimised.trajectory.state(plan.optimised.trajectory.duration_s());
+  if (end.velocity_W.norm() > 0.05) {
+    warnings.push_back("the flight ends moving (" + fmt(end.velocity_W.norm()) +
+                       " m/s): the firmware then holds the last point and the vehicle overshoots it; record or keyframe a rest last");
+  }
   plan.optimised.optimiser = "fit";
   plan.optimised.time_scale = time_scale;
   plan.certificate = planner::certifyPlan(mission, plan.optimised.trajectory, world);
@@ -238,6 +243,11 @@ int runFit(const FitOptions& o, const GlobalOptions& g, std::ostream& out, std::
   if (written.format_advice) out << "\n  choice     " << *written.format_advice;
   for (const auto& r : written.written) {
     if (r.requires_firmware) out << "\n  firmware   " << formatName(r.files.front().format) << " " << r.firmware_note;
+  }
+  if (written.simulation) {
+    out << "\n  simulation " << sim::flightStatusName(written.simulation->result.status) << " (mellinger, " << written.simulation->table
+        << "): " << simulationSummaryLine(written.simulation->result, 0.15);
+    if (!written.simulation->result.message.empty()) out << "; " << written.simulation->result.message;
   }
   out << "\n  time       fit " << fmt(fit_s, 3) << " s, verify " << fmt(verify_s, 3) << " s, export " << fmt(export_s, 3) << " s, total "
       << fmt(total_s, 3) << " s\n";
