@@ -19,9 +19,14 @@ constexpr int kN = kPolynomialCoefficients;  // 8
 constexpr int kStates = 4;                   // position and its first three derivatives per knot
 constexpr int kStencilHalf = 7;              // derivative estimates: up to 15 neighbouring points
 constexpr int kMinRowsPerPiece = 12;         // least-squares rows per piece (> 8: full rank)
-// Greedy spans are taken to this fraction of the tolerance, leaving room for the C3
-// coupling of the global fit; merging afterwards removes the knots it did not need.
-constexpr double kGreedyFraction = 0.5;
+// Greedy spans are taken to these fractions of the tolerance, leaving room for the C3
+// coupling of the global fit; merging afterwards removes the knots it did not need. Which
+// fraction ends with the fewest pieces depends on the data (on the bench shapes, trying
+// these four instead of 0.5 alone gives 45 -> 28 pieces for keyframes at 0.1 mm and
+// 6 -> 4 for the figure-8 shape), so each is tried and the fewest pieces kept; above
+// kAllFractionsUpTo points only the first (a 1000 s recording: 15 s instead of 4 s).
+constexpr std::array<double, 4> kGreedyFractions = {0.5, 0.4, 0.3, 0.2};
+constexpr std::size_t kAllFractionsUpTo = 20000;
 constexpr double kMinTolerance = 1e-6;  // m and rad
 
 using Vec4 = Eigen::Matrix<double, 4, 1>;  // x, y, z, yaw
@@ -445,18 +450,23 @@ void requireTolerances(const FitOptions& o) {
   }
 }
 
-// Steps 1 to 3 of the knot search (fit.hpp) on `fitter`, and the result's bounds.
-void searchKnots(const Fitter& fitter, FitResult& result) {
+struct KnotsAndPieces {
+  std::vector<std::size_t> knots;
+  std::vector<Segment> pieces;
+};
+
+// Steps 1 to 3 of the knot search (fit.hpp) with greedy spans at `fraction` of the tolerance.
+KnotsAndPieces knotSearch(const Fitter& fitter, double fraction) {
   const std::size_t last = fitter.points() - 1;
 
   // 1. Knots at the joins the data show (where they stop being one polynomial: the samples
   //    of a trajectory), then greedy spans between them, each the longest that one piece
-  //    follows within half the tolerance.
+  //    follows within `fraction` of the tolerance.
   std::vector<std::size_t> knots = {0};
   std::vector<std::size_t> stops = fitter.joins();
   stops.push_back(last);
   for (std::size_t stop : stops) {
-    while (knots.back() < stop) knots.push_back(std::min(stop, fitter.longestSpan(knots.back(), kGreedyFraction, stop)));
+    while (knots.back() < stop) knots.push_back(std::min(stop, fitter.longestSpan(knots.back(), fraction, stop)));
   }
   // 2. The global C3 fit; a piece above the tolerance is split at its middle point, and a
   //    failing piece of one interval splits its neighbours (its end states are shared with
@@ -521,6 +531,19 @@ void searchKnots(const Fitter& fitter, FitResult& result) {
     }
   }
 
+  return {std::move(knots), std::move(pieces)};
+}
+
+// The knot search at each greedy fraction, the fewest pieces kept (the first on a tie), and
+// the result's bounds.
+void searchKnots(const Fitter& fitter, FitResult& result) {
+  KnotsAndPieces best = knotSearch(fitter, kGreedyFractions.front());
+  for (std::size_t f = 1; f < kGreedyFractions.size() && fitter.points() <= kAllFractionsUpTo; ++f) {
+    KnotsAndPieces c = knotSearch(fitter, kGreedyFractions[f]);
+    if (c.pieces.size() < best.pieces.size()) best = std::move(c);
+  }
+  const std::vector<std::size_t>& knots = best.knots;
+  const std::vector<Segment>& pieces = best.pieces;
   for (std::size_t p = 0; p < pieces.size(); ++p) {
     const DeviationBound d = fitter.pieceBound(pieces[p], knots[p], knots[p + 1]);
     result.deviation_bound_m = std::max(result.deviation_bound_m, d.position_m);
