@@ -17,6 +17,7 @@
 #include "cli/mission_reader.hpp"
 #include "cli/plan_output.hpp"
 #include "cli/simulation_run.hpp"
+#include "cli/text.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "export/timed_points.hpp"
@@ -41,12 +42,6 @@ struct FitOptions {
   std::vector<std::string> limits;
   std::string name;
 };
-
-std::string fmt(double v, int precision = 4) {
-  std::ostringstream s;
-  s << std::setprecision(precision) << v;
-  return s.str();
-}
 
 // Certified at this timescale: the curve and every firmware table the mission writes.
 bool certifiedAt(const Trajectory& t, double scale, const Mission& m) {
@@ -175,7 +170,7 @@ int runFit(const FitOptions& o, const GlobalOptions& g, std::ostream& out, std::
   const std::size_t step = std::max<std::size_t>(1, points.points.size() / 2000);  // the points, thinned for the picture
   for (std::size_t i = 0; i < points.points.size(); i += step) scene.route_W.push_back(points.points[i].p_W);
   if (scene.route_W.back() != points.points.back().p_W) scene.route_W.push_back(points.points.back().p_W);
-  const PlanOutputs written = writePlanOutputs(plan, mission, o.points, dir, mission.solver.seed, o.simulate, scene);
+  const PlanOutputs written = writePlanOutputs(plan, mission, o.points, dir, mission.solver.seed, o.simulate, scene, /*planner_flight=*/false);
   const double export_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_export).count();
   const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 

@@ -95,7 +95,17 @@ void requireOutputFolder(const std::string& dir, const std::string& what) {
 }
 
 PlanOutputs writePlanOutputs(const Plan& plan, const Mission& mission, const std::string& source, const std::string& dir, std::uint64_t seed,
-                             bool simulate, const PlanReportScene& scene) {
+                             bool simulate, const PlanReportScene& scene, bool planner_flight) {
+  // A planned flight the formats cannot hold (longer than the firmware's clock, no rest to
+  // cut its blobs at) is the planner's failure, not invalid input.
+  auto exporting = [planner_flight](auto&& f) -> decltype(f()) {
+    try {
+      return f();
+    } catch (const InputError& e) {
+      if (!planner_flight) throw;
+      throw PlanningError(std::string(e.what()) + " (the planned flight cannot be exported as it is)");
+    }
+  };
   PlanOutputs o;
   firmware::WriteOptions& w = o.write;
   w.metadata.mission_name = mission.name;
@@ -118,7 +128,7 @@ PlanOutputs writePlanOutputs(const Plan& plan, const Mission& mission, const std
     // (Clearance is a property of the path, which the rounding moves by the certified
     // quantisation bound at most; the dynamic limits are re-certified here.)
     const std::string path = (std::filesystem::path(dir) / (stem + extensionOf(f))).string();
-    const FeasibilityReport r = checkFeasibility(withFileContext(source, path, [&] { return asFlown(plan.trajectoryFor(f), f, mission); }),
+    const FeasibilityReport r = checkFeasibility(exporting([&] { return withFileContext(source, path, [&] { return asFlown(plan.trajectoryFor(f), f, mission); }); }),
                                                  mission.vehicle, mission.limits, mission.flightVolume());
     o.exported_checks.push_back({{"format", formatName(f)}, {"feasible", r.feasible()}});
     if (!r.feasible()) {
@@ -133,7 +143,8 @@ PlanOutputs writePlanOutputs(const Plan& plan, const Mission& mission, const std
   StagedFiles staged;
   for (OutputFormat f : mission.output.formats) {
     const std::string path = (std::filesystem::path(dir) / (stem + extensionOf(f))).string();
-    o.written.push_back(withFileContext(source, path, [&] { return firmware::stageTrajectoryFile(staged, path, plan.trajectoryFor(f), f, w); }));
+    o.written.push_back(
+        exporting([&] { return withFileContext(source, path, [&] { return firmware::stageTrajectoryFile(staged, path, plan.trajectoryFor(f), f, w); }); }));
   }
   if (simulate) o.simulation = simulatePlan(plan, mission);
   // The pictures: the scene, the route and the profiles against the certified peaks (and

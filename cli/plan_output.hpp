@@ -52,8 +52,10 @@ void requireOutputFolder(const std::string& dir, const std::string& what);
 /// Certifies the decoded firmware tables (PlanningError naming `source` when one is not
 /// certified after its rounding), then stages every format of mission.output.formats as
 /// DIR/STEM.EXT, the simulation (when `simulate`) and the report (mission.output.report) and
-/// commits them all. `seed` goes into the metadata.
+/// commits them all. `seed` goes into the metadata. With `planner_flight`, a format that
+/// cannot hold the flight is the planner's failure (PlanningError, exit 3: the mission was
+/// valid); otherwise it stays InputError (exit 2: the input gave that flight).
 PlanOutputs writePlanOutputs(const planner::Plan& plan, const Mission& mission, const std::string& source, const std::string& dir,
-                             std::uint64_t seed, bool simulate, const PlanReportScene& scene);
+                             std::uint64_t seed, bool simulate, const PlanReportScene& scene, bool planner_flight);
 
 }  // namespace cfplan::cli
