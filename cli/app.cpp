@@ -145,6 +145,7 @@ int runMain(int argc, char** argv, std::ostream& out, std::ostream& err, const T
   setupCheck(app, state, out, err);
   setupPlot(app, state, out, err);
   setupSimulate(app, state, out, err);
+  setupFit(app, state, out, err);
 
   applyPlaceholders(app);
 

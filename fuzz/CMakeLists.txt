@@ -33,3 +33,4 @@ target_compile_definitions(fuzz_fleet PRIVATE CFPLAN_FUZZ_BLOBS="${CMAKE_CURRENT
 # The report's escaping: the HTML writer and the SVG with hostile strings (report/ links
 # core and export only).
 cfplan_fuzz_target(report fuzz_report.cpp cfplan_report)
+cfplan_fuzz_target(timed_points fuzz_timed_points.cpp cfplan_export)
