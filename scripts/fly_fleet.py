@@ -300,7 +300,8 @@ def take_off(scf, name, path, first):
 
 def start(scf, timescale, now):
     if now:
-        scf.cf.high_level_commander.start_trajectory(TRAJECTORY_ID, timescale, relative=False)
+        # Absolute coordinates. Positional: cflib named it `relative`, later `relative_position`.
+        scf.cf.high_level_commander.start_trajectory(TRAJECTORY_ID, timescale, False)
 
 
 def land(scf):
