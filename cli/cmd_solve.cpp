@@ -115,7 +115,7 @@ int runFleetSolve(Mission mission, const SolveOptions& o, const GlobalOptions& g
   }
   if (!o.formats.empty()) mission.output.formats = parseFormats(o.formats, &mission.output.report);
   if (o.no_report) mission.output.report = false;
-  if (o.simulate || mission.output.simulate) throw InputError("--simulate: not for fleets yet; run `cfplan simulate NAME.fleet.json` on the outputs");
+  const bool simulate = o.simulate || mission.output.simulate;
   const std::string dir = o.output_dir.empty() ? mission.output.directory : o.output_dir;
   {
     std::error_code ec;
@@ -216,6 +216,8 @@ int runFleetSolve(Mission mission, const SolveOptions& o, const GlobalOptions& g
   in.scene = sceneOf(mission, all_order);
   std::optional<geometry::CollisionWorld> collision;
   if (!mission.obstacles.empty()) collision = geometry::CollisionWorld::fromMission(mission);
+  std::vector<fleet::SampledFlight> flown_flights;  // with --simulate
+  std::vector<std::optional<PlanSimulation>> simulations(drones.size());
   for (std::size_t k = 0; k < drones.size(); ++k) {
     const DroneFlight& d = drones[k];
     Json order = Json::array();
@@ -226,6 +228,8 @@ int runFleetSolve(Mission mission, const SolveOptions& o, const GlobalOptions& g
       e["outputs"] = Json::array();
       e["note"] = "no waypoint: stays on its pad";
       drone_json.push_back(e);
+      const Eigen::Vector3d pad = spec.drones[k].start.position_W;
+      if (simulate) flown_flights.push_back({d.id, 0.0, {0.0, kMaxFlightDuration_s}, {pad, pad}});
       continue;
     }
     firmware::FleetDrone fd;
@@ -278,6 +282,22 @@ int runFleetSolve(Mission mission, const SolveOptions& o, const GlobalOptions& g
     e["checks"] = checks;
     e["min_clearance_m"] = d.plan->certificate.min_clearance_m ? Json(*d.plan->certificate.min_clearance_m) : Json(nullptr);
     e["outputs"] = outputs;
+    if (simulate) {
+      // Each drone flown as its table says, at its delay: the fleet's flown separation below.
+      say("simulating " + d.id);
+      PlanSimulation s = simulatePlan(*d.plan, d.mission, true);
+      Json figures = simulationFigures(s.result);
+      figures["controller"] = "mellinger";
+      figures["table"] = s.table;
+      e["simulation"] = figures;
+      fleet::SampledFlight f{d.id, d.start_delay_s, {}, {}};
+      for (const sim::LogSample& l : s.result.log) {
+        f.t_s.push_back(l.t_s);
+        f.position_W.push_back(l.state.p_W);
+      }
+      flown_flights.push_back(std::move(f));
+      simulations[k] = std::move(s);
+    }
     drone_json.push_back(e);
     report::Item item = reportItem(d.id, "feasible", d.plan->trajectory(), d.plan->certificate.report, w.metadata, d.mission.vehicle,
                                    collision ? &*collision : nullptr, mission.clearance_m, {});
@@ -299,10 +319,26 @@ int runFleetSolve(Mission mission, const SolveOptions& o, const GlobalOptions& g
   } catch (const Error& e) {
     throw Error(e.code(), o.mission + ": " + e.what());
   }
+  if (progress) err << "\r\033[K" << std::flush;
   double makespan = 0.0;
   for (const DroneFlight& d : drones) {
     if (d.plan) makespan = std::max(makespan, d.start_delay_s + d.plan->trajectory().duration_s());
   }
+  // The flown separation: certified plans leave no room for tracking error between drones.
+  std::optional<fleet::SampledSeparation> flown;
+  if (simulate) flown = fleet::sampledSeparation(flown_flights, model);
+  auto flownJson = [&]() -> Json {
+    if (!flown) return nullptr;
+    Json j = {{"status", flown->has_pair && !(flown->minimum >= fleet::kSeparationLimit) ? "too_close" : "separated"},
+              {"limit", fleet::kSeparationLimit}};
+    if (flown->has_pair) {
+      j["minimum"] = flown->minimum;
+      j["time_s"] = flown->time_s;
+      j["pair"] = {drones[flown->first].id, drones[flown->second].id};
+      j["euclidean_m"] = flown->euclidean_m;
+    }
+    return j;
+  };
   const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::vector<std::string> names;
   for (const DroneFlight& d : drones) names.push_back(d.id);
@@ -321,11 +357,13 @@ int runFleetSolve(Mission mission, const SolveOptions& o, const GlobalOptions& g
                 {"manifest", manifest.drones.empty() ? Json(nullptr) : Json(manifest_path)},
                 {"report", report_path ? Json(*report_path) : Json(nullptr)},
                 {"seed", seed},
+                {"flown_separation", flownJson()},
                 {"timings_s", {{"total", total_s}}}};
     out << doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     return 0;
   }
   if (g.quiet) return 0;
+  const Terminal& term = g.terminal;
   out << o.mission << ": " << drones.size() << " drones, every flight certified and the fleet separated\n";
   for (const DroneFlight& d : drones) {
     out << "  " << d.id << ": ";
@@ -349,6 +387,12 @@ int runFleetSolve(Mission mission, const SolveOptions& o, const GlobalOptions& g
     }
     if (d.plan->certificate.min_clearance_m) out << sep << "clearance " << fmt(*d.plan->certificate.min_clearance_m) << " m";
     out << "\n";
+    if (const auto& flew = simulations[static_cast<std::size_t>(&d - drones.data())]) {
+      std::string line = paintStatus(sim::flightStatusName(flew->result.status), term) + " (mellinger, " + flew->table +
+                         "): " + simulationSummaryLine(flew->result, 0.15);
+      if (!flew->result.message.empty()) line += "; " + flew->result.message;
+      out << wrapText("      flown  ", line) << "\n";
+    }
   }
   out << "  makespan   " << fmt(makespan) << " s";
   if (allocation.lower_bound > 0 && allocation.objective == FleetObjective::kMakespan) {
@@ -357,6 +401,14 @@ int runFleetSolve(Mission mission, const SolveOptions& o, const GlobalOptions& g
   }
   out << "\n";
   printSeparation(out, cert, names);
+  if (flown && flown->has_pair) {
+    const bool close = !(flown->minimum >= fleet::kSeparationLimit);
+    out << wrapText("  flown      ", paintStatus(close ? "too_close" : "separated", term) + ": closest " + drones[flown->first].id + " / " +
+                                           drones[flown->second].id + " at t = " + fmt(flown->time_s) + " s, scaled " + fmt(flown->minimum, 5) +
+                                           " (planned minimum " + fmt(cert.closest.attained, 5) + "), " + fmt(flown->euclidean_m) +
+                                           " m apart, as simulated at 100 Hz")
+        << "\n";
+  }
   if (!manifest.drones.empty()) out << "  manifest   " << manifest_path << "\n";
   if (report_path) out << "  report     " << *report_path << "\n";
   out << "  time       " << fmt(total_s, 3) << " s\n";

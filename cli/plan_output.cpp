@@ -15,12 +15,11 @@
 #include "planner/firmware_tables.hpp"
 
 namespace cfplan::cli {
-namespace {
 
 using planner::asFlown;
 using planner::Plan;
 
-PlanSimulation simulatePlan(const Plan& plan, const Mission& mission) {
+PlanSimulation simulatePlan(const Plan& plan, const Mission& mission, bool record_log) {
   PlanSimulation s{"trajectory", {}};
   Trajectory flown = plan.trajectory();
   for (OutputFormat f : mission.output.formats) {
@@ -30,7 +29,7 @@ PlanSimulation simulatePlan(const Plan& plan, const Mission& mission) {
     break;
   }
   sim::SimulationConfig config;
-  config.record_log = mission.output.report;  // the report draws the flown path
+  config.record_log = record_log;
   std::shared_ptr<const geometry::CollisionWorld> world;
   if (!mission.obstacles.empty()) world = std::make_shared<const geometry::CollisionWorld>(geometry::CollisionWorld::fromMission(mission));
   applyMission(config, mission, world, mission.vehicle.radius_m);
@@ -39,8 +38,6 @@ PlanSimulation simulatePlan(const Plan& plan, const Mission& mission) {
   s.result = sim::simulate(flown, v, config);
   return s;
 }
-
-}  // namespace
 
 const char* extensionOf(OutputFormat f) {
   switch (f) {
@@ -149,7 +146,7 @@ PlanOutputs writePlanOutputs(const Plan& plan, const Mission& mission, const std
   }
   if (simulate) {
     const auto t_sim = std::chrono::steady_clock::now();
-    o.simulation = simulatePlan(plan, mission);
+    o.simulation = simulatePlan(plan, mission, mission.output.report);  // the report draws the flown path
     o.simulate_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_sim).count();
   }
   // The pictures: the scene, the route and the profiles against the certified peaks (and

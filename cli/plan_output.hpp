@@ -23,6 +23,11 @@ struct PlanSimulation {
   sim::SimulationResult result;
 };
 
+/// The flight as the Crazyflie flies it (the first firmware table written, else the curve),
+/// with Mellinger, Crazyswarm2's default, and no perturbation; `record_log` keeps the 100 Hz
+/// states (the report's flown path, a fleet's flown separation).
+PlanSimulation simulatePlan(const planner::Plan& plan, const Mission& mission, bool record_log);
+
 struct PlanOutputs {
   firmware::WriteOptions write;                ///< metadata, memory and header symbol used
   std::vector<firmware::WriteResult> written;  ///< one per format, in the mission's order

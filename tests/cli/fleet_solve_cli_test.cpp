@@ -119,5 +119,24 @@ TEST_F(FleetSolve, TheBundledFleetMissionSolvesAndCheckAgrees) {
   EXPECT_EQ(Json::parse(c.out)["fleet"]["status"], "feasible");
 }
 
+TEST_F(FleetSolve, SimulateFliesEveryDroneAndJudgesTheFlownSeparation) {
+  const auto r = runCfplan("solve --json --simulate missions/fleet.yaml -o " + q("out"));
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const Json doc = Json::parse(r.out);
+  for (const Json& d : doc["drones"]) {
+    ASSERT_TRUE(d.contains("simulation")) << d.dump();
+    EXPECT_EQ(d["simulation"]["status"], "tracked");
+    EXPECT_LT(d["simulation"]["max_position_error_m"].get<double>(), 0.15);
+  }
+  const Json& flown = doc["flown_separation"];
+  EXPECT_EQ(flown["status"], "separated");
+  // Tracking errors are centimetres: the flown minimum stays near the certified one.
+  EXPECT_NEAR(flown["minimum"].get<double>(), doc["separation"]["attained"].get<double>(), 0.5);
+  EXPECT_GE(flown["minimum"].get<double>(), 2.0);
+  // Without --simulate there is none.
+  const auto plain = runCfplan("solve --json missions/fleet.yaml -o " + q("out2"));
+  EXPECT_TRUE(Json::parse(plain.out)["flown_separation"].is_null());
+}
+
 }  // namespace
 }  // namespace cfplan
