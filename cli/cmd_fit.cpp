@@ -160,6 +160,14 @@ int runFit(const FitOptions& o, const GlobalOptions& g, std::ostream& out, std::
         hint = "; --retime flies the same path in " + fmt(fit.trajectory.duration_s() * *scale) + " s (timescale " + fmt(*scale, 3) + ")";
       }
     }
+    // Noisy points: a fit within a tolerance near the noise follows it, and flies it.
+    const double scatter = fit.point_scatter_rms_m;
+    if (scatter > 0.05 * o.tolerance_m) {
+      const double suggested = std::ceil(50.0 * scatter * 1e4) / 1e4;  // 5 mm for 0.1 mm: it flew on a noisy demo recording
+      hint += "; the points scatter " + fmt(scatter * 1e3, 3) + " mm rms about any smooth curve (noise?), and a fit within " +
+              fmt(o.tolerance_m * 1e3, 3) + " mm follows it: try --tolerance " + fmt(std::max(suggested, 2.0 * o.tolerance_m), 3) +
+              " or smooth the recording";
+    }
     throw Error(ExitCode::kInfeasible, o.points + ": the fitted flight (" + std::to_string(fit.trajectory.size()) + " pieces, " +
                                            fmt(plan.optimised.trajectory.duration_s()) + " s) is not certified: " +
                                            planner::failedChecks(plan.certificate.report) + hint + "; nothing written");
@@ -195,6 +203,7 @@ int runFit(const FitOptions& o, const GlobalOptions& g, std::ostream& out, std::
                 {"deviation_bound_m", fit.deviation_bound_m},
                 {"yaw_deviation_bound_rad", fit.yaw_deviation_bound_rad},
                 {"max_point_residual_m", fit.max_point_residual_m},
+                {"point_scatter_rms_m", fit.point_scatter_rms_m},
                 {"feasible", plan.certificate.report.feasible()},
                 {"checks", checks},
                 {"min_clearance_m", plan.certificate.min_clearance_m ? Json(*plan.certificate.min_clearance_m) : Json(nullptr)},

@@ -92,6 +92,9 @@ struct Estimates {
   // Points where the data stop being one polynomial and start another (both windows that
   // end and start there are exact, the ones across it are not): a trajectory's joins.
   std::vector<std::size_t> joins;
+  // The points' scatter about the windows' polynomials (m rms per axis, the median window):
+  // about the recording's noise, 0 for the samples of a trajectory.
+  double scatter_rms_m = 0.0;
 };
 
 Estimates estimateStates(const Samples& s) {
@@ -104,6 +107,7 @@ Estimates estimateStates(const Samples& s) {
     bool exact = false;
   };
   std::vector<Window> windows(static_cast<std::size_t>(n - m + 1));
+  std::vector<double> scatter;
   for (int lo = 0; lo + m <= n; ++lo) {
     Window& w = windows[static_cast<std::size_t>(lo)];
     w.centre = s.t[static_cast<std::size_t>(lo + m / 2)];
@@ -123,10 +127,17 @@ Estimates estimateStates(const Samples& s) {
     w.coefficients = v.colPivHouseholderQr().solve(y);
     // The residual, in metres (yaw counted as radians), relative to nothing: windows of one
     // file are compared with each other only.
-    w.residual = (v * w.coefficients - y).norm();
+    const Eigen::MatrixXd residual = v * w.coefficients - y;
+    w.residual = residual.norm();
     w.exact = w.residual <= 1e-11 * (1.0 + y.cwiseAbs().maxCoeff());
+    const int dof = m - (degree + 1);
+    if (dof > 0) scatter.push_back(residual.leftCols(3).norm() / std::sqrt(3.0 * dof));
   }
   Estimates e;
+  if (!scatter.empty()) {
+    std::nth_element(scatter.begin(), scatter.begin() + static_cast<std::ptrdiff_t>(scatter.size() / 2), scatter.end());
+    e.scatter_rms_m = scatter[scatter.size() / 2];
+  }
   std::vector<std::array<Vec4, kStates>>& out = e.states;
   out.resize(static_cast<std::size_t>(n));
   if (m == 2 * kStencilHalf + 1) {
@@ -310,6 +321,7 @@ class Fitter {
     const Estimates e = estimateStates(s_);
     const auto& states = e.states;
     joins_ = e.joins;
+    scatter_rms_m_ = e.scatter_rms_m;
     for (std::size_t i = 0; i + 1 < s_.t.size(); ++i) {
       reference_.push_back(hermiteSegment(states[i], states[i + 1], s_.t[i + 1] - s_.t[i]));
     }
@@ -325,6 +337,7 @@ class Fitter {
 
   const std::vector<Segment>& reference() const { return reference_; }
   const std::vector<std::size_t>& joins() const { return joins_; }
+  double scatterRms_m() const { return scatter_rms_m_; }
   const Samples& samples() const { return s_; }
   const FitOptions& tolerance() const { return options_; }
   std::size_t points() const { return s_.t.size(); }
@@ -442,6 +455,7 @@ class Fitter {
   FitOptions options_;
   std::vector<Segment> reference_;
   std::vector<std::size_t> joins_;
+  double scatter_rms_m_ = 0.0;
 };
 
 void requireTolerances(const FitOptions& o) {
@@ -554,6 +568,7 @@ void searchKnots(const Fitter& fitter, FitResult& result) {
   }
   result.trajectory = Trajectory(pieces);
   result.reference = Trajectory(fitter.reference());
+  result.point_scatter_rms_m = fitter.scatterRms_m();
   result.knots = knots;
   for (std::size_t p = 0; p < pieces.size(); ++p) {
     for (std::size_t i = knots[p]; i <= knots[p + 1]; ++i) {

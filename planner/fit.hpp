@@ -36,6 +36,9 @@ struct FitResult {
   double deviation_bound_m = 0.0;     ///< certified: max |F - R| over the whole flight (<= the tolerance)
   double yaw_deviation_bound_rad = 0.0;
   double max_point_residual_m = 0.0;  ///< max |F(t_i) - p_i| over the points (evaluated)
+  /// The points' scatter about local degree-7 fits (m rms per axis): about the recording's
+  /// noise. A fit within a tolerance not well above it follows the noise (and flies it).
+  double point_scatter_rms_m = 0.0;
   std::vector<std::size_t> knots;     ///< point indices where pieces start and end (front 0, back N-1)
   bool yaw_unwrapped = false;         ///< a jump above pi between points was taken as a wrap
 };

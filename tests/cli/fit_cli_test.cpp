@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <numbers>
+#include <random>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -155,6 +156,25 @@ TEST_F(FitCli, OutputPathThatIsAFileIsRefusedBeforeWork) {
   const auto r = runCfplan("fit " + q("fig8.csv") + " -o " + q("taken"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("exists and is not a folder"), std::string::npos) << r.err;
+}
+
+TEST_F(FitCli, NoisyPointsThatCannotFlyAtTheToleranceGetAHintWithTheirScatter) {
+  // 0.3 mm of noise per axis (seeded) around a slow figure-8: a fit within 1 mm follows it.
+  std::ostringstream s;
+  s.precision(9);
+  s << "t,x,y,z\n";
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 3e-4);
+  for (int i = 0; i <= 1200; ++i) {
+    const double t = i / 100.0, w = 2 * std::numbers::pi / 12.0;
+    s << t << "," << std::sin(w * t) + noise(rng) << "," << 0.5 * std::sin(2 * w * t) + noise(rng) << "," << 1.0 + noise(rng) << "\n";
+  }
+  write("noisy.csv", s.str());
+  const auto r = runCfplan("fit " + q("noisy.csv") + " -o " + q("out"));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("mm rms about any smooth curve"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("try --tolerance 0.01"), std::string::npos) << r.err;  // 50 x 0.3 mm, rounded up
+  EXPECT_FALSE(fs::exists(path("out")));
 }
 
 }  // namespace

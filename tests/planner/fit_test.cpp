@@ -196,5 +196,22 @@ TEST(Fit, NoisyRecordingStaysWithinTheToleranceOfItsPoints) {
   EXPECT_LT(fit.trajectory.size(), 200u);
 }
 
+TEST(Fit, ThePointsScatterEstimatesTheRecordingsNoise) {
+  // The samples of a smooth curve scatter by rounding only; with noise of sigma per axis,
+  // by about sigma (the median window's residual, its degrees of freedom counted).
+  EXPECT_LT(fitTimedPoints(figure8(8.0, 100.0)).point_scatter_rms_m, 1e-9);
+  for (double sigma : {5e-5, 2e-4}) {
+    std::mt19937 rng(11);
+    std::normal_distribution<double> noise(0.0, sigma);
+    std::vector<TimedPoint> pts = figure8(8.0, 100.0);
+    for (TimedPoint& p : pts) p.p_W += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+    FitOptions loose;
+    loose.tolerance_m = 0.01;
+    const double scatter = fitTimedPoints(pts, loose).point_scatter_rms_m;
+    EXPECT_GT(scatter, 0.7 * sigma) << sigma;
+    EXPECT_LT(scatter, 1.3 * sigma) << sigma;
+  }
+}
+
 }  // namespace
 }  // namespace cfplan::planner
