@@ -131,8 +131,10 @@ PlanOutputs writePlanOutputs(const Plan& plan, const Mission& mission, const std
     o.exported_checks.push_back({{"format", formatName(f)}, {"feasible", r.feasible()}});
     if (!r.feasible()) {
       const std::string failed = r.failedNames();
-      throw PlanningError(source + ": the " + formatName(f) + " table is not certified after the format's rounding (" + failed +
-                          "); raise solver.trajectory.limit_margin");
+      // A fit's pieces are the user's timing: there is no planner margin to raise.
+      const std::string remedy = planner_flight ? "raise solver.trajectory.limit_margin"
+                                                : "leave " + std::string(formatName(f)) + " out of --formats, or fit with a larger --tolerance or --retime";
+      throw PlanningError(source + ": the " + formatName(f) + " table is not certified after the format's rounding (" + failed + "); " + remedy);
     }
   }
   // All outputs or none: every file (formats, blobs, manifests, the report) is staged
