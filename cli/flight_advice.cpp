@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <iomanip>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "sim/controllers.hpp"
 
@@ -81,10 +83,27 @@ TimescaleAdvice minTimescale(const Trajectory& trajectory, const Vehicle& vehicl
       return out;
     }
   }
+  // Velocity scales exactly as 1/s and acceleration as 1/s^2: a value the check found at the
+  // checked timescale is reached, scaled, at every other. Where that scaled value is clearly
+  // above the limit (by far more than rounding and the check's tolerance), no check at s can
+  // certify (its bounds are sound), so the check is skipped: the same answer as running it,
+  // without the work. Every timescale called feasible is still certified by a full check.
+  std::vector<std::pair<double, int>> witnesses;  // (value / limit at the checked timescale, power of 1/s)
+  for (const LimitCheck& c : report.checks) {
+    const int power = c.name == "velocity" ? 1 : c.name == "acceleration" ? 2 : 0;
+    if (power > 0 && c.limit > 0 && std::isfinite(c.attained) && c.attained > 0) witnesses.emplace_back(c.attained / c.limit, power);
+  }
+  auto certified = [&](double s) {
+    for (const auto& [ratio, power] : witnesses) {
+      const double shrink = checked_timescale / s;
+      if (ratio * (power == 1 ? shrink : shrink * shrink) > 1.0 + 1e-6) return false;  // surely violated at s
+    }
+    return certifiedAt(trajectory, s, vehicle, limits, volume);
+  };
   constexpr double kLargest = 1000.0;
   double lo = checked_timescale;  // not feasible (the report says so)
   double hi = std::max(lo * 1.001, guess(report, lo));
-  while (!certifiedAt(trajectory, hi, vehicle, limits, volume)) {
+  while (!certified(hi)) {
     lo = hi;
     hi *= 2.0;
     if (hi > kLargest) {
@@ -95,14 +114,19 @@ TimescaleAdvice minTimescale(const Trajectory& trajectory, const Vehicle& vehicl
   // Bisection: lo is never certified, hi always is.
   while (hi - lo > 1e-4 * hi) {
     const double mid = 0.5 * (lo + hi);
-    if (certifiedAt(trajectory, mid, vehicle, limits, volume)) hi = mid;
+    if (certified(mid)) hi = mid;
     else lo = mid;
   }
   // Rounded up, and certified at the value printed (feasibility need not be monotone in s
   // in every digit: step up until it is).
   double s = roundUp3(hi);
-  for (int k = 0; k < 20 && !certifiedAt(trajectory, s, vehicle, limits, volume); ++k) s = nextUp3(s);
-  if (!certifiedAt(trajectory, s, vehicle, limits, volume)) {
+  // (true only from a full check: the printed value is certified)
+  bool ok = certified(s);
+  for (int k = 0; k < 20 && !ok; ++k) {
+    s = nextUp3(s);
+    ok = certified(s);
+  }
+  if (!ok) {
     out.why_none = "the bisection's timescale " + num(hi, 6) + " could not be certified once rounded";
     return out;
   }

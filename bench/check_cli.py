@@ -1,0 +1,46 @@
+#!/usr/bin/env python3
+"""What `cfplan check -j 1` costs per segment, files included: 200 random 10-piece CSV
+trajectories (check_jobs.py's generator, seed 7) checked in one process with refined peaks
+and with --fast, the minimum wall time of several runs. A benchmark, not a test.
+    bench/check_cli.py build/cfplan [FILES=200] [RUNS=5] [--keep DIR]
+"""
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from check_jobs import random_flight  # noqa: E402
+import random  # noqa: E402
+
+
+def main():
+    args = [a for a in sys.argv[1:] if not a.startswith("--keep")]
+    keep = next((a.split("=", 1)[1] for a in sys.argv[1:] if a.startswith("--keep=")), None)
+    binary = args[0] if args else "build/cfplan"
+    count = int(args[1]) if len(args) > 1 else 200
+    runs = int(args[2]) if len(args) > 2 else 5
+    rng = random.Random(7)
+    with tempfile.TemporaryDirectory() as scratch:
+        folder = keep or scratch
+        os.makedirs(folder, exist_ok=True)
+        files = []
+        for i in range(count):
+            path = os.path.join(folder, f"f{i:04d}.csv")
+            with open(path, "w") as f:
+                f.write(random_flight(rng))
+            files.append(path)
+        segments = 10 * count
+        print(f"{count} files of 10 pieces, cfplan check -j 1 --quiet, minimum of {runs} runs")
+        for mode in ([], ["--fast"]):
+            best = float("inf")
+            for _ in range(runs):
+                t0 = time.perf_counter()
+                subprocess.run([binary, "check", "--quiet", "-j", "1"] + mode + files, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                best = min(best, time.perf_counter() - t0)
+            print(f"  {'--fast' if mode else 'refined':8s}: {1e6 * best / segments:7.1f} us per segment ({1e3 * best:.0f} ms in all)")
+
+
+if __name__ == "__main__":
+    main()
