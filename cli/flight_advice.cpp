@@ -111,12 +111,19 @@ TimescaleAdvice minTimescale(const Trajectory& trajectory, const Vehicle& vehicl
       return out;
     }
   }
-  // Bisection: lo is never certified, hi always is.
-  while (hi - lo > 1e-4 * hi) {
-    const double mid = 0.5 * (lo + hi);
-    if (certified(mid)) hi = mid;
-    else lo = mid;
-  }
+  // Bisection: lo is never certified, hi always is. The answer is hi rounded up to three
+  // digits, which is the same for every value in (lo, hi] once lo and hi share a decade and
+  // their rounding (roundUp3 is monotone within a decade): the remaining steps cannot change
+  // it, so they run only if the rounded value fails below and its message needs hi itself.
+  auto bisect = [&](bool to_the_end) {
+    while (hi - lo > 1e-4 * hi) {
+      if (!to_the_end && std::floor(std::log10(lo)) == std::floor(std::log10(hi)) && roundUp3(lo) == roundUp3(hi)) return;
+      const double mid = 0.5 * (lo + hi);
+      if (certified(mid)) hi = mid;
+      else lo = mid;
+    }
+  };
+  bisect(false);
   // Rounded up, and certified at the value printed (feasibility need not be monotone in s
   // in every digit: step up until it is).
   double s = roundUp3(hi);
@@ -127,6 +134,7 @@ TimescaleAdvice minTimescale(const Trajectory& trajectory, const Vehicle& vehicl
     ok = certified(s);
   }
   if (!ok) {
+    bisect(true);
     out.why_none = "the bisection's timescale " + num(hi, 6) + " could not be certified once rounded";
     return out;
   }
