@@ -425,7 +425,11 @@ int runCheck(const CheckOptions& options, const GlobalOptions& g, std::ostream& 
   // own start; every file is checked alone first, then every pair for separation.
   std::optional<FleetInput> fleet_in;
   const bool fleet_manifest = o.files.size() == 1 && isFleetManifestFile(o.files[0]);
-  std::vector<CheckOptions> per_file(o.files.size(), o);
+  // What checkOne needs of each file's options: without the list of files, which copied
+  // into every file's made the setup quadratic in the number of files.
+  CheckOptions each = o;
+  each.files.clear();
+  std::vector<CheckOptions> per_file(o.files.size(), each);
   if (o.fleet || fleet_manifest) {
     if (shard) throw InputError("--shard splits files among CI jobs, but a fleet is checked whole: drop --shard or --fleet");
     for (const std::string& f : o.files) {
@@ -437,7 +441,7 @@ int runCheck(const CheckOptions& options, const GlobalOptions& g, std::ostream& 
       o.files.clear();
       per_file.clear();
       for (const FleetDroneInput& d : fleet_in->drones) {
-        CheckOptions od = o;
+        CheckOptions od = each;
         if (!o.timescale_given) {
           od.timescale = d.timescale;  // --timescale overrides the manifest's
           od.timescale_given = true;   // (over a blob manifest's recorded one too, with its warning)
