@@ -186,6 +186,25 @@ struct SegmentPolys {
   /// ranges), about twice the work per subinterval but far fewer subintervals to pin a peak
   /// down. Yaw rate and both motor checks split the segment at the same points, so the last
   /// few enclosures are kept and reused.
+  /// The yaw rate alone in the mean-value form, as flatness(t0, t1, v, true).omega_z gives
+  /// it (the same body-rate map on the same ranges, so the same bits) without the angular
+  /// accelerations and motor thrusts, nor the snap's range: the yaw-rate check refines
+  /// its own subintervals, which the motor checks seldom share.
+  Interval centredYawRate(double t0, double t1, const Vehicle& v) const {
+    for (const auto& e : cache_) {
+      if (e.t0 == t0 && e.t1 == t1 && e.centred) return e.result.omega_z;
+    }
+    std::array<std::array<Interval, 5>, 4> d{};
+    for (std::size_t axis = 0; axis < 3; ++axis) bernsteinDerivativeRanges(segment.axes[axis], t0, t1, 4, d[axis].data(), 2);
+    bernsteinDerivativeRanges(segment.axes[3], t0, t1, 2, d[3].data());
+    auto with = [&](std::size_t axis, std::size_t order) { return IntervalDual(d[axis][order], d[axis][order + 1]); };
+    const detail::Vec3<IntervalDual> a{with(0, 2), with(1, 2), with(2, 2)}, j{with(0, 3), with(1, 3), with(2, 3)};
+    const detail::Rates<IntervalDual> over = detail::bodyRates(a, j, with(3, 0), with(3, 1), v.heading);
+    const detail::FlatInputs<Interval> m = at(0.5 * (t0 + t1));
+    const detail::Rates<Interval> mid = detail::bodyRates(m.a, m.j, m.yaw, m.yaw_rate, v.heading);
+    return meanValueRange(mid.omega_z, over.omega_z, t0, t1);
+  }
+
   const detail::FlatResult<Interval>& flatness(double t0, double t1, const Vehicle& v, bool centred) const {
     for (const auto& e : cache_) {
       if (e.t0 == t0 && e.t1 == t1 && e.centred == centred) return e.result;
@@ -345,7 +364,9 @@ void checkSegment(std::vector<LimitCheck>& out, const SegmentPolys& P, double t_
   // yaw rate and motor thrusts: interval flatness map
   if (wanted("yaw_rate")) {
     Spec spec{"yaw_rate", "rad/s", limits.yaw_rate_radps, false};
-    auto enclose = [&](double a, double b) { return abs(P.flatness(a, b, vehicle, refine).omega_z); };
+    auto enclose = [&](double a, double b) {
+      return abs(refine ? P.centredYawRate(a, b, vehicle) : P.flatness(a, b, vehicle, false).omega_z);
+    };
     auto value = [&](double t) {
       FlatnessOutputs f = flatnessMap(seg.state(t), vehicle);
       return f.defined ? std::abs(f.omega_B.z()) : std::numeric_limits<double>::infinity();
