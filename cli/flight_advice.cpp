@@ -88,10 +88,13 @@ TimescaleAdvice minTimescale(const Trajectory& trajectory, const Vehicle& vehicl
   // above the limit (by far more than rounding and the check's tolerance), no check at s can
   // certify (its bounds are sound), so the check is skipped: the same answer as running it,
   // without the work. Every timescale called feasible is still certified by a full check.
-  std::vector<std::pair<double, int>> witnesses;  // (value / limit at the checked timescale, power of 1/s)
+  // (value over what the check accepts at the checked timescale, power of 1/s)
+  std::vector<std::pair<double, int>> witnesses;
+  const double tolerance = FeasibilityOptions{}.relative_tolerance;  // certifiedAt's
   for (const LimitCheck& c : report.checks) {
     const int power = c.name == "velocity" ? 1 : c.name == "acceleration" ? 2 : 0;
-    if (power > 0 && c.limit > 0 && std::isfinite(c.attained) && c.attained > 0) witnesses.emplace_back(c.attained / c.limit, power);
+    const double accept = c.limit + tolerance * std::max(c.limit, 1e-9);  // as certifyMaximum's (scale floor 1e-9)
+    if (power > 0 && c.limit > 0 && std::isfinite(c.attained) && c.attained > 0) witnesses.emplace_back(c.attained / accept, power);
   }
   auto certified = [&](double s) {
     for (const auto& [ratio, power] : witnesses) {
