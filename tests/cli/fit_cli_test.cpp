@@ -61,7 +61,8 @@ TEST_F(FitCli, WritesFilesThatCheckCertifies) {
   }
   const auto c = runCfplan("check " + q("out/fig8.json") + " " + q("out/fig8.poly4d") + " " + q("out/fig8.csv") + " --json");
   EXPECT_EQ(c.exit_code, 0) << c.out << c.err;
-  for (const auto& f : nlohmann::json::parse(c.out)["files"]) EXPECT_EQ(f["status"], "feasible") << f["file"];
+  const nlohmann::json doc = nlohmann::json::parse(c.out);  // (a range over a temporary's member dangles)
+  for (const auto& f : doc["files"]) EXPECT_EQ(f["status"], "feasible") << f["file"];
 }
 
 TEST_F(FitCli, TooFastTimingExitsOneAndRetimeFixesIt) {
