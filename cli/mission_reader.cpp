@@ -2,6 +2,7 @@
 // reports every problem it finds and keeps going, so that one run lists them all.
 #include "cli/mission_reader.hpp"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -10,6 +11,8 @@
 #include <filesystem>
 #include <map>
 #include <numbers>
+#include <optional>
+#include <sstream>
 #include <set>
 
 #include "core/atomic_file.hpp"
@@ -37,6 +40,31 @@ constexpr double kFarCoordinate_m = 100.0;
 // Beyond this a value is no place in a room: the firmware's float32 positions lose
 // millimetres past 10 km, and distances of 1e300 m overflow. An error, named where it is.
 constexpr double kMaxCoordinate_m = 1e4;
+
+// Where a second document with content starts, if there is one: the parser's events for at
+// most two documents (an empty document after a trailing `---` holds nothing to ignore).
+std::optional<YAML::Mark> secondDocument(const std::string& text) {
+  struct Probe : YAML::EventHandler {
+    std::optional<YAML::Mark> content;
+    void note(const YAML::Mark& m) {
+      if (!content) content = m;
+    }
+    void OnDocumentStart(const YAML::Mark&) override {}
+    void OnDocumentEnd() override {}
+    void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+    void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { note(m); }
+    void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t, const std::string&) override { note(m); }
+    void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override { note(m); }
+    void OnSequenceEnd() override {}
+    void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override { note(m); }
+    void OnMapEnd() override {}
+  };
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  Probe first, second;
+  if (!parser.HandleNextDocument(first) || !parser.HandleNextDocument(second)) return std::nullopt;
+  return second.content;
+}
 
 std::string describe(const YAML::Node& n) {
   switch (n.Type()) {
@@ -1062,17 +1090,14 @@ MissionReadResult parseMission(const std::string& text, const std::string& path)
   }
   YAML::Node root;
   try {
+    root = YAML::Load(text);
     // A second document (after `---`, or text after `...`) would be ignored, errors and all.
-    const std::vector<YAML::Node> documents = YAML::LoadAll(text);
-    const auto extra = std::find_if(documents.begin() + (documents.empty() ? 0 : 1), documents.end(), [](const YAML::Node& d) { return !d.IsNull(); });
-    if (extra != documents.end()) {
-      const YAML::Mark mark = extra->Mark();
-      const int line = mark.is_null() ? 0 : mark.line + 1, column = mark.is_null() ? 0 : mark.column + 1;
-      result.diagnostics.error({path, line, column}, "",
+    // (Not YAML::LoadAll: on some malformed streams it never returns.)
+    if (const std::optional<YAML::Mark> second = secondDocument(text)) {
+      result.diagnostics.error({path, second->line + 1, second->column + 1}, "",
                                "a second YAML document: a mission file holds one (remove the '---' or the text after '...')");
       return result;
     }
-    if (!documents.empty()) root = documents[0];
   } catch (const YAML::ParserException& e) {
     result.diagnostics.error({path, e.mark.line + 1, e.mark.column + 1}, "", "not valid YAML: " + e.msg);
     return result;

@@ -44,18 +44,6 @@ void checkSelfIntersection(const TriangleMesh& mesh, MeshReport& report) {
 
 }  // namespace
 
-Eigen::Vector3d TriangleMesh::boundsMin() const {
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-  for (const auto& v : vertices) lo = lo.cwiseMin(v);
-  return lo;
-}
-
-Eigen::Vector3d TriangleMesh::boundsMax() const {
-  Eigen::Vector3d hi = Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity());
-  for (const auto& v : vertices) hi = hi.cwiseMax(v);
-  return hi;
-}
-
 TriangleMesh readMesh(const std::string& path, MeshReport* report) {
   // Our own parser, not CGAL::IO::read_polygon_soup: see mesh_parse.hpp.
   PolygonSoup soup = readPolygonSoup(path);

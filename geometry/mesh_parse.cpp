@@ -1,4 +1,5 @@
 #include "geometry/mesh_parse.hpp"
+#include "geometry/mesh.hpp"
 
 #include <algorithm>
 #include <array>
@@ -640,6 +641,19 @@ PolygonSoup readPolygonSoup(const std::string& path) {
   in.read(bytes.data(), static_cast<std::streamsize>(size));
   bytes.resize(static_cast<std::size_t>(in.gcount()));
   return parsePolygonSoup(bytes, ext, path);
+}
+
+// Here, not in mesh_io.cpp: the mission reader needs them without CGAL (the fuzz build).
+Eigen::Vector3d TriangleMesh::boundsMin() const {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  for (const auto& v : vertices) lo = lo.cwiseMin(v);
+  return lo;
+}
+
+Eigen::Vector3d TriangleMesh::boundsMax() const {
+  Eigen::Vector3d hi = Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity());
+  for (const auto& v : vertices) hi = hi.cwiseMax(v);
+  return hi;
 }
 
 }  // namespace cfplan::geometry

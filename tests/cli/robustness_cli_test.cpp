@@ -251,6 +251,9 @@ TEST_F(RobustnessCli, ASecondYamlDocumentIsRefused) {
     EXPECT_EQ(v.exit_code, 2) << tail << v.out;
     EXPECT_NE((v.out + v.err).find("two.yaml:6:1: error: a second YAML document"), std::string::npos) << v.out << v.err;
   }
+  // A stream on which yaml-cpp's LoadAll never returned (found by fuzz_mission): refused at once.
+  const auto hang = runCfplan("validate '" + write("hang.yaml", "# expect: key=w:: [1, 0]}\n\n, position: [1, 0]}\n\n") + "'");
+  EXPECT_EQ(hang.exit_code, 2) << hang.out << hang.err;
   // An empty document after a trailing '---' holds nothing to ignore.
   EXPECT_EQ(runCfplan("validate '" + write("trail.yaml", kMissionTail + "---\n") + "'").exit_code, 0);
 }
