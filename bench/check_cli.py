@@ -11,7 +11,7 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from check_jobs import random_flight  # noqa: E402
+from check_jobs import write_flights  # noqa: E402
 import random  # noqa: E402
 
 
@@ -25,12 +25,7 @@ def main():
     with tempfile.TemporaryDirectory() as scratch:
         folder = keep or scratch
         os.makedirs(folder, exist_ok=True)
-        files = []
-        for i in range(count):
-            path = os.path.join(folder, f"f{i:04d}.csv")
-            with open(path, "w") as f:
-                f.write(random_flight(rng))
-            files.append(path)
+        files = write_flights(folder, count, rng)
         segments = 10 * count
         print(f"{count} files of 10 pieces, cfplan check -j 1 --quiet, minimum of {runs} runs")
         for mode in ([], ["--fast"]):

@@ -61,18 +61,24 @@ def random_flight(rng, pieces=10):
     return "\n".join(lines) + "\n"
 
 
+def write_flights(folder, count, rng):
+    """`count` random 10-piece CSV files in `folder` (f0000.csv, ...); their paths."""
+    files = []
+    for i in range(count):
+        path = os.path.join(folder, f"f{i:04d}.csv")
+        with open(path, "w") as f:
+            f.write(random_flight(rng))
+        files.append(path)
+    return files
+
+
 def main():
     binary = sys.argv[1] if len(sys.argv) > 1 else "build/cfplan"
     count = int(sys.argv[2]) if len(sys.argv) > 2 else 200
     jobs = [int(j) for j in (sys.argv[3] if len(sys.argv) > 3 else f"1,2,{os.cpu_count()}").split(",")]
     rng = random.Random(7)
     with tempfile.TemporaryDirectory() as folder:
-        files = []
-        for i in range(count):
-            path = os.path.join(folder, f"f{i:04d}.csv")
-            with open(path, "w") as f:
-                f.write(random_flight(rng))
-            files.append(path)
+        files = write_flights(folder, count, rng)
         print(f"{count} files of 10 pieces, {os.cpu_count()} cores")
         for mode in ([], ["--fast"]):
             base = None
