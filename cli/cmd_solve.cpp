@@ -17,6 +17,7 @@
 #include "cli/mission_reader.hpp"
 #include "cli/plan_output.hpp"
 #include "planner/firmware_tables.hpp"
+#include "planner/legs.hpp"
 #include "planner/pipeline.hpp"
 #include "cli/report_builder.hpp"
 #include "cli/simulation_run.hpp"
@@ -460,7 +461,22 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
 
   if (g.json) {
     Json order = Json::array();
-    for (std::size_t w_index : plan.ordering.order) order.push_back(mission.waypoints[w_index].id);
+    for (std::size_t node : plan.ordering.order) order.push_back(planner::nodeId(mission, node));
+    Json legs = Json::array();
+    for (const planner::PlannedLeg& l : plan.legs) {
+      const Leg& leg = mission.legs[l.leg];
+      legs.push_back({{"id", leg.id},
+                      {"kind", legKindName(leg.shape)},
+                      {"reversed", l.reversed},
+                      {"start_time_s", l.start_time_s},
+                      {"duration_s", l.trajectory.duration_s()},
+                      {"pieces", l.trajectory.size()},
+                      {"time_scale", l.time_scale},
+                      {"ramp_s", l.ramp_s * l.time_scale},
+                      {"length_m", l.length_m},
+                      {"deviation_bound_m", l.deviation_bound_m},
+                      {"yaw_deviation_bound_rad", l.yaw_deviation_bound_rad}});
+    }
     Json checks = Json::array();
     for (const auto& c : plan.certificate.report.checks) checks.push_back(toJson(c));
     Json outputs = Json::array();
@@ -480,6 +496,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
     if (report_path) outputs.push_back({{"format", "report"}, {"path", *report_path}, {"bytes", std::filesystem::file_size(*report_path)}});
     Json doc = {{"mission", mission.name},
                 {"order", order},
+                {"legs", legs},
                 {"length_m", plan.ordering.length_m},
                 {"duration_s", plan.trajectory().duration_s()},
                 {"pieces", plan.trajectory().size()},
@@ -522,8 +539,16 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
   const Terminal& term = g.terminal;
   out << o.mission << ": " << paintStatus("feasible", term) << ", certified over the whole trajectory\n";
   std::vector<std::string> ids;
-  for (std::size_t i : plan.ordering.order) ids.push_back(mission.waypoints[i].id);
+  for (std::size_t node : plan.ordering.order) ids.push_back(planner::nodeId(mission, node));
   out << listLines("  order      ", ids, term, "ids");
+  for (const planner::PlannedLeg& l : plan.legs) {
+    const Leg& leg = mission.legs[l.leg];
+    std::ostringstream s;
+    s << leg.id << " (" << legKindName(leg.shape) << (l.reversed ? ", reversed" : "") << "): " << l.trajectory.size() << " pieces, "
+      << fmt(l.trajectory.duration_s()) << " s from t = " << fmt(l.start_time_s) << " s, within " << fmt(l.deviation_bound_m * 1000)
+      << " mm of the exact curve (certified)" << (l.time_scale > 1.0 ? ", slowed " + fmt(l.time_scale) + "x to the limits" : "");
+    out << "\n" << wrapText("  leg        ", s.str());
+  }
   out << "\n  route      " << fmt(plan.ordering.length_m) << " m" << (mission.obstacles.empty() ? "" : " (around the obstacles)") << "\n";
   out << "  trajectory " << plan.trajectory().size() << " pieces, " << fmt(plan.trajectory().duration_s()) << " s";
   if (plan.optimised.knots.handover_stops > 0) out << " (" << plan.optimised.knots.handover_stops << " stops added for blob hand-overs at rest)";

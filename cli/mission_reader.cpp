@@ -5,6 +5,8 @@
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -455,6 +457,260 @@ class Reader {
         }
       }
       if (ok) m.waypoints.push_back(wp);
+    }
+  }
+
+  // ---- legs (core/leg.hpp) ----
+
+  // A positive number at key `key` of `n` (required unless `fallback` is given).
+  std::optional<double> positiveAt(const YAML::Node& n, const std::string& path, const char* key, const char* unit,
+                                   std::optional<double> fallback = std::nullopt) {
+    if (!n[key]) {
+      if (fallback) return fallback;
+      error(n, child(path, key), std::string("missing: expected a number > 0") + unit);
+      return std::nullopt;
+    }
+    return numberAtLeast(n[key], child(path, key), 0.0, true, unit);
+  }
+
+  std::optional<Eigen::Vector3d> pointAt(const YAML::Node& n, const std::string& path, const char* key) {
+    if (!n[key]) {
+      error(n, child(path, key), "missing: expected [x, y, z] in metres");
+      return std::nullopt;
+    }
+    return vector3(n[key], child(path, key));
+  }
+
+  std::optional<double> yawAt(const YAML::Node& n, const std::string& path) {
+    if (!n["yaw"]) return 0.0;
+    auto y = number(n["yaw"], child(path, "yaw"));
+    if (y) return radiansOrWarn(n["yaw"], child(path, "yaw"), *y);
+    return std::nullopt;
+  }
+
+  // `from` and `to` of a line or sinusoid, at least 1 mm apart.
+  bool endpoints(const YAML::Node& n, const std::string& path, Eigen::Vector3d& from, Eigen::Vector3d& to) {
+    auto a = pointAt(n, path, "from"), b = pointAt(n, path, "to");
+    if (!a || !b) return false;
+    if ((*a - *b).norm() < 1e-3) {
+      error(n["to"], child(path, "to"), "expected a point at least 1 mm from `from`, got the same point");
+      return false;
+    }
+    from = *a;
+    to = *b;
+    return true;
+  }
+
+  std::optional<LegShape> legShape(const YAML::Node& n, const std::string& kind, const std::string& path) {
+    if (kind == "line") {
+      if (!checkMapping(n, path, {"from", "to", "speed", "yaw"})) return std::nullopt;
+      LineShape l;
+      const bool ends = endpoints(n, path, l.from_W, l.to_W);
+      auto v = positiveAt(n, path, "speed", " m/s");
+      auto y = yawAt(n, path);
+      if (!ends || !v || !y) return std::nullopt;
+      l.speed_mps = *v;
+      l.yaw_rad = *y;
+      return l;
+    }
+    if (kind == "orbit") {
+      if (!checkMapping(n, path, {"center", "radius", "turns", "speed", "start_angle", "yaw"})) return std::nullopt;
+      OrbitShape o;
+      auto c = pointAt(n, path, "center");
+      auto r = positiveAt(n, path, "radius", " m");
+      auto v = positiveAt(n, path, "speed", " m/s");
+      double turns = 1.0, start = 0.0;
+      bool numbers_ok = true;
+      if (n["turns"]) {
+        const auto t = number(n["turns"], child(path, "turns"));
+        if (t && (std::abs(*t) < 1e-3 || std::abs(*t) > 1000)) {
+          error(n["turns"], child(path, "turns"), "expected a number of turns of 0.001 .. 1000 (negative: clockwise), got " + n["turns"].Scalar());
+        }
+        if (t && std::abs(*t) >= 1e-3 && std::abs(*t) <= 1000) turns = *t; else numbers_ok = false;
+      }
+      if (n["start_angle"]) {
+        if (const auto a = number(n["start_angle"], child(path, "start_angle"))) start = *a; else numbers_ok = false;
+      }
+      bool yaw_ok = true;
+      if (const YAML::Node y = n["yaw"]) {
+        double value = 0;
+        if (y.IsScalar() && y.Scalar() == "facing_center") o.yaw = OrbitYaw::kFacingCenter;
+        else if (y.IsScalar() && y.Scalar() == "tangent") o.yaw = OrbitYaw::kTangent;
+        else if (y.IsScalar() && y.Scalar() == "fixed") o.yaw = OrbitYaw::kFixed;
+        else if (y.IsScalar() && y.Tag() != "!" && YAML::convert<double>::decode(y, value) && std::isfinite(value)) {
+          o.yaw = OrbitYaw::kFixed;
+          o.fixed_yaw_rad = radiansOrWarn(y, child(path, "yaw"), value);
+        } else {
+          error(y, child(path, "yaw"), "expected facing_center, tangent, fixed or a yaw in radians, got " + describe(y));
+          yaw_ok = false;
+        }
+      }
+      if (!c || !r || !v || !numbers_ok || !yaw_ok) return std::nullopt;
+      o.center_W = *c;
+      o.radius_m = *r;
+      o.speed_mps = *v;
+      o.turns = turns;
+      o.start_angle_rad = start;
+      return o;
+    }
+    if (kind == "figure8") {
+      if (!checkMapping(n, path, {"center", "size", "period", "turns", "yaw"})) return std::nullopt;
+      Figure8Shape f;
+      auto c = pointAt(n, path, "center");
+      auto size = positiveAt(n, path, "size", " m");
+      auto period = positiveAt(n, path, "period", " s");
+      auto turns = positiveAt(n, path, "turns", "", 1.0);
+      auto y = yawAt(n, path);
+      if (turns && *turns > 1000) {
+        error(n["turns"], child(path, "turns"), "expected at most 1000 turns, got " + n["turns"].Scalar());
+        turns.reset();
+      }
+      if (!c || !size || !period || !turns || !y) return std::nullopt;
+      f.center_W = *c;
+      f.size_m = *size;
+      f.period_s = *period;
+      f.turns = *turns;
+      f.yaw_rad = *y;
+      return f;
+    }
+    if (kind == "sinusoid") {
+      if (!checkMapping(n, path, {"from", "to", "amplitude", "wavelength", "speed", "normal", "yaw"})) return std::nullopt;
+      SinusoidShape w;
+      const bool ends = endpoints(n, path, w.from_W, w.to_W);
+      auto a = n["amplitude"] ? numberAtLeast(n["amplitude"], child(path, "amplitude"), 0.0, false, " m") : std::nullopt;
+      if (!n["amplitude"]) error(n, child(path, "amplitude"), "missing: expected a number >= 0 m");
+      auto lambda = positiveAt(n, path, "wavelength", " m");
+      auto v = positiveAt(n, path, "speed", " m/s");
+      auto y = yawAt(n, path);
+      bool normal_ok = true;
+      if (n["normal"]) {
+        if (auto nv = vector3(n["normal"], child(path, "normal"))) {
+          w.normal_W = *nv;
+          if (ends && (nv->norm() < 1e-9 || nv->cross(w.to_W - w.from_W).norm() < 1e-9 * nv->norm() * (w.to_W - w.from_W).norm())) {
+            error(n["normal"], child(path, "normal"), "expected a direction not along the line from `from` to `to`");
+            normal_ok = false;
+          }
+        } else {
+          normal_ok = false;
+        }
+      }
+      if (!ends || !a || !lambda || !v || !y || !normal_ok) return std::nullopt;
+      w.amplitude_m = *a;
+      w.wavelength_m = *lambda;
+      w.speed_mps = *v;
+      w.yaw_rad = *y;
+      return w;
+    }
+    // bezier
+    if (!checkMapping(n, path, {"control_points", "duration", "speed", "yaw"})) return std::nullopt;
+    BezierShape b;
+    bool ok = true;
+    const YAML::Node cp = n["control_points"];
+    if (!cp) {
+      error(n, child(path, "control_points"), "missing: expected 2 to 8 points [x, y, z] (degree 1 to 7)");
+      ok = false;
+    } else if (!cp.IsSequence() || cp.size() < 2 || cp.size() > 8) {
+      error(cp, child(path, "control_points"), "expected a list of 2 to 8 points [x, y, z] (degree 1 to 7), got " +
+                                                   (cp.IsSequence() ? "a list of " + std::to_string(cp.size()) : describe(cp)));
+      ok = false;
+    } else {
+      for (std::size_t i = 0; i < cp.size(); ++i) {
+        if (auto p = vector3(cp[i], index(child(path, "control_points"), i))) b.control_points_W.push_back(*p); else ok = false;
+      }
+    }
+    if (n["duration"] && n["speed"]) {
+      error(n["speed"], child(path, "speed"), "give either duration or speed, not both");
+      ok = false;
+    } else if (!n["duration"] && !n["speed"]) {
+      error(n, child(path, "duration"), "missing: expected duration (s) or speed (m/s, the mean along the curve)");
+      ok = false;
+    } else if (n["duration"]) {
+      if (auto d = numberAtLeast(n["duration"], child(path, "duration"), 0.0, true, " s")) b.duration_s = *d; else ok = false;
+    } else if (auto v = numberAtLeast(n["speed"], child(path, "speed"), 0.0, true, " m/s"); v && ok) {
+      const double length = bezierLength_m(b.control_points_W);
+      if (!(length >= 1e-3)) {
+        error(cp, child(path, "control_points"), "expected a curve at least 1 mm long to fly at a speed, got " + trim(length) + " m");
+        ok = false;
+      } else {
+        b.duration_s = length / *v;
+      }
+    } else {
+      ok = false;
+    }
+    if (ok && b.duration_s > kMaxDuration_s) {
+      error(n, path, "the curve lasts " + trim(b.duration_s) + " s, more than " + trim(kMaxDuration_s) + " s");
+      ok = false;
+    }
+    auto y = yawAt(n, path);
+    if (!ok || !y) return std::nullopt;
+    b.yaw_rad = *y;
+    return b;
+  }
+
+  void legs(const YAML::Node& n, Mission& m) {
+    if (!n.IsSequence()) {
+      error(n, "legs", "expected a list of legs ({id, priority, direction, line | orbit | figure8 | sinusoid | bezier: {...}}), got " + describe(n));
+      return;
+    }
+    if (n.size() + m.waypoints.size() > Mission::kMaxWaypoints) {
+      error(n, "legs", "expected at most " + std::to_string(Mission::kMaxWaypoints) + " waypoints and legs together, got " +
+                           std::to_string(n.size() + m.waypoints.size()));
+      return;
+    }
+    std::map<std::string, std::string> ids;
+    for (std::size_t i = 0; i < m.waypoints.size(); ++i) ids.emplace(m.waypoints[i].id, index("waypoints", i));
+    const std::vector<std::string> kinds = {"line", "orbit", "figure8", "sinusoid", "bezier"};
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const YAML::Node l = n[i];
+      const std::string path = index("legs", i);
+      if (!checkMapping(l, path, {"id", "priority", "direction", "line", "orbit", "figure8", "sinusoid", "bezier"})) continue;
+      Leg leg;
+      leg.where = at(l);
+      bool ok = true;
+      if (!l["id"]) {
+        error(l, child(path, "id"), "missing: every leg needs an id, unique among waypoints and legs");
+        ok = false;
+      } else if (auto id = string(l["id"], child(path, "id"))) {
+        leg.id = *id;
+        if (leg.id.empty()) {
+          error(l["id"], child(path, "id"), "expected a non-empty id");
+          ok = false;
+        } else if (auto [it, fresh] = ids.emplace(leg.id, path); !fresh) {
+          error(l["id"], child(path, "id"), "duplicate id '" + leg.id + "' (first used by " + it->second + ")");
+          ok = false;
+        }
+      } else {
+        ok = false;
+      }
+      if (l["priority"]) {
+        auto pr = integer(l["priority"], child(path, "priority"));
+        if (pr && (*pr < 1 || *pr > 1000000)) {
+          error(l["priority"], child(path, "priority"), "expected an integer >= 1, got " + l["priority"].Scalar());
+          pr.reset();
+        }
+        if (pr) leg.priority = static_cast<int>(*pr); else ok = false;
+      }
+      if (const YAML::Node d = l["direction"]) {
+        if (d.IsScalar() && d.Scalar() == "fixed") leg.direction = LegDirection::kFixed;
+        else if (d.IsScalar() && d.Scalar() == "either") leg.direction = LegDirection::kEither;
+        else {
+          error(d, child(path, "direction"), "expected fixed (flown as given) or either (may be flown reversed), got " + describe(d));
+          ok = false;
+        }
+      }
+      std::vector<std::string> given;
+      for (const auto& k : kinds) {
+        if (l[k]) given.push_back(k);
+      }
+      if (given.size() != 1) {
+        error(l, path, given.empty() ? "missing: expected one shape, " + join(kinds)
+                                     : "expected one shape, got " + std::to_string(given.size()) + ": " + join(given));
+        continue;
+      }
+      auto shape = legShape(l[given.front()], given.front(), child(path, given.front()));
+      if (!shape || !ok) continue;
+      leg.shape = *shape;
+      m.legs.push_back(std::move(leg));
     }
   }
 
@@ -1019,7 +1275,7 @@ class Reader {
       return std::nullopt;
     }
     checkMapping(root, "", {"cfplan", "name", "vehicle", "limits", "workspace", "clearance", "start", "finish", "waypoints",
-                            "obstacles", "solver", "output", "fleet"});
+                            "legs", "obstacles", "solver", "output", "fleet"});
     Mission m;
     m.file = file_;
     m.vehicle = *Vehicle::fromPreset("cf21");
@@ -1046,8 +1302,17 @@ class Reader {
       start_node_ = root["start"]["position"];
     }
     if (root["finish"]) finish(root["finish"], m);
-    if (!root["waypoints"]) error(root, "waypoints", "missing: expected a list of waypoints");
-    else waypoints(root["waypoints"], m);
+    // Legs may stand in for waypoints: a mission flies at least one of either.
+    const bool has_legs = root["legs"] && root["legs"].IsSequence() && root["legs"].size() > 0;
+    if (!root["waypoints"]) {
+      if (!has_legs) error(root, "waypoints", "missing: expected a list of waypoints (or of legs)");
+    } else if (!(has_legs && root["waypoints"].IsSequence() && root["waypoints"].size() == 0)) {
+      waypoints(root["waypoints"], m);
+    }
+    if (root["legs"] && !root["legs"].IsNull()) legs(root["legs"], m);
+    if (root["legs"] && root["fleet"] && has_legs) {
+      error(root["legs"], "legs", "legs are not supported in fleet missions yet: fly them in a mission of one drone");
+    }
     if (root["obstacles"] && !root["obstacles"].IsNull()) obstacles(root["obstacles"], m, triangles);
     if (root["solver"]) solver(root["solver"], m);
     if (root["output"]) output(root["output"], m);

@@ -11,6 +11,7 @@
 
 #include "core/diagnostics.hpp"
 #include "core/firmware_version.hpp"
+#include "core/leg.hpp"
 #include "core/limits.hpp"
 #include "core/vehicle.hpp"
 
@@ -256,6 +257,8 @@ struct Mission {
   Pose start;
   Finish finish;
   std::vector<Waypoint> waypoints;
+  /// Shapes flown as given, each ordered with the waypoints as one node (core/leg.hpp).
+  std::vector<Leg> legs;
   std::vector<Obstacle> obstacles;
   SolverSettings solver;
   OutputSettings output;

@@ -330,6 +330,10 @@ class Fitter {
   // A curve whose states at the sample times are known (a shape): the reference is their
   // Hermite interpolant, with no joins.
   Fitter(Samples samples, const std::vector<States>& states, const FitOptions& options) : s_(std::move(samples)), options_(options) {
+    if (options.keep_end_states) {
+      first_state_ = states.front();
+      last_state_ = states.back();
+    }
     for (std::size_t i = 0; i + 1 < s_.t.size(); ++i) {
       reference_.push_back(hermiteSegment(states[i], states[i + 1], s_.t[i + 1] - s_.t[i]));
     }
@@ -345,8 +349,10 @@ class Fitter {
   // The least-squares C3 fit of the reference with pieces between consecutive `knots`
   // (point indices, front first, back last): the end states of every piece are the
   // unknowns, except the first and last knot's when given (a window inside a longer fit).
-  std::vector<Segment> fit(const std::vector<std::size_t>& knots, const std::optional<States>& first = std::nullopt,
-                           const std::optional<States>& last = std::nullopt) const {
+  std::vector<Segment> fit(const std::vector<std::size_t>& knots, std::optional<States> first = std::nullopt,
+                           std::optional<States> last = std::nullopt) const {
+    if (!first && knots.front() == 0) first = first_state_;
+    if (!last && knots.back() + 1 == s_.t.size()) last = last_state_;
     const int pieces = static_cast<int>(knots.size()) - 1;
     BandedSystem sys(kStates * (pieces + 1));
     const auto& m = hermite();
@@ -456,6 +462,7 @@ class Fitter {
   std::vector<Segment> reference_;
   std::vector<std::size_t> joins_;
   double scatter_rms_m_ = 0.0;
+  std::optional<States> first_state_, last_state_;  // kept end states (FitOptions::keep_end_states)
 };
 
 void requireTolerances(const FitOptions& o) {

@@ -25,6 +25,9 @@ namespace cfplan::planner {
 struct FitOptions {
   double tolerance_m = 1e-3;          ///< certified bound on the position deviation (>= 1e-6)
   double yaw_tolerance_rad = 1e-3;    ///< certified bound on the yaw deviation (>= 1e-6)
+  /// fitCurveSamples only: the fit's states at the first and the last sample are the
+  /// samples' own (a leg's rests), not free in the least squares.
+  bool keep_end_states = false;
 };
 
 struct FitResult {

@@ -42,10 +42,10 @@ std::vector<solvers::Knot> mergeCoincident(const std::vector<solvers::Knot>& kno
 // flight still fits one poly4d table in the trajectory memory (more pieces would cost the
 // user a blob sequence).
 constexpr double kLegSeconds = 2.0;
-std::vector<solvers::Knot> splitLongLegs(const std::vector<solvers::Knot>& knots, const Mission& m) {
+std::vector<solvers::Knot> splitLongLegs(const std::vector<solvers::Knot>& knots, const Mission& m, std::size_t other_pieces) {
   if (knots.size() < 2) return knots;
   const double longest_m = std::max(0.25, m.limits.velocity_mps * kLegSeconds);
-  std::size_t pieces = knots.size() - 1;
+  std::size_t pieces = knots.size() - 1 + other_pieces;
   for (const auto& k : knots) pieces += k.hold_s > 0.0 ? 1 : 0;
   const std::size_t capacity = firmware::poly4dPiecesPerBlob(m.output.memory_bytes);
   std::size_t spare = capacity > pieces ? capacity - pieces : 0;
@@ -138,7 +138,8 @@ std::pair<std::size_t, std::size_t> tablePieceBudget(const Mission& m) {
 
 // Knots through the mission points in flight order; with obstacles, the interior vertices
 // of each leg's collision-free route become pass-through knots.
-std::vector<solvers::Knot> flightKnots(const Mission& m, const std::vector<std::size_t>& order, const geometry::RouteMap* routes) {
+std::vector<solvers::Knot> flightKnots(const Mission& m, const std::vector<std::size_t>& order, const geometry::RouteMap* routes,
+                                       std::size_t other_pieces) {
   std::vector<solvers::Knot> knots;
   solvers::Knot start;
   start.position_W = m.start.position_W;
@@ -188,7 +189,7 @@ std::vector<solvers::Knot> flightKnots(const Mission& m, const std::vector<std::
     // Ends with a hold at the last waypoint: the hover piece is the end of the flight.
     knots.back().rest = true;
   }
-  return splitLongLegs(mergeCoincident(knots), m);
+  return splitLongLegs(mergeCoincident(knots), m, other_pieces);
 }
 
 KnotPlan planKnots(const Mission& mission, const Ordering& ordering, const MissionWorld& world) {

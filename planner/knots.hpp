@@ -13,16 +13,18 @@ namespace cfplan::planner {
 
 /// Knots through the mission points in flight order: take-off and landing along a pad's
 /// normal, the interior vertices of each leg's collision-free route (with `routes`), holds
-/// as rests, coincident knots merged and long legs split.
+/// as rests, coincident knots merged and long legs split. `other_pieces`: pieces of the
+/// flight outside these knots (its other parts, with legs), counted against the table.
 std::vector<solvers::Knot> flightKnots(const Mission& mission, const std::vector<std::size_t>& order,
-                                       const geometry::RouteMap* routes);
+                                       const geometry::RouteMap* routes, std::size_t other_pieces = 0);
 
 /// Consecutive knots at the same place become one (holds add up, a rest stays a rest).
 std::vector<solvers::Knot> mergeCoincident(const std::vector<solvers::Knot>& knots);
 
 /// Pass-through knots on the chords of legs longer than 2 s at the speed limit, the
-/// longest first, while the flight still fits one poly4d table.
-std::vector<solvers::Knot> splitLongLegs(const std::vector<solvers::Knot>& knots, const Mission& mission);
+/// longest first, while the flight (with `other_pieces` elsewhere) still fits one poly4d table.
+std::vector<solvers::Knot> splitLongLegs(const std::vector<solvers::Knot>& knots, const Mission& mission,
+                                         std::size_t other_pieces = 0);
 
 /// Makes knots rests so that a flight longer than `whole_pieces` can be cut into blobs of
 /// at most `region_pieces` pieces at rest. Returns how many knots it made rests.

@@ -5,6 +5,7 @@
 
 #include "core/error.hpp"
 #include "planner/knots.hpp"
+#include "planner/legs.hpp"
 #include "planner/order.hpp"
 #include "planner/repair.hpp"
 #include "planner/verify.hpp"
@@ -59,6 +60,7 @@ std::vector<Eigen::Vector3d> Plan::routeW() const {
 }
 
 Plan planMission(const Mission& mission, const PlanOptions& options) {
+  if (!mission.legs.empty()) return planMissionWithLegs(mission, options);
   const auto t_total = Clock::now();
   Plan plan;
   auto say = [&](const std::string& s) {

@@ -14,6 +14,7 @@
 #include "core/trajectory.hpp"
 #include "geometry/routes.hpp"
 #include "geometry/world.hpp"
+#include "planner/shapes.hpp"
 #include "solvers/minsnap.hpp"
 #include "solvers/time_allocation.hpp"
 
@@ -46,7 +47,9 @@ struct MissionWorld {
 
 /// Stage 2: the flight order.
 struct Ordering {
-  std::vector<std::size_t> order;  ///< indices into mission.waypoints, in flight order
+  /// Indices into mission.waypoints, in flight order; with legs, index
+  /// mission.waypoints.size() + i is mission.legs[i] (planner/legs.hpp, nodeId).
+  std::vector<std::size_t> order;
   double length_m = 0.0;           ///< route length start -> order -> finish
   std::vector<std::string> warnings;  ///< a search cut by the clock
 };
@@ -88,8 +91,24 @@ struct FormatFlight {
   Certificate certificate;
 };
 
+/// A leg as flown (planner/legs.hpp): fitted against its exact curve, from rest to rest.
+struct PlannedLeg {
+  std::size_t leg = 0;            ///< index into mission.legs
+  bool reversed = false;          ///< flown from its end to its start
+  double time_scale = 1.0;        ///< >= 1: slowed as a whole to keep the limits
+  double ramp_s = 0.0;            ///< speed ramps at both ends (at time scale 1)
+  double deviation_bound_m = 0.0; ///< certified |fit - exact curve| (the same at any time scale)
+  double yaw_deviation_bound_rad = 0.0;
+  double exact_duration_s = 0.0;  ///< the exact curve's duration at time scale 1
+  double length_m = 0.0;          ///< path length (sampled)
+  Trajectory trajectory;          ///< the fitted pieces at time_scale, from t = 0
+  double start_time_s = 0.0;      ///< where the leg begins in the flight
+};
+
 struct Plan {
   Ordering ordering;
+  /// One per mission leg, in mission order (empty without legs).
+  std::vector<PlannedLeg> legs;
   OptimisedTrajectory optimised;
   Certificate certificate;
   /// The compressed table's own flight, when the mission also writes poly4d tables that

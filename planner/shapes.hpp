@@ -1,61 +1,37 @@
 #pragma once
-// Shapes flown as given (issue 25's legs): a line at constant speed, a horizontal orbit and
-// a figure-8, each known exactly, and their fit into degree-7 pieces with a certified bound
-// on the deviation from the exact curve. Not yet read from missions: this is the part of a
-// leg that does not depend on the ordering and the transitions.
+// Shapes flown as given (issue 25's legs, core/leg.hpp): their exact curves, and their fit
+// into degree-7 pieces with a certified bound on the deviation from the exact curve.
 //
-// The certificate: the curve is sampled, and its exact derivatives 0..3 at the samples give
-// a degree-7 Hermite interpolant H. On an interval of length h, |curve - H| is at most
-// M8 (h/2)^8 / 8! per axis, where M8 bounds the axis' 8th derivative (the interpolation
-// remainder: the error is f^(8)(xi)/8! (t - t0)^4 (t - t1)^4). The fit F is certified
-// against H as in planner/fit.hpp (Bernstein enclosure of F - H). The bound on
-// |F - curve| is the sum of the two; the sample spacing (at most 50 ms, where the knots
-// may go) keeps the remainder at 1 % of the tolerance at most.
-#include <variant>
+// fitShape fits the shape at its own speed. Its certificate: the curve is sampled, and its
+// exact derivatives 0..3 at the samples give a degree-7 Hermite interpolant H. On an
+// interval of length h, |curve - H| is at most M8 (h/2)^8 / 8! per axis, where M8 bounds
+// the axis' 8th derivative (the interpolation remainder: the error is f^(8)(xi)/8!
+// (t - t0)^4 (t - t1)^4). The fit F is certified against H as in planner/fit.hpp
+// (Bernstein enclosure of F - H). The bound on |F - curve| is the sum of the two.
+//
+// fitLeg fits the leg a mission flies: the same path, entered and left at rest. Its speed
+// along the path ramps from 0 to the shape's speed over ramp_s (and back at the end) by the
+// degree-7 smoothstep, so v = a = j = 0 at both ends and the leg joins the transitions C3
+// whatever they do. Its remainder |curve - H| on an interval of length h is bounded by
+// h^2 / 8 sup |curve'' - H''| (both vanish at the interval's ends): |curve''| from the
+// shape's speed and acceleration bounds and the ramp's, |H''| from H's coefficients.
+#include <vector>
 
 #include <Eigen/Core>
 
 #include "core/flat_state.hpp"
+#include "core/leg.hpp"
 #include "planner/fit.hpp"
 
 namespace cfplan::planner {
 
-/// From `from_W` to `to_W` at `speed_mps` throughout, yaw fixed at `yaw_rad`.
-struct LineShape {
-  Eigen::Vector3d from_W = Eigen::Vector3d::Zero();
-  Eigen::Vector3d to_W = Eigen::Vector3d::Zero();
-  double speed_mps = 0.5;
-  double yaw_rad = 0.0;
-};
-
-enum class OrbitYaw {
-  kFacingCenter,  ///< the body x axis points at the centre
-  kTangent,       ///< along the direction of flight
-  kFixed,         ///< OrbitShape::fixed_yaw_rad throughout
-};
-
-/// A horizontal circle at the centre's height, counter-clockwise seen from above (clockwise
-/// for negative turns), from start_angle (0: the +x side of the centre) at constant speed.
-struct OrbitShape {
-  Eigen::Vector3d center_W = Eigen::Vector3d::Zero();
-  double radius_m = 1.0;
-  double turns = 1.0;
-  double speed_mps = 0.5;
-  double start_angle_rad = 0.0;
-  OrbitYaw yaw = OrbitYaw::kFacingCenter;
-  double fixed_yaw_rad = 0.0;
-};
-
-/// Crazyswarm's figure-8 (a lemniscate of Gerono): x = size/2 sin(w t), y = size/4 sin(2 w t)
-/// about the centre, w = 2 pi / period, for `turns` periods; yaw 0.
-struct Figure8Shape {
-  Eigen::Vector3d center_W = Eigen::Vector3d::Zero();
-  double size_m = 2.0;
-  double period_s = 8.0;
-  double turns = 1.0;
-};
-
-using Shape = std::variant<LineShape, OrbitShape, Figure8Shape>;
+using Shape = LegShape;
+using cfplan::BezierShape;
+using cfplan::Figure8Shape;
+using cfplan::LineShape;
+using cfplan::OrbitShape;
+using cfplan::OrbitYaw;
+using cfplan::SinusoidShape;
 
 /// How long the shape is flown (s). Throws InputError for non-positive radii, speeds,
 /// sizes, periods, turns of 0, or a line of zero length.
@@ -74,5 +50,31 @@ struct ShapeFit {
 
 /// Fits the shape within `options` (the bounds above include the remainder).
 ShapeFit fitShape(const Shape& shape, const FitOptions& options = {});
+
+/// Bounds on the shape's speed (m/s) and acceleration (m/s^2) and its yaw rate (rad/s) at
+/// its own speed, over the whole shape.
+struct ShapeBounds {
+  double speed_mps = 0.0;
+  double acceleration_mps2 = 0.0;
+  double yaw_rate_radps = 0.0;
+};
+ShapeBounds shapeBounds(const Shape& shape);
+
+/// How the leg is flown: ramps at both ends, and which way.
+struct LegTiming {
+  double ramp_s = 0.5;    ///< speed from 0 to the shape's over this time (> 0)
+  bool reversed = false;  ///< flown from its end to its start (yaw along the flight turned by pi)
+};
+
+/// How long the leg lasts: the shape's duration plus one ramp, or 35/16 of the shape's
+/// duration for a shape shorter than the ramp (then it is one smoothstep, never at speed).
+double legDuration_s(const Shape& shape, const LegTiming& timing);
+
+/// The leg's exact state at t in [0, legDuration_s] (derivatives 0..3; yaw 0..3).
+FlatState legState(const Shape& shape, const LegTiming& timing, double t_s);
+
+/// Fits the leg within `options`, its end states exact (at rest). The bounds include the
+/// remainder above.
+ShapeFit fitLeg(const Shape& shape, const LegTiming& timing, const FitOptions& options = {});
 
 }  // namespace cfplan::planner

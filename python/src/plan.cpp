@@ -6,6 +6,7 @@
 
 #include "core/feasibility.hpp"
 #include "planner/firmware_tables.hpp"
+#include "planner/legs.hpp"
 #include "planner/pipeline.hpp"
 #include "python/src/bindings.hpp"
 
@@ -172,9 +173,9 @@ void bindPlan(py::module_& m) {
       }, "the certified trajectory (double precision)")
       .def_property_readonly("order", [](const PlanHandle& p) {
         std::vector<std::string> ids;
-        for (std::size_t i : p.plan.ordering.order) ids.push_back(p.mission.waypoints[i].id);
+        for (std::size_t node : p.plan.ordering.order) ids.push_back(planner::nodeId(p.mission, node));
         return ids;
-      }, "waypoint ids in flight order")
+      }, "waypoint and leg ids in flight order")
       .def_property_readonly("certificate", [](const PlanHandle& p) { return CertificateView{p.plan.certificate}; })
       .def_property_readonly("feasible", [](const PlanHandle& p) { return p.plan.certificate.report.feasible(); })
       .def_property_readonly("warnings", [](const PlanHandle& p) { return p.plan.warnings; })
