@@ -14,6 +14,7 @@
 #include "cli/json_util.hpp"
 #include "cli/mission_reader.hpp"
 #include "planner/allocate.hpp"
+#include "planner/legs.hpp"
 #include "planner/order.hpp"
 #include "planner/world.hpp"
 #include "core/error.hpp"
@@ -106,7 +107,9 @@ int runFleetOrder(const Mission& mission, const OrderOptions& o, const GlobalOpt
 }
 
 int runOrder(const OrderOptions& o, const GlobalOptions& g, std::ostream& out, std::ostream& err) {
-  const Mission mission = loadMissionOrThrow(o.mission);
+  // Legs are ordered as one point each, at the middle of their flight (planner/legs.hpp);
+  // which way each is flown is settled by solve.
+  const Mission mission = planner::orderingMission(loadMissionOrThrow(o.mission));
   if (mission.fleet) return runFleetOrder(mission, o, g, out, err);
   solvers::TspOptions options = solvers::missionOptions(mission);
   if (o.seed) options.seed = *o.seed;

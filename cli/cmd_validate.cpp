@@ -52,6 +52,14 @@ Json summaryJson(const Mission& m, std::size_t triangles) {
                       {"finish", finishModeName(m.finish.mode)},
                       {"waypoints", {{"total", m.waypoints.size()}, {"by_priority", by_priority}}},
                       {"obstacles", {{"total", m.obstacles.size()}, {"by_kind", obstacleKinds(m)}, {"mesh_triangles", triangles}}}};
+  if (!m.legs.empty()) {
+    Json legs = Json::array();
+    for (const Leg& l : m.legs) {
+      legs.push_back({{"id", l.id}, {"kind", legKindName(l.shape)}, {"priority", l.priority},
+                      {"direction", l.direction == LegDirection::kFixed ? "fixed" : "either"}});
+    }
+    j["legs"] = legs;
+  }
   if (m.fleet) {
     Json drones = Json::array();
     for (const auto& d : m.fleet->drones) {
@@ -89,6 +97,11 @@ void printSummary(std::ostream& out, const std::string& file, const Mission& m, 
   for (const auto& [p, n] : per_priority) {
     out << sep << "priority " << p << ": " << n;
     sep = ", ";
+  }
+  if (!m.legs.empty()) {
+    std::vector<std::string> legs;
+    for (const Leg& l : m.legs) legs.push_back(l.id + " (" + legKindName(l.shape) + ", priority " + std::to_string(l.priority) + ")");
+    out << "\n" << listLines("  legs        ", legs, term, "legs", ", ");
   }
   out << "\n  obstacles   " << m.obstacles.size();
   sep = ": ";

@@ -1,0 +1,117 @@
+// End-to-end: missions with legs. "Orbit this pillar twice, then scan that shelf" solves,
+// its tables pass `cfplan check`, the JSON names each leg with its certified bound, and the
+// flight file holds the exact orbit within that bound; broken legs exit 2 naming the leg.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "export/trajectory_io.hpp"
+#include "support/run_binary.hpp"
+#include "support/temp_dir.hpp"
+
+namespace cfplan {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::runCfplan;
+
+class LegsCli : public testing::TempDirTest {
+ protected:
+  // Quoted for the shell (appended, not concatenated: GCC 12 warns on "'" + s + "'").
+  static std::string quoted(std::string s) {
+    s.insert(s.begin(), '\'');
+    s.push_back('\'');
+    return s;
+  }
+  std::string q(const std::string& name) const { return quoted(path(name)); }
+  static std::string mission(const std::string& name) { return quoted(std::string(CFPLAN_SOURCE_DIR) + "/missions/" + name); }
+};
+
+TEST_F(LegsCli, OrbitThenScanSolvesAndItsTablesPassTheCheck) {
+  const auto r = runCfplan("solve " + mission("shelf_scan.yaml") + " -o " + q("out") + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["feasible"].get<bool>());
+  std::vector<std::string> order = j["order"];
+  const auto orbit = std::find(order.begin(), order.end(), "orbit-pillar"), scan = std::find(order.begin(), order.end(), "scan-shelf");
+  ASSERT_NE(orbit, order.end());
+  ASSERT_NE(scan, order.end());
+  EXPECT_LT(orbit, scan);  // priority 1 before priority 2
+  EXPECT_EQ(order.back(), "exit");  // priority 3
+  const nlohmann::json legs = j["legs"];
+  ASSERT_EQ(legs.size(), 2u);
+  double orbit_start = 0.0, orbit_duration = 0.0, orbit_bound = 0.0;
+  for (const auto& l : legs) {
+    EXPECT_LE(l["deviation_bound_m"].get<double>(), 1e-3) << l;
+    EXPECT_GT(l["pieces"].get<int>(), 0) << l;
+    if (l["id"] == "orbit-pillar") {
+      orbit_start = l["start_time_s"];
+      orbit_duration = l["duration_s"];
+      orbit_bound = l["deviation_bound_m"];
+      EXPECT_EQ(l["kind"], "orbit");
+      // Two turns of 2 pi 0.8 m at 0.5 m/s, plus the ramps' extra time.
+      EXPECT_GT(orbit_duration, 4 * std::numbers::pi * 0.8 / 0.5);
+      EXPECT_LT(orbit_duration, 4 * std::numbers::pi * 0.8 / 0.5 + 5.0);
+    }
+  }
+  // The written flight holds the orbit: on the circle at its height, facing the centre,
+  // within the certified bound plus the format's float32 rounding (JSON: doubles).
+  const Trajectory flight = firmware::readTrajectoryFile(path("out/shelf_scan.json")).trajectory;
+  const Eigen::Vector3d centre(0.0, 0.5, 1.2);
+  for (int i = 0; i <= 400; ++i) {
+    const FlatState s = flight.state(orbit_start + orbit_duration * i / 400);
+    const Eigen::Vector3d d = s.position_W - centre;
+    EXPECT_NEAR(d.head<2>().norm(), 0.8, orbit_bound + 1e-6) << i;
+    EXPECT_NEAR(d.z(), 0.0, orbit_bound + 1e-6) << i;
+    EXPECT_NEAR(std::remainder(s.yaw_rad - std::atan2(-d.y(), -d.x()), 2 * std::numbers::pi), 0.0, 3e-3) << i;
+  }
+  for (const char* f : {"shelf_scan.poly4d", "shelf_scan.compressed"}) {
+    const auto c = runCfplan("check " + q(std::string("out/") + f) + " --mission " + mission("shelf_scan.yaml"));
+    EXPECT_EQ(c.exit_code, 0) << f << "\n" << c.out << c.err;
+  }
+  // Same input, same bytes.
+  const auto again = runCfplan("solve " + mission("shelf_scan.yaml") + " -o " + q("again") + " -q");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  for (const char* f : {"shelf_scan.poly4d", "shelf_scan.compressed", "shelf_scan.csv"}) {
+    EXPECT_EQ(read(std::string("out/") + f), read(std::string("again/") + f)) << f;
+  }
+}
+
+TEST_F(LegsCli, ALegThroughAnObstacleIsExitTwoNamingTheLeg) {
+  write("through.yaml", R"(cfplan: 1
+workspace: {min: [-3, -3, 0], max: [3, 3, 3]}
+start: {position: [0, -2, 0.3]}
+legs:
+  - {id: scan, line: {from: [-2, 0, 1], to: [2, 0, 1], speed: 0.5}}
+obstacles:
+  - {id: pillar, cylinder: {center: [0, 0.1, 1.5], radius: 0.2, height: 3}}
+)");
+  const auto r = runCfplan("solve " + q("through.yaml") + " -o " + q("out"));
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("legs[0] 'scan' (line)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("obstacle"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(path("out")));
+}
+
+TEST_F(LegsCli, LegsInAFleetMissionAreRefusedAtTheirLine) {
+  write("fleet.yaml", R"(cfplan: 1
+fleet:
+  drones:
+    - {id: cf1, start: {position: [0, 0, 0.3]}}
+waypoints:
+  - {id: a, position: [1, 0, 1]}
+legs:
+  - {id: o, orbit: {center: [1, 1, 1], radius: 0.5, speed: 0.5}}
+)");
+  const auto r = runCfplan("validate " + q("fleet.yaml"));
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find(":8:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("fleet"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace cfplan

@@ -1,0 +1,5 @@
+# expect: key=legs[0].orbit.raduis line=5
+cfplan: 1
+start: {position: [0, 0, 0.5]}
+legs:
+  - {id: o, orbit: {center: [1, 0, 1], raduis: 0.5, speed: 0.5}}
