@@ -449,7 +449,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
   const auto t_export = std::chrono::steady_clock::now();
   const PlanOutputs outputs_written =
       writePlanOutputs(plan, mission, o.mission, dir, o.seed.value_or(mission.solver.seed), o.simulate || mission.output.simulate,
-                       {plan.ordering.order, plan.routeW()}, /*planner_flight=*/true);
+                       {plan.ordering.order, plan.routeW(), sceneLegs(mission, plan.legs)}, /*planner_flight=*/true);
   const std::vector<firmware::WriteResult>& written = outputs_written.written;
   const Json& exported_checks = outputs_written.exported_checks;
   const std::optional<std::string>& report_path = outputs_written.report_path;

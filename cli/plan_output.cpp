@@ -161,6 +161,7 @@ PlanOutputs writePlanOutputs(const Plan& plan, const Mission& mission, const std
     in.vehicle = mission.vehicle;
     in.limits = mission.limits;
     in.scene = sceneOf(mission, scene.order, scene.route_W);
+    if (!scene.legs.empty()) in.scene.legs = scene.legs;  // with their certified bounds
     std::optional<geometry::CollisionWorld> world;
     if (!mission.obstacles.empty()) world = geometry::CollisionWorld::fromMission(mission);
     std::vector<double> blob_starts;

@@ -13,6 +13,7 @@
 #include "export/trajectory_io.hpp"
 #include "planner/plan.hpp"
 #include "sim/simulator.hpp"
+#include "report/report.hpp"
 
 namespace cfplan::cli {
 
@@ -42,6 +43,7 @@ struct PlanOutputs {
 struct PlanReportScene {
   std::vector<std::size_t> order;        ///< waypoint indices in flight order
   std::vector<Eigen::Vector3d> route_W;  ///< polyline drawn with the flight
+  std::vector<report::SceneLeg> legs;    ///< the legs' exact curves
 };
 
 /// File stem from the mission name: ASCII letters, digits, '-', '_' and '.', never a leading

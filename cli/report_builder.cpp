@@ -7,8 +7,24 @@
 #include "core/error.hpp"
 #include "geometry/clearance.hpp"
 #include "geometry/mesh.hpp"
+#include "planner/shapes.hpp"
 
 namespace cfplan::cli {
+
+std::vector<report::SceneLeg> sceneLegs(const Mission& m, const std::vector<planner::PlannedLeg>& legs) {
+  std::vector<report::SceneLeg> out;
+  for (const planner::PlannedLeg& l : legs) {
+    const Leg& leg = m.legs.at(l.leg);
+    report::SceneLeg s{leg.id, legKindName(leg.shape), {}, l.deviation_bound_m};
+    const planner::LegTiming timing{l.ramp_s, l.reversed};
+    const double d = planner::legDuration_s(leg.shape, timing);
+    // 20 points a second, 50 to 2000: smooth at the report's scale.
+    const int n = std::clamp(static_cast<int>(d * 20), 50, 2000);
+    for (int k = 0; k <= n; ++k) s.exact_W.push_back(planner::legState(leg.shape, timing, d * k / n).position_W);
+    out.push_back(std::move(s));
+  }
+  return out;
+}
 
 report::Scene sceneOf(const Mission& m, const std::vector<std::size_t>& order, const std::vector<Eigen::Vector3d>& route_W) {
   report::Scene s;
@@ -19,8 +35,17 @@ report::Scene sceneOf(const Mission& m, const std::vector<std::size_t>& order, c
   for (const Waypoint& w : m.waypoints) s.waypoints.push_back({w.id, w.position_W, w.priority});
   for (std::size_t i : order) {
     if (i < m.waypoints.size()) s.order.push_back(m.waypoints[i].id);
+    else if (i - m.waypoints.size() < m.legs.size()) s.order.push_back(m.legs[i - m.waypoints.size()].id);
   }
   s.route_W = route_W;
+  // A leg's path is the same whichever way, ramps or time scale it is flown.
+  for (const Leg& leg : m.legs) {
+    report::SceneLeg l{leg.id, legKindName(leg.shape), {}, 0.0};
+    const double d = planner::shapeDuration_s(leg.shape);
+    const int n = std::clamp(static_cast<int>(d * 20), 50, 2000);
+    for (int k = 0; k <= n; ++k) l.exact_W.push_back(planner::shapeState(leg.shape, d * k / n).position_W);
+    s.legs.push_back(std::move(l));
+  }
   for (const Obstacle& o : m.obstacles) {
     report::SceneObstacle d;
     d.id = o.id;

@@ -11,6 +11,7 @@
 #include "core/trajectory.hpp"
 #include "export/json_trajectory.hpp"
 #include "geometry/world.hpp"
+#include "planner/plan.hpp"
 #include "report/report.hpp"
 
 namespace cfplan::cli {
@@ -19,6 +20,9 @@ namespace cfplan::cli {
 /// when a plan gives them.
 report::Scene sceneOf(const Mission& mission, const std::vector<std::size_t>& order = {},
                       const std::vector<Eigen::Vector3d>& route_W = {});
+
+/// The exact curves of a plan's legs, sampled where they are flown (reversed or not).
+std::vector<report::SceneLeg> sceneLegs(const Mission& mission, const std::vector<planner::PlannedLeg>& legs);
 
 /// One drawn trajectory: its cfplan JSON object, its checks, the clearance profile and the
 /// nearest point when `world` has obstacles, and the hand-over times of a blob sequence.

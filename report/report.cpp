@@ -416,6 +416,13 @@ Json sceneJson(const Scene& s) {
   Json route = Json::array();
   for (const auto& p : s.route_W) route.push_back(vec(p));
   m["route"] = route;
+  Json legs = Json::array();
+  for (const auto& l : s.legs) {
+    Json exact = Json::array();
+    for (const auto& p : l.exact_W) exact.push_back(vec(p));
+    legs.push_back({{"id", l.id}, {"kind", l.kind}, {"exact", exact}, {"deviation_bound_m", l.deviation_bound_m}});
+  }
+  m["legs"] = legs;
   Json obstacles = Json::array();
   for (const auto& o : s.obstacles) {
     Json j{{"id", o.id}, {"kind", o.kind}};
@@ -496,6 +503,9 @@ Extent sceneExtent(const ReportInput& in) {
   if (s.start_W) e.grow(*s.start_W);
   if (s.finish_W) e.grow(*s.finish_W);
   for (const auto& p : s.route_W) e.grow(p);
+  for (const auto& l : s.legs) {
+    for (const auto& p : l.exact_W) e.grow(p);
+  }
   for (const auto& item : in.items) {
     const double T = item.trajectory.duration_s();
     for (int k = 0; k <= 400 && !item.trajectory.empty(); ++k) e.grow(item.trajectory.state(T * k / 400).position_W);
@@ -693,6 +703,7 @@ namespace {
 const char* const kObstacleColour = "#9E9E9E";
 const char* const kRouteColour = "#888888";
 const char* const kFlownColour = "#333333";
+const char* const kLegColour = "#AA4499";  // the exact curves of legs (dashed in the SVG)
 
 std::string legendHtml(const ReportInput& in) {
   std::ostringstream o;
@@ -711,6 +722,7 @@ std::string legendHtml(const ReportInput& in) {
   if (!in.scene.obstacles.empty()) lineEntry("obstacle", kObstacleColour, "obstacle");
   if (in.scene.workspace) lineEntry("workspace", "#888888", "workspace (box), floor grid");
   if (in.scene.route_W.size() > 1) lineEntry("route", kRouteColour, "collision-free route");
+  if (!in.scene.legs.empty()) lineEntry("leg", kLegColour, "legs' exact curves (the flight keeps within their certified bound)");
   if (in.simulation && in.simulation->flown_W.size() > 1) lineEntry("flown", kFlownColour, "simulated flight");
   o << "</ul>\n";
   if (in.items.size() == 1) {
@@ -828,6 +840,7 @@ std::string svgPicture(const ReportInput& in) {
   }
   if (!in.scene.obstacles.empty()) entries.push_back({kObstacleColour, "obstacle", "legend-line", false, true});
   if (in.scene.route_W.size() > 1) entries.push_back({kRouteColour, "collision-free route", "legend-line", true});
+  if (!in.scene.legs.empty()) entries.push_back({kLegColour, "legs' exact curves", "legend-line", true});
   if (in.simulation && in.simulation->flown_W.size() > 1) entries.push_back({kFlownColour, "simulated flight", "legend-line", true});
   if (in.items.size() > 1) {
     for (std::size_t i = 0; i < in.items.size(); ++i) entries.push_back({trajectoryColour(i), in.items[i].label + ": " + in.items[i].status, "legend-file", true});
@@ -914,6 +927,13 @@ std::string svgPicture(const ReportInput& in) {
       o << "<polyline fill=\"none\" stroke=\"" << kRouteColour << "\" stroke-dasharray=\"3 3\" points=\"";
       for (const auto& p : in.scene.route_W) o << num(P(p).first) << "," << num(P(p).second) << " ";
       o << "\"><title>collision-free route</title></polyline>\n";
+    }
+    for (const auto& leg : in.scene.legs) {
+      o << "<polyline class=\"leg-exact\" fill=\"none\" stroke=\"" << kLegColour << "\" stroke-width=\"2.4\" stroke-dasharray=\"6 3\" points=\"";
+      for (const auto& p : leg.exact_W) o << num(P(p).first) << "," << num(P(p).second) << " ";
+      o << "\"><title>leg " << escapeXml(leg.id) << " (" << escapeXml(leg.kind) << "), exact";
+      if (leg.deviation_bound_m > 0) o << "; the flight keeps within " << num(leg.deviation_bound_m * 1000) << " mm";
+      o << "</title></polyline>\n";
     }
     for (std::size_t i = 0; i < in.items.size(); ++i) {
       const Trajectory& tr = in.items[i].trajectory;

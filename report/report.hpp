@@ -41,6 +41,14 @@ struct SceneWaypoint {
   int priority = 1;
 };
 
+/// A leg's exact curve (a mission's shape flown as given), drawn beside its fitted pieces.
+struct SceneLeg {
+  std::string id;
+  std::string kind;                      ///< "orbit", "line", ...
+  std::vector<Eigen::Vector3d> exact_W;  ///< the exact curve, sampled
+  double deviation_bound_m = 0.0;        ///< certified distance of the flight from it
+};
+
 /// The mission around the trajectories (all optional: a plot of bare files has none).
 struct Scene {
   std::string mission_name;
@@ -50,6 +58,7 @@ struct Scene {
   std::vector<SceneObstacle> obstacles;
   std::vector<std::string> order;       ///< waypoint ids in flight order
   std::vector<Eigen::Vector3d> route_W;  ///< the collision-free route polyline
+  std::vector<SceneLeg> legs;
 };
 
 /// A point to mark in the scene: the minimum clearance, a violation's witness.

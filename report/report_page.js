@@ -250,6 +250,9 @@
   if (m.start) dot(m.start, colourOf("start"), 1.2 * dotSize, layer("waypoints"), "start", "cube");
   if (m.finish) dot(m.finish, colourOf("finish"), 1.2 * dotSize, layer("waypoints"), "finish", "cube");
   if (m.route && m.route.length > 1) line(m.route, 0x888888, layer("route"));
+  (m.legs || []).forEach(function (l) {
+    if (l.exact && l.exact.length > 1) line(l.exact, 0xAA4499, layer("legs"));
+  });
 
   // One trajectory is coloured by speed (a fraction of the velocity limit, the colour bar
   // in the legend); several (a fleet, a batch) each in the colour the legend names.
