@@ -546,7 +546,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
     std::ostringstream s;
     s << leg.id << " (" << legKindName(leg.shape) << (l.reversed ? ", reversed" : "") << "): " << l.trajectory.size() << " pieces, "
       << fmt(l.trajectory.duration_s()) << " s from t = " << fmt(l.start_time_s) << " s, within " << fmt(l.deviation_bound_m * 1000)
-      << " mm of the exact curve (certified)" << (l.time_scale > 1.0 ? ", slowed " + fmt(l.time_scale) + "x to the limits" : "");
+      << " mm of the exact curve (certified)" << (l.time_scale > 1.0 ? ", flown " + fmt(l.time_scale) + "x slower than given" : "");
     out << "\n" << wrapText("  leg        ", s.str());
   }
   out << "\n  route      " << fmt(plan.ordering.length_m) << " m" << (mission.obstacles.empty() ? "" : " (around the obstacles)") << "\n";

@@ -33,6 +33,10 @@ constexpr double kMaxSlowdown = 50.0;
 // Ramps tried for a leg whose firmware tables break a limit: each this much longer.
 constexpr int kRampAttempts = 4;
 constexpr double kRampGrowth = 1.6;
+// Rounds of slowing the parts whose firmware tables break a limit at their joins.
+constexpr int kTableRounds = 8;
+constexpr double kTableStretch = 1.25;
+constexpr double kJoinSlack_s = 0.02;
 
 std::string legName(const Mission& m, std::size_t i) {
   return m.file + ": legs[" + std::to_string(i) + "] '" + m.legs[i].id + "' (" + legKindName(m.legs[i].shape) + ")";
@@ -378,7 +382,12 @@ Plan planMissionWithLegs(const Mission& mission, const PlanOptions& options) {
   }
 
   // Each transition on its own, then the flight: transition, leg, transition, ...
-  std::vector<Segment> segments;
+  struct Part {
+    Trajectory trajectory;
+    std::optional<std::size_t> leg;  // index into plan.legs
+    double time_scale = 1.0;         // applied after planning (the tables' joins)
+  };
+  std::vector<Part> flight;
   std::vector<std::string> names;
   for (std::size_t k = 0; k < parts.size(); ++k) {
     Planned& p = parts[k];
@@ -391,7 +400,7 @@ Plan planMissionWithLegs(const Mission& mission, const PlanOptions& options) {
                             " transition " + std::to_string(k + 1) + " (to " + (k < leg_after.size() ? "leg '" + mission.legs[leg_after[k]].id + "'" : "the finish") +
                             ") was found within the budget: " + failedChecks(own.report));
       }
-      appendContinuingYaw(segments, o.trajectory);
+      flight.push_back({o.trajectory, std::nullopt});
       names.push_back(o.optimiser);
       plan.optimised.repair_rounds += o.repair_rounds;
       plan.optimised.knots.handover_stops += o.knots.handover_stops;
@@ -400,11 +409,8 @@ Plan planMissionWithLegs(const Mission& mission, const PlanOptions& options) {
       plan.optimised.time_scale = std::max(plan.optimised.time_scale, o.time_scale);
     }
     if (k < leg_after.size()) {
-      PlannedLeg& leg = plan.legs[leg_after[k]];
-      double t = 0.0;
-      for (const Segment& s : segments) t += s.duration_s;
-      leg.start_time_s = t;
-      appendContinuingYaw(segments, leg.trajectory);
+      const PlannedLeg& leg = plan.legs[leg_after[k]];
+      flight.push_back({leg.trajectory, leg_after[k]});
       for (bool exit : {false, true}) {
         solvers::Knot knot;
         knot.position_W = legEnd(leg, exit).position_W;
@@ -413,7 +419,48 @@ Plan planMissionWithLegs(const Mission& mission, const PlanOptions& options) {
       }
     }
   }
-  plan.optimised.trajectory = Trajectory(std::move(segments));
+  auto assemble = [&] {
+    std::vector<Segment> segments;
+    double t = 0.0;
+    for (const Part& part : flight) {
+      const Trajectory piece = part.time_scale == 1.0 ? part.trajectory : part.trajectory.stretched(part.time_scale);
+      if (part.leg) plan.legs[*part.leg].start_time_s = t;
+      appendContinuingYaw(segments, piece);
+      t += piece.duration_s();
+    }
+    return Trajectory(std::move(segments));
+  };
+  // The parts were certified alone, where their first and last joins are no joins: the
+  // tables round a short end piece (a quick turn on the spot, a ramp) so that its end is no
+  // longer at rest, which breaks the continuity of the whole. Every part begins and ends at
+  // rest, so a part may be slowed alone: the part holding each failure is, until the
+  // tables certify (or the rounds run out: the certificate below then says why).
+  plan.optimised.trajectory = assemble();
+  for (int round = 0; round < kTableRounds; ++round) {
+    std::vector<double> failures;
+    try {
+      failures = firmwareFailureTimes(plan.optimised.trajectory, mission);
+    } catch (const InputError&) {
+      break;  // a format cannot hold the flight: the export says why
+    }
+    if (failures.empty()) break;
+    double t = 0.0;
+    for (Part& part : flight) {
+      const double d = part.trajectory.duration_s() * part.time_scale;
+      // Failure times are the tables' (compressed durations are whole milliseconds): a
+      // failure that near a join may be either part's.
+      const bool holds = std::any_of(failures.begin(), failures.end(), [&](double f) { return f >= t - kJoinSlack_s && f <= t + d + kJoinSlack_s; });
+      if (holds) part.time_scale *= kTableStretch;
+      t += d;
+    }
+    plan.optimised.trajectory = assemble();
+  }
+  for (const Part& part : flight) {
+    if (!part.leg || part.time_scale == 1.0) continue;
+    PlannedLeg& leg = plan.legs[*part.leg];
+    leg.time_scale *= part.time_scale;
+    leg.trajectory = leg.trajectory.stretched(part.time_scale);
+  }
   std::sort(names.begin(), names.end());
   names.erase(std::unique(names.begin(), names.end()), names.end());
   std::string optimiser;
