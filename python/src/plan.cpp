@@ -176,6 +176,24 @@ void bindPlan(py::module_& m) {
         for (std::size_t node : p.plan.ordering.order) ids.push_back(planner::nodeId(p.mission, node));
         return ids;
       }, "waypoint and leg ids in flight order")
+      .def_property_readonly("legs", [](const PlanHandle& p) {
+        py::list out;
+        for (const planner::PlannedLeg& l : p.plan.legs) {
+          const Leg& leg = p.mission.legs[l.leg];
+          py::dict d;
+          d["id"] = leg.id;
+          d["kind"] = legKindName(leg.shape);
+          d["reversed"] = l.reversed;
+          d["start_time_s"] = l.start_time_s;
+          d["duration_s"] = l.trajectory.duration_s();
+          d["pieces"] = l.trajectory.size();
+          d["time_scale"] = l.time_scale;
+          d["deviation_bound_m"] = l.deviation_bound_m;
+          d["yaw_deviation_bound_rad"] = l.yaw_deviation_bound_rad;
+          out.append(d);
+        }
+        return out;
+      }, "the mission's legs as flown (as `solve --json`'s legs), in mission order")
       .def_property_readonly("certificate", [](const PlanHandle& p) { return CertificateView{p.plan.certificate}; })
       .def_property_readonly("feasible", [](const PlanHandle& p) { return p.plan.certificate.report.feasible(); })
       .def_property_readonly("warnings", [](const PlanHandle& p) { return p.plan.warnings; })

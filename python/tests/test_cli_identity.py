@@ -29,6 +29,10 @@ def test_order_and_figures_are_the_cli_s(both):
     assert plan.warnings == cli.json["warnings"]
     assert plan.exported_checks == cli.json["exported_checks"]
     assert plan.feasible is True and cli.json["feasible"] is True
+    # Legs (missions/shelf_scan.yaml): the same legs, flown where the CLI says.
+    for mine, theirs in zip(plan.legs, cli.json["legs"], strict=True):
+        for key in ("id", "kind", "reversed", "start_time_s", "duration_s", "pieces", "time_scale", "deviation_bound_m"):
+            assert mine[key] == theirs[key], key
     if cli.json["min_clearance_m"] is None:
         assert plan.certificate.min_clearance_m is None
     else:
