@@ -159,6 +159,10 @@ PROBE = r"""
       out.hoverProfile = { shown: !tip.hidden, text: tip.textContent, t: Number(readout.getAttribute("data-t")), slider: Number(slider.value) };
     }
     out.scale = api.scale ? api.scale() : null;
+    // The legs' exact curves: the lines of the 3-D "legs" layer, and the legend's entry.
+    var legs = api.layers && api.layers.legs;
+    out.legLines = legs ? legs.children.map(function (l) { return l.geometry.attributes.position.count; }) : [];
+    out.legLegend = all('#legend .legend-line[data-meaning="leg"]').length;
   } catch (e) { out.error = String(e) + " " + e.stack; }
   document.body.setAttribute("data-probe", JSON.stringify(out));
 })();
@@ -457,7 +461,16 @@ def main():
         check_pictures(browser, batch, ("violation", "position"), files=[(fast, "infeasible"), (csv, "infeasible")])
         data = json.loads(re.search(r'id="cfplan-data">(.*?)</script>', open(batch).read(), re.S).group(1))
         expect(data["trajectories"][0]["status"] == "infeasible", "the batch report does not put the failing file first")
-        # 4. static SVGs for READMEs: one file with its mission, then a batch of two
+        # 4. a mission with legs: the exact curve of each drawn in 3-D, named in the legend
+        r = run([cfplan, "solve", "--quiet", os.path.join(source, "missions", "shelf_scan.yaml"), "-o", os.path.join(work, "legs")])
+        expect(r.returncode == 0, "solve shelf_scan failed: " + r.stderr)
+        legs_html = os.path.join(work, "legs", "shelf_scan.report.html")
+        legs_json = json.load(open(os.path.join(work, "legs", "shelf_scan.json")))
+        check_page(browser, legs_html, [legs_json["pieces"]])
+        out = probe(browser, legs_html)
+        expect(len(out["legLines"]) == 2 and min(out["legLines"]) >= 50, f"legs: exact curves drawn {out['legLines']}, expected 2 of >= 50 points")
+        expect(out["legLegend"] == 1, "legs: no legend entry for the exact curves")
+        # 5. static SVGs for READMEs: one file with its mission, then a batch of two
         svg = os.path.join(work, "figure8.svg")
         mission8 = os.path.join(source, "missions", "figure8.yaml")
         r = run([cfplan, "plot", "--mission", mission8, csv, "-o", svg])
