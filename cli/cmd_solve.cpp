@@ -416,6 +416,27 @@ int runFleetSolve(Mission mission, const SolveOptions& o, const GlobalOptions& g
   return 0;
 }
 
+// The certificate is about the planned curve; a flown drone lags it (rotor drag: 2 to 5 cm
+// on the bundled missions), so with 5 cm of clearance it can touch what the plan clears.
+// Where the simulated flight does not track, or comes nearer an obstacle than the
+// clearance, the whole flight is slowed and certified again, up to kFlownRounds times.
+constexpr double kFlownSlowdown = 1.3;
+constexpr int kFlownRounds = 3;
+void keepFlownClearance(Plan& plan, const Mission& mission) {
+  for (int round = 0; round < kFlownRounds; ++round) {
+    const PlanSimulation s = simulatePlan(plan, mission, false);
+    const bool close = s.result.min_clearance_m && *s.result.min_clearance_m < mission.clearance_m;
+    if (s.result.status == sim::FlightStatus::kTracked && !close) return;
+    std::ostringstream w;
+    w << std::setprecision(4) << mission.file << ": the simulated flight (mellinger, " << s.table << ") ";
+    if (s.result.status != sim::FlightStatus::kTracked) w << "was " << sim::flightStatusName(s.result.status) << " (" << s.result.message << ")";
+    else w << "came " << *s.result.min_clearance_m << " m from an obstacle, nearer than the clearance of " << mission.clearance_m << " m";
+    w << ": flown " << kFlownSlowdown << " times slower and certified again";
+    plan = planner::slowedPlan(plan, mission, kFlownSlowdown);
+    plan.warnings.push_back(w.str());
+  }
+}
+
 int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, std::ostream& err) {
   const auto t0 = std::chrono::steady_clock::now();
   // The mission's warnings (a yaw in degrees, a mesh in millimetres) are said here too, not
@@ -442,6 +463,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
   Plan plan = planner::planMission(mission, plan_options);
   if (progress) err << "\r\033[K" << std::flush;
   refuseUnexportableDuration(mission, plan.trajectory());
+  if (o.simulate || mission.output.simulate) keepFlownClearance(plan, mission);
   if (!g.json && !g.quiet) {
     for (const auto& warning : plan.warnings) err << warningText(warning);
   }
@@ -580,7 +602,10 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
   if (plan.certificate.min_clearance_m) {
     out << "\n"
         << wrapText("  clearance  ", fmt(*plan.certificate.min_clearance_m) + " m from the vehicle's surface to " + plan.certificate.min_clearance_obstacle +
-                                         " at t = " + fmt(plan.certificate.min_clearance_time_s) + " s (required " + fmt(mission.clearance_m) + " m, certified)");
+                                         " at t = " + fmt(plan.certificate.min_clearance_time_s) + " s (required " + fmt(mission.clearance_m) + " m, certified)" +
+                                         (simulation && simulation->result.min_clearance_m
+                                              ? "; flown " + fmt(*simulation->result.min_clearance_m) + " m (simulated)"
+                                              : std::string()));
   }
   std::vector<std::string> files;
   for (const auto& r : written) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "core/error.hpp"
 #include "planner/knots.hpp"
@@ -99,6 +100,26 @@ Plan planMission(const Mission& mission, const PlanOptions& options) {
   plan.times.trajectory_s += since(t0);
   plan.times.total_s = since(t_total);
   return plan;
+}
+
+Plan slowedPlan(const Plan& plan, const Mission& mission, double scale) {
+  if (!(scale > 1.0) || !std::isfinite(scale)) throw LogicError("slowedPlan: the scale must be above 1");
+  Plan slow = plan;
+  slow.optimised.trajectory = plan.trajectory().stretched(scale);
+  slow.optimised.time_scale *= scale;
+  slow.compressed_flight.reset();
+  for (PlannedLeg& leg : slow.legs) {
+    leg.start_time_s *= scale;
+    leg.time_scale *= scale;
+    leg.trajectory = leg.trajectory.stretched(scale);
+  }
+  MissionWorld world;
+  if (!mission.obstacles.empty()) world.world = geometry::CollisionWorld::fromMission(mission);
+  slow.certificate = certifyPlan(mission, slow.optimised.trajectory, world);
+  if (!slow.certificate.report.feasible()) {
+    throw PlanningError(mission.file + ": the flight " + std::to_string(scale) + " times slower is not certified: " + failedChecks(slow.certificate.report));
+  }
+  return slow;
 }
 
 }  // namespace cfplan::planner

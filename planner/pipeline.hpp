@@ -11,4 +11,9 @@ namespace cfplan::planner {
 /// feasible trajectory is found within the budget, naming the limits that failed.
 Plan planMission(const Mission& mission, const PlanOptions& options);
 
+/// The same flight `scale` (> 1) times slower, certified again: the same path, every
+/// speed divided by `scale` (what solve --simulate does when the flown path comes too close).
+/// The compressed table's own flight is dropped (the slowed flight serves every format).
+Plan slowedPlan(const Plan& plan, const Mission& mission, double scale);
+
 }  // namespace cfplan::planner

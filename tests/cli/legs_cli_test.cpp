@@ -113,5 +113,42 @@ legs:
   EXPECT_NE(r.err.find("fleet"), std::string::npos) << r.err;
 }
 
+// Issue 27.4: the planned orbit keeps the clearance from the pillar, but the flown drone
+// (Mellinger, rotor drag) cuts inside it; solve --simulate slows the flight until the
+// simulated path keeps the clearance too, and says so.
+TEST_F(LegsCli, SolveSimulateSlowsAFlightWhoseFlownPathComesTooClose) {
+  write("tight.yaml", R"(cfplan: 1
+limits: {velocity: 1.0, acceleration: 3.0}
+workspace: {min: [-3, -3, 0], max: [3, 3, 3]}
+start: {position: [0, -2, 0.3]}
+legs:
+  - {id: orbit, orbit: {center: [0, 0, 1.2], radius: 0.33, turns: 2, speed: 0.95, yaw: facing_center}}
+obstacles:
+  - {id: pillar, cylinder: {center: [0, 0, 1.5], radius: 0.2, height: 3}}
+output: {formats: [poly4d, json]}
+)");
+  const auto plain = runCfplan("solve " + q("tight.yaml") + " -o " + q("plain") + " --json");
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  const auto p = nlohmann::json::parse(plain.out);
+  EXPECT_GE(p["min_clearance_m"].get<double>(), 0.05);
+  // Flown as planned, the drone comes nearer than the clearance (what makes this test fail
+  // without the slowdown).
+  const auto flown = runCfplan("simulate " + q("plain/tight.poly4d") + " --mission " + q("tight.yaml") + " --json");
+  const auto f = nlohmann::json::parse(flown.out);
+  const nlohmann::json& figures = f["files"][0];
+  ASSERT_TRUE(figures.contains("min_clearance_m")) << flown.out;
+  EXPECT_LT(figures["min_clearance_m"].get<double>(), 0.05) << flown.out;
+
+  const auto r = runCfplan("solve " + q("tight.yaml") + " -o " + q("out") + " --simulate --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GE(j["simulation"]["min_clearance_m"].get<double>(), 0.05) << j["simulation"];
+  EXPECT_GT(j["duration_s"].get<double>(), p["duration_s"].get<double>());
+  bool said = false;
+  for (const auto& w : j["warnings"]) said = said || w.get<std::string>().find("slower and certified again") != std::string::npos;
+  EXPECT_TRUE(said) << j["warnings"];
+  EXPECT_TRUE(j["feasible"].get<bool>());
+}
+
 }  // namespace
 }  // namespace cfplan
