@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "cli/app.hpp"
+#include "cli/terminal.hpp"
 #include "cli/flight_advice.hpp"
 #include "cli/json_util.hpp"
 #include "cli/limit_option.hpp"
@@ -35,6 +36,7 @@ struct FitOptions {
   double yaw_tolerance_rad = 1e-3;
   std::string formats;
   bool retime = false;
+  double smooth_s = 0.0;
   bool no_report = false;
   bool simulate = false;
   std::string mission;
@@ -83,6 +85,9 @@ int runFit(const FitOptions& o, const GlobalOptions& g, std::ostream& out, std::
   if (!(o.yaw_tolerance_rad >= 1e-6) || !std::isfinite(o.yaw_tolerance_rad)) {
     throw InputError("--yaw-tolerance " + fmt(o.yaw_tolerance_rad) + ": expected at least 1e-6 rad");
   }
+  if (!(o.smooth_s >= 0.0) || !std::isfinite(o.smooth_s) || o.smooth_s > 60.0) {
+    throw InputError("--smooth " + fmt(o.smooth_s) + ": expected a window of 0 (no smoothing) to 60 s");
+  }
   // The vehicle, limits, workspace, obstacles and output settings: a mission's, else the
   // defaults (cf21) with --vehicle and --limit on top, as in check.
   Mission mission;
@@ -117,7 +122,9 @@ int runFit(const FitOptions& o, const GlobalOptions& g, std::ostream& out, std::
   }
 
   const auto t_fit = std::chrono::steady_clock::now();
-  const planner::FitResult fit = planner::fitTimedPoints(points.points, {o.tolerance_m, o.yaw_tolerance_rad});
+  planner::FitOptions fit_options{o.tolerance_m, o.yaw_tolerance_rad};
+  fit_options.smooth_window_s = o.smooth_s;
+  const planner::FitResult fit = planner::fitTimedPoints(points.points, fit_options);
   const double fit_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_fit).count();
   if (fit.yaw_unwrapped) warnings.push_back("yaw wraps at +-pi in the file: unwrapped (the flight turns the short way)");
   if (fit.start_time_s != 0.0) warnings.push_back("the first point is at t = " + fmt(fit.start_time_s, 15) + " s: the flight starts there (t = 0)");
@@ -166,7 +173,7 @@ int runFit(const FitOptions& o, const GlobalOptions& g, std::ostream& out, std::
       const double suggested = std::ceil(50.0 * scatter * 1e4) / 1e4;  // 5 mm for 0.1 mm: it flew on a noisy demo recording
       hint += "; the points scatter " + fmt(scatter * 1e3, 3) + " mm rms about any smooth curve (noise?), and a fit within " +
               fmt(o.tolerance_m * 1e3, 3) + " mm follows it: try --tolerance " + fmt(std::max(suggested, 2.0 * o.tolerance_m), 3) +
-              " or smooth the recording";
+              " or --smooth 0.2 (seconds: fit the smoothed points)";
     }
     throw Error(ExitCode::kInfeasible, o.points + ": the fitted flight (" + std::to_string(fit.trajectory.size()) + " pieces, " +
                                            fmt(plan.optimised.trajectory.duration_s()) + " s) is not certified: " +
@@ -203,6 +210,8 @@ int runFit(const FitOptions& o, const GlobalOptions& g, std::ostream& out, std::
                 {"deviation_bound_m", fit.deviation_bound_m},
                 {"yaw_deviation_bound_rad", fit.yaw_deviation_bound_rad},
                 {"max_point_residual_m", fit.max_point_residual_m},
+                {"rms_point_residual_m", fit.rms_point_residual_m},
+                {"smooth_window_s", o.smooth_s > 0 ? Json(o.smooth_s) : Json(nullptr)},
                 {"point_scatter_rms_m", fit.point_scatter_rms_m},
                 {"feasible", plan.certificate.report.feasible()},
                 {"checks", checks},
@@ -226,8 +235,13 @@ int runFit(const FitOptions& o, const GlobalOptions& g, std::ostream& out, std::
   out << o.points << ": fitted and certified over the whole trajectory\n";
   out << "  points     " << points.points.size() << (points.has_yaw ? " (t, x, y, z, yaw)" : " (t, x, y, z; yaw 0)") << "\n";
   out << "  fit        " << plan.trajectory().size() << " pieces of degree 7 (C3 joins), deviation <= " << fmt(fit.deviation_bound_m * 1e3)
-      << " mm certified against the tolerance " << fmt(o.tolerance_m * 1e3) << " mm";
+      << " mm certified against the tolerance " << fmt(o.tolerance_m * 1e3) << " mm" << (fit.smoothed ? " (from the smoothed points)" : "");
   if (points.has_yaw) out << "; yaw <= " << fmt(fit.yaw_deviation_bound_rad) << " rad";
+  if (fit.smoothed) {
+    out << "\n" << wrapText("  smoothed   ", "over " + fmt(o.smooth_s) + " s: the points lie within " + fmt(fit.max_point_residual_m * 1e3) +
+                                             " mm of the fit (rms " + fmt(fit.rms_point_residual_m * 1e3) + " mm; their scatter " +
+                                             fmt(fit.point_scatter_rms_m * 1e3) + " mm rms)");
+  }
   out << "\n  timing     " << fmt(plan.trajectory().duration_s()) << " s"
       << (o.retime ? " (retimed: timescale " + fmt(time_scale, 3) + " of the given " + fmt(fit.trajectory.duration_s()) + " s)" : " as given") << "\n";
   out << "  peaks      ";
@@ -271,6 +285,10 @@ void setupFit(CLI::App& app, RunState& state, std::ostream& out, std::ostream& e
       ->check(CLI::Validator(checkPositiveNumber, "RAD"));
   cmd->add_option("--formats", o->formats, "comma-separated formats, e.g. poly4d,csv,report (default: output.formats)");
   cmd->add_flag("--retime", o->retime, "keep the path, fly it at the fastest uniform timescale the limits certify");
+  cmd->add_option("--smooth", o->smooth_s,
+                  "noisy recordings: smooth the points over this many seconds first (local cubic), and certify the fit against the "
+                  "smoothed curve; the residuals to the points are reported")
+      ->option_text("SECONDS");
   cmd->add_flag("--no-report", o->no_report, "do not write report.html");
   cmd->add_flag("--simulate", o->simulate, "also fly the result closed loop (Mellinger) and report it");
   cmd->add_option("--mission", o->mission, "take vehicle, limits, workspace, obstacles and output settings from this mission file");

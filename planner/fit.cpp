@@ -179,6 +179,44 @@ Estimates estimateStates(const Samples& s) {
   return e;
 }
 
+// Value and derivatives 1..3 at every point from the least-squares cubic over the points
+// within window_s / 2 of it (tricube weights, so that the estimates change smoothly as
+// points enter and leave the window), centred at the point.
+std::vector<std::array<Vec4, kStates>> smoothedStates(const Samples& s, double window_s) {
+  const std::size_t n = s.t.size();
+  std::vector<std::array<Vec4, kStates>> out(n);
+  const double half = window_s / 2;
+  std::size_t lo = 0, hi = 0;  // the window [lo, hi)
+  for (std::size_t i = 0; i < n; ++i) {
+    // Near the ends the window keeps its length inside the recording (one-sided there).
+    const double from = std::max(s.t.front(), std::min(s.t[i] - half, s.t.back() - window_s));
+    const double to = from + window_s;
+    while (lo < n && s.t[lo] < from * (1 - 1e-12) - 1e-12) ++lo;
+    while (hi < n && s.t[hi] <= to * (1 + 1e-12) + 1e-12) ++hi;
+    const std::size_t m = hi - lo;
+    if (m < 5) {
+      throw InputError("fit: --smooth " + std::to_string(window_s) + " s holds " + std::to_string(m) + " point(s) about t = " +
+                       std::to_string(s.t[i]) + " s, expected at least 5: widen the window");
+    }
+    Eigen::MatrixXd v(static_cast<Eigen::Index>(m), 4);
+    Eigen::MatrixXd y(static_cast<Eigen::Index>(m), kAxisCount);
+    for (std::size_t r = 0; r < m; ++r) {
+      const double dt = s.t[lo + r] - s.t[i], u = std::min(1.0, std::abs(dt) / (half * (1 + 1e-9)));
+      const double w = std::sqrt(std::pow(1 - u * u * u, 3)) + 1e-6;  // sqrt: the rows are weighted
+      const double x = dt / half;  // scaled for conditioning
+      const auto row = static_cast<Eigen::Index>(r);
+      v.row(row) << w, w * x, w * x * x, w * x * x * x;
+      y.row(row) = w * s.value[lo + r].transpose();
+    }
+    const Eigen::MatrixXd c = v.colPivHouseholderQr().solve(y);
+    out[i][0] = c.row(0).transpose();
+    out[i][1] = c.row(1).transpose() / half;
+    out[i][2] = 2 * c.row(2).transpose() / (half * half);
+    out[i][3] = 6 * c.row(3).transpose() / (half * half * half);
+  }
+  return out;
+}
+
 // Bernstein control points of a degree-7 polynomial over [0, h]: b_i = sum_{k<=i} C(i,k)/C(7,k) c_k h^k.
 std::array<double, kN> bernstein(const Polynomial& p, double h) {
   static const auto ratio = [] {
@@ -586,6 +624,18 @@ void searchKnots(const Fitter& fitter, FitResult& result) {
   }
 }
 
+// max and rms |F(t_i) - p_i| over the points as given.
+void pointResiduals(const Samples& s, FitResult& result) {
+  double worst = 0.0, sum = 0.0;
+  for (std::size_t i = 0; i < s.t.size(); ++i) {
+    const double e = (result.trajectory.state(s.t[i]).position_W - s.value[i].head<3>()).norm();
+    worst = std::max(worst, e);
+    sum += e * e;
+  }
+  result.max_point_residual_m = worst;
+  result.rms_point_residual_m = s.t.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(s.t.size()));
+}
+
 }  // namespace
 
 FitResult fitTimedPoints(const std::vector<TimedPoint>& points, const FitOptions& options) {
@@ -614,7 +664,21 @@ FitResult fitTimedPoints(const std::vector<TimedPoint>& points, const FitOptions
     s.t.push_back(p.t_s - result.start_time_s);
     s.value.push_back(Vec4(p.p_W.x(), p.p_W.y(), p.p_W.z(), p.yaw_rad + wrap));
   }
-  searchKnots(Fitter(std::move(s), options), result);
+  if (!(options.smooth_window_s > 0.0)) {
+    searchKnots(Fitter(Samples(s), options), result);
+    pointResiduals(s, result);
+    return result;
+  }
+  if (!std::isfinite(options.smooth_window_s)) throw InputError("fit: the smoothing window must be a finite number of seconds");
+  const double scatter = estimateStates(s).scatter_rms_m;
+  std::vector<std::array<Vec4, kStates>> states = smoothedStates(s, options.smooth_window_s);
+  Samples smooth;
+  smooth.t = s.t;
+  for (const auto& st : states) smooth.value.push_back(st[0]);
+  searchKnots(Fitter(std::move(smooth), states, options), result);
+  result.point_scatter_rms_m = scatter;  // the points', not the smoothed curve's
+  result.smoothed = true;
+  pointResiduals(s, result);
   return result;
 }
 

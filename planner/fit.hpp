@@ -28,6 +28,11 @@ struct FitOptions {
   /// fitCurveSamples only: the fit's states at the first and the last sample are the
   /// samples' own (a leg's rests), not free in the least squares.
   bool keep_end_states = false;
+  /// fitTimedPoints only, > 0: the points are smoothed first (a local least-squares cubic
+  /// over this many seconds about each point gives its value and derivatives 1..3), and the
+  /// fit is certified against the curve through the smoothed points, not the points: for
+  /// noisy recordings, whose own interpolant follows the noise.
+  double smooth_window_s = 0.0;
 };
 
 struct FitResult {
@@ -38,7 +43,9 @@ struct FitResult {
   double start_time_s = 0.0;          ///< the first point's time, subtracted
   double deviation_bound_m = 0.0;     ///< certified: max |F - R| over the whole flight (<= the tolerance)
   double yaw_deviation_bound_rad = 0.0;
-  double max_point_residual_m = 0.0;  ///< max |F(t_i) - p_i| over the points (evaluated)
+  double max_point_residual_m = 0.0;  ///< max |F(t_i) - p_i| over the points as given (evaluated)
+  double rms_point_residual_m = 0.0;  ///< rms of |F(t_i) - p_i| over the points as given
+  bool smoothed = false;              ///< the reference is the smoothed points' curve (smooth_window_s)
   /// The points' scatter about local degree-7 fits (m rms per axis): about the recording's
   /// noise. A fit within a tolerance not well above it follows the noise (and flies it).
   double point_scatter_rms_m = 0.0;
@@ -48,7 +55,8 @@ struct FitResult {
 
 /// Fits `points` (at least 2, strictly increasing times; yaw already in radians). Yaw jumps
 /// larger than pi between consecutive points are unwrapped first (mocap yaw wraps at +-pi).
-/// Deterministic. Throws InputError for fewer than 2 points or non-increasing times.
+/// Deterministic. Throws InputError for fewer than 2 points or non-increasing times, and for
+/// a smoothing window holding fewer than 5 points about some point.
 FitResult fitTimedPoints(const std::vector<TimedPoint>& points, const FitOptions& options = {});
 
 /// One sample of a curve known exactly (a shape): derivatives 0..3 of (x, y, z, yaw) at t_s.

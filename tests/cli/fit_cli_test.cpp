@@ -178,5 +178,34 @@ TEST_F(FitCli, NoisyPointsThatCannotFlyAtTheToleranceGetAHintWithTheirScatter) {
   EXPECT_FALSE(fs::exists(path("out")));
 }
 
+// A noisy recording (0.2 mm rms): at 1 mm the fit follows the noise and is refused with the
+// hint; with --smooth it flies, and the JSON gives the residuals to the points.
+TEST_F(FitCli, SmoothFliesANoisyRecordingThatTheTightFitCannot) {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> noise(0.0, 2e-4);
+  std::ostringstream csv;
+  csv.precision(9);
+  csv << "t,x,y,z\n";
+  for (int i = 0; i <= 1200; ++i) {
+    const double t = i / 100.0, w = 2 * std::numbers::pi / 12.0;
+    csv << t << "," << std::sin(w * t) + noise(rng) << "," << 0.5 * std::sin(2 * w * t) + noise(rng) << "," << 1.0 + noise(rng) << "\n";
+  }
+  write("noisy.csv", csv.str());
+  const auto tight = runCfplan("fit " + q("noisy.csv") + " -o " + q("tight"));
+  EXPECT_EQ(tight.exit_code, 1) << tight.err;
+  EXPECT_NE(tight.err.find("--smooth"), std::string::npos) << tight.err;
+  const auto r = runCfplan("fit " + q("noisy.csv") + " -o " + q("smooth") + " --smooth 0.2 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["feasible"].get<bool>());
+  EXPECT_EQ(j["smooth_window_s"], 0.2);
+  EXPECT_LT(j["pieces"].get<int>(), 8);
+  EXPECT_LT(j["rms_point_residual_m"].get<double>(), 1e-3);
+  EXPECT_GT(j["rms_point_residual_m"].get<double>(), 2e-4);
+  const auto bad = runCfplan("fit " + q("noisy.csv") + " -o " + q("bad") + " --smooth 0.02");
+  EXPECT_EQ(bad.exit_code, 2) << bad.err;  // 3 points in a window
+  EXPECT_NE(bad.err.find("at least 5"), std::string::npos) << bad.err;
+}
+
 }  // namespace
 }  // namespace cfplan

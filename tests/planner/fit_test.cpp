@@ -213,5 +213,51 @@ TEST(Fit, ThePointsScatterEstimatesTheRecordingsNoise) {
   }
 }
 
+// --smooth: a figure-8 recorded at 100 Hz with 0.2 mm of noise per axis. Fitted to the
+// points at 1 mm it follows the noise; fitted to the smoothed points it takes a few pieces,
+// certified against the smoothed curve, and lies near the noise-free curve.
+TEST(Fit, SmoothingANoisyRecordingGivesFewPiecesNearTheTrueCurve) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> noise(0.0, 2e-4);
+  const double period = 12.0, w = 2 * std::numbers::pi / period;
+  auto truth = [&](double t) { return Eigen::Vector3d(std::sin(w * t), 0.5 * std::sin(2 * w * t), 1.0); };
+  std::vector<TimedPoint> points;
+  for (int i = 0; i <= 1200; ++i) {
+    TimedPoint p;
+    p.t_s = i / 100.0;
+    p.p_W = truth(p.t_s) + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+    points.push_back(p);
+  }
+  const FitResult raw = fitTimedPoints(points, {1e-3, 1e-3});
+  FitOptions smooth{1e-3, 1e-3};
+  smooth.smooth_window_s = 0.2;
+  const FitResult f = fitTimedPoints(points, smooth);
+  EXPECT_TRUE(f.smoothed);
+  EXPECT_LE(f.deviation_bound_m, 1e-3);
+  EXPECT_LT(f.trajectory.size(), 8u);
+  EXPECT_GT(raw.trajectory.size(), 5 * f.trajectory.size());  // the unsmoothed fit follows the noise
+  // The residuals to the points: the noise's (sqrt(3) x 0.2 mm rms in 3-D), which a few
+  // pieces cannot follow, plus the fit's own deviation, well below the tolerance.
+  EXPECT_GT(f.rms_point_residual_m, 0.8 * std::sqrt(3.0) * 2e-4);
+  EXPECT_LT(f.rms_point_residual_m, 0.75e-3);
+  EXPECT_NEAR(f.point_scatter_rms_m, 2e-4, 0.5e-4);
+  double worst = 0.0;
+  for (int i = 0; i <= 24000; ++i) {
+    const double t = 12.0 * i / 24000;
+    worst = std::max(worst, (f.trajectory.state(t).position_W - truth(t)).norm());
+  }
+  EXPECT_LT(worst, 1e-3);  // within the tolerance of the noise-free curve
+}
+
+TEST(Fit, ASmoothingWindowOfTooFewPointsIsRefused) {
+  std::vector<TimedPoint> points;
+  for (int i = 0; i <= 100; ++i) points.push_back({i * 0.1, Eigen::Vector3d(i * 0.01, 0, 1), 0.0});
+  FitOptions o;
+  o.smooth_window_s = 0.25;  // 3 points in each window
+  EXPECT_THROW(fitTimedPoints(points, o), InputError);
+  o.smooth_window_s = 0.45;  // 5, one-sided at the ends
+  EXPECT_NO_THROW(fitTimedPoints(points, o));
+}
+
 }  // namespace
 }  // namespace cfplan::planner
