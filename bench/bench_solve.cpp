@@ -7,6 +7,7 @@
 #include <sys/resource.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -26,6 +27,29 @@
 namespace {
 
 using namespace cfplan;
+
+// A lower bound on the flight time of the route (issue 27): a point mass under the speed and
+// acceleration limits, flying each run between the rests the mission requires (start,
+// take-off and landing columns, holds, the ends of legs) along the route's polyline as if
+// it were straight (corners only cost time), with a trapezoidal profile: L / v + v / a, or
+// 2 sqrt(L / a) when the run is too short to reach v. Holds add their time. Rests the
+// planner adds for blob hand-overs are not counted.
+double pointMassBound_s(const planner::Plan& plan, const Mission& m) {
+  const double v = m.limits.velocity_mps, a = m.limits.acceleration_mps2;
+  auto run = [&](double length) { return length >= v * v / a ? length / v + v / a : 2.0 * std::sqrt(length / a); };
+  const auto& knots = plan.optimised.knots.knots;
+  double total = 0.0, length = 0.0;
+  for (std::size_t k = 0; k < knots.size(); ++k) {
+    if (k > 0) length += (knots[k].position_W - knots[k - 1].position_W).norm();
+    total += knots[k].hold_s;
+    const bool required = k + 1 == knots.size() || knots[k].hold_s > 0.0 || (knots[k].rest && knots[k].mission_point);
+    if (k > 0 && required) {
+      total += run(length);
+      length = 0.0;
+    }
+  }
+  return total;
+}
 
 void writeObj(const std::string& path, const geometry::TriangleMesh& mesh) {
   std::ofstream f(path);
@@ -146,8 +170,9 @@ double run(const std::string& path, bool csv_only = false) {
     const planner::Plan plan = planner::planMission(mission, {});
     const auto& t = plan.times;
     const double ratio = plan.trajectory().duration_s() / (plan.ordering.length_m / mission.limits.velocity_mps);
-    std::printf("%-16s %4zu %4zu %8.1f %7.2f %6.3f %6.3f %6.3f %7.3f %6.3f %7.3f  %s\n", mission.name.c_str(),
-                mission.waypoints.size(), plan.trajectory().size(), plan.trajectory().duration_s(), ratio, read_s, t.routes_s,
+    const double bound = plan.trajectory().duration_s() / pointMassBound_s(plan, mission);
+    std::printf("%-16s %4zu %4zu %8.1f %7.2f %6.3f %6.3f %6.3f %6.3f %7.3f %6.3f %7.3f  %s\n", mission.name.c_str(),
+                mission.waypoints.size(), plan.trajectory().size(), plan.trajectory().duration_s(), ratio, bound, read_s, t.routes_s,
                 t.order_s - t.routes_s, t.trajectory_s, t.verify_s, read_s + t.total_s, plan.optimised.optimiser.c_str());
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);  // the process's peak so far: missions run smallest first
@@ -195,9 +220,10 @@ int main(int argc, char** argv) {
     std::filesystem::remove_all(dir);
     return 0;
   }
-  std::printf("%-16s %4s %4s %8s %7s %6s %6s %6s %7s %6s %7s  %s\n", "mission", "wps", "pcs", "flight s", "ratio", "read", "routes",
+  std::printf("%-16s %4s %4s %8s %7s %6s %6s %6s %6s %7s %6s %7s  %s\n", "mission", "wps", "pcs", "flight s", "ratio", "bound", "read", "routes",
               "order", "traj", "verify", "total s", "optimiser");
-  std::printf("(ratio = flight time / (route length / speed limit); holds included in the flight time)\n");
+  std::printf("(ratio = flight time / (route length / speed limit), holds included in the flight time; bound = flight time /\n"
+              " the point-mass bound: each run between required rests flown straight with a trapezoid under v and a)\n");
   const auto dir = std::filesystem::temp_directory_path() / "cfplan-bench-warehouse";
   for (int n : warehouses) run(warehouseMission(dir, n));
   std::filesystem::remove_all(dir);

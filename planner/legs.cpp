@@ -415,6 +415,7 @@ Plan planMissionWithLegs(const Mission& mission, const PlanOptions& options) {
         solvers::Knot knot;
         knot.position_W = legEnd(leg, exit).position_W;
         knot.rest = true;
+        knot.mission_point = true;  // a rest the mission requires
         plan.optimised.knots.knots.push_back(knot);
       }
     }
