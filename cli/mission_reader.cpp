@@ -382,6 +382,38 @@ class Reader {
     }
   }
 
+  // The unique, non-empty id at n["id"]; `ids` maps the ids read so far to where.
+  std::optional<std::string> uniqueId(const YAML::Node& n, const std::string& path, std::map<std::string, std::string>& ids,
+                                      const std::string& missing) {
+    if (!n["id"]) {
+      error(n, child(path, "id"), missing);
+      return std::nullopt;
+    }
+    auto id = string(n["id"], child(path, "id"));
+    if (!id) return std::nullopt;
+    if (id->empty()) {
+      error(n["id"], child(path, "id"), "expected a non-empty id");
+      return std::nullopt;
+    }
+    if (auto [it, fresh] = ids.emplace(*id, path); !fresh) {
+      error(n["id"], child(path, "id"), "duplicate id '" + *id + "' (first used by " + it->second + ")");
+      return std::nullopt;
+    }
+    return id;
+  }
+
+  // n["priority"]: an integer >= 1, 1 when absent.
+  std::optional<int> priorityAt(const YAML::Node& n, const std::string& path) {
+    if (!n["priority"]) return 1;
+    const auto pr = integer(n["priority"], child(path, "priority"));
+    if (!pr) return std::nullopt;
+    if (*pr < 1 || *pr > 1000000) {
+      error(n["priority"], child(path, "priority"), "expected an integer >= 1, got " + n["priority"].Scalar());
+      return std::nullopt;
+    }
+    return static_cast<int>(*pr);
+  }
+
   void waypoints(const YAML::Node& n, Mission& m) {
     if (!n.IsSequence()) {
       error(n, "waypoints", "expected a list of waypoints, got " + describe(n));
@@ -394,7 +426,7 @@ class Reader {
                                 std::to_string(n.size()) + "; split the mission");
       return;
     }
-    std::map<std::string, std::size_t> ids;
+    std::map<std::string, std::string> ids;
     for (std::size_t i = 0; i < n.size(); ++i) {
       const YAML::Node w = n[i];
       const std::string path = index("waypoints", i);
@@ -402,21 +434,7 @@ class Reader {
       Waypoint wp;
       wp.where = at(w);
       bool ok = true;
-      if (!w["id"]) {
-        error(w, child(path, "id"), "missing: every waypoint needs a unique id");
-        ok = false;
-      } else if (auto id = string(w["id"], child(path, "id"))) {
-        wp.id = *id;
-        if (wp.id.empty()) {
-          error(w["id"], child(path, "id"), "expected a non-empty id");
-          ok = false;
-        } else if (auto [it, fresh] = ids.emplace(wp.id, i); !fresh) {
-          error(w["id"], child(path, "id"), "duplicate id '" + wp.id + "' (first used by waypoints[" + std::to_string(it->second) + "])");
-          ok = false;
-        }
-      } else {
-        ok = false;
-      }
+      if (auto id = uniqueId(w, path, ids, "missing: every waypoint needs a unique id")) wp.id = *id; else ok = false;
       if (!w["position"]) {
         error(w, child(path, "position"), "missing: expected [x, y, z] in metres");
         ok = false;
@@ -426,18 +444,7 @@ class Reader {
       } else {
         ok = false;
       }
-      if (w["priority"]) {
-        if (auto pr = integer(w["priority"], child(path, "priority"))) {
-          if (*pr < 1 || *pr > 1000000) {
-            error(w["priority"], child(path, "priority"), "expected an integer >= 1, got " + w["priority"].Scalar());
-            ok = false;
-          } else {
-            wp.priority = static_cast<int>(*pr);
-          }
-        } else {
-          ok = false;
-        }
-      }
+      if (auto pr = priorityAt(w, path)) wp.priority = *pr; else ok = false;
       if (w["yaw"]) {
         if (auto y = number(w["yaw"], child(path, "yaw"))) wp.yaw_rad = radiansOrWarn(w["yaw"], child(path, "yaw"), *y); else ok = false;
       }
@@ -667,29 +674,8 @@ class Reader {
       Leg leg;
       leg.where = at(l);
       bool ok = true;
-      if (!l["id"]) {
-        error(l, child(path, "id"), "missing: every leg needs an id, unique among waypoints and legs");
-        ok = false;
-      } else if (auto id = string(l["id"], child(path, "id"))) {
-        leg.id = *id;
-        if (leg.id.empty()) {
-          error(l["id"], child(path, "id"), "expected a non-empty id");
-          ok = false;
-        } else if (auto [it, fresh] = ids.emplace(leg.id, path); !fresh) {
-          error(l["id"], child(path, "id"), "duplicate id '" + leg.id + "' (first used by " + it->second + ")");
-          ok = false;
-        }
-      } else {
-        ok = false;
-      }
-      if (l["priority"]) {
-        auto pr = integer(l["priority"], child(path, "priority"));
-        if (pr && (*pr < 1 || *pr > 1000000)) {
-          error(l["priority"], child(path, "priority"), "expected an integer >= 1, got " + l["priority"].Scalar());
-          pr.reset();
-        }
-        if (pr) leg.priority = static_cast<int>(*pr); else ok = false;
-      }
+      if (auto id = uniqueId(l, path, ids, "missing: every leg needs an id, unique among waypoints and legs")) leg.id = *id; else ok = false;
+      if (auto pr = priorityAt(l, path)) leg.priority = *pr; else ok = false;
       if (const YAML::Node d = l["direction"]) {
         if (d.IsScalar() && d.Scalar() == "fixed") leg.direction = LegDirection::kFixed;
         else if (d.IsScalar() && d.Scalar() == "either") leg.direction = LegDirection::kEither;

@@ -129,6 +129,25 @@ struct Visitor {
   }
 };
 
+// Samples of a curve at `intervals` equal steps over [0, duration], with derivatives 0..3.
+template <typename StateAt>
+std::vector<CurveSample> curveSamples(double duration, std::size_t intervals, StateAt state_at) {
+  const double step = duration / static_cast<double>(intervals);
+  std::vector<CurveSample> samples;
+  for (std::size_t i = 0; i <= intervals; ++i) {
+    const double t = i == intervals ? duration : step * static_cast<double>(i);
+    const FlatState s = state_at(t);
+    CurveSample c;
+    c.t_s = t;
+    c.derivatives[0] << s.position_W, s.yaw_rad;
+    c.derivatives[1] << s.velocity_W, s.yaw_rate_radps;
+    c.derivatives[2] << s.acceleration_W, s.yaw_acceleration_radps2;
+    c.derivatives[3] << s.jerk_W, s.yaw_jerk_radps3;
+    samples.push_back(c);
+  }
+  return samples;
+}
+
 // Bounds on |x^(8)|, |y^(8)|, |z^(8)| and |yaw^(8)| over the whole shape.
 Eigen::Vector4d eighthDerivativeBounds(const Shape& shape) {
   if (const auto* o = std::get_if<OrbitShape>(&shape)) {
@@ -197,18 +216,7 @@ ShapeFit fitShape(const Shape& shape, const FitOptions& options) {
   const std::size_t intervals = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(duration / h)));
   if (intervals + 1 > kMaxShapeSamples) throw InputError("the shape needs more than 200000 samples at this tolerance");
   h = duration / static_cast<double>(intervals);
-  std::vector<CurveSample> samples;
-  for (std::size_t i = 0; i <= intervals; ++i) {
-    const double t = i == intervals ? duration : h * static_cast<double>(i);
-    const FlatState s = shapeState(shape, t);
-    CurveSample c;
-    c.t_s = t;
-    c.derivatives[0] << s.position_W, s.yaw_rad;
-    c.derivatives[1] << s.velocity_W, s.yaw_rate_radps;
-    c.derivatives[2] << s.acceleration_W, s.yaw_acceleration_radps2;
-    c.derivatives[3] << s.jerk_W, s.yaw_jerk_radps3;
-    samples.push_back(c);
-  }
+  const std::vector<CurveSample> samples = curveSamples(duration, intervals, [&](double t) { return shapeState(shape, t); });
   ShapeFit out;
   const double remainder = m8_position * std::pow(h / 2, 8) / kFactorial8;
   const double yaw_remainder = m8(3) * std::pow(h / 2, 8) / kFactorial8;
@@ -351,18 +359,7 @@ ShapeFit fitLeg(const Shape& shape, const LegTiming& timing, const FitOptions& o
     const std::size_t intervals = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(duration / h)));
     if (intervals + 1 > kMaxShapeSamples) throw InputError("the leg needs more than 200000 samples at this tolerance");
     const double step = duration / static_cast<double>(intervals);
-    std::vector<CurveSample> samples;
-    for (std::size_t i = 0; i <= intervals; ++i) {
-      const double t = i == intervals ? duration : step * static_cast<double>(i);
-      const FlatState s = legState(shape, timing, t);
-      CurveSample c;
-      c.t_s = t;
-      c.derivatives[0] << s.position_W, s.yaw_rad;
-      c.derivatives[1] << s.velocity_W, s.yaw_rate_radps;
-      c.derivatives[2] << s.acceleration_W, s.yaw_acceleration_radps2;
-      c.derivatives[3] << s.jerk_W, s.yaw_jerk_radps3;
-      samples.push_back(c);
-    }
+    const std::vector<CurveSample> samples = curveSamples(duration, intervals, [&](double t) { return legState(shape, timing, t); });
     FitOptions inner = options;
     inner.tolerance_m = options.tolerance_m - share_m;
     inner.yaw_tolerance_rad = options.yaw_tolerance_rad - share_rad;
