@@ -68,9 +68,9 @@ double slowdownToLimits(const Mission& m, const Trajectory& t) {
   if (feasibleApartFromWorkspace(checkLeg(m, t, false))) return 1.0;
   double lo = 1.0, hi = 1.25;
   while (!feasibleApartFromWorkspace(checkLeg(m, t.stretched(hi), false))) {
+    if (hi >= kMaxSlowdown) return 0.0;
     lo = hi;
-    hi *= 2;
-    if (hi > kMaxSlowdown) return 0.0;
+    hi = std::min(2 * hi, kMaxSlowdown);
   }
   while (hi / lo > 1.005) {
     const double mid = std::sqrt(lo * hi);
@@ -214,7 +214,6 @@ void orientLegs(const Mission& m, const std::vector<std::size_t>& order, std::ve
 Mission orderingMission(const Mission& mission) {
   Mission m = mission;
   m.legs.clear();
-  std::vector<std::string> ignored;
   for (const Leg& leg : mission.legs) {
     Waypoint w;
     w.id = leg.id;
