@@ -493,6 +493,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
                       {"start_time_s", l.start_time_s},
                       {"duration_s", l.trajectory.duration_s()},
                       {"pieces", l.trajectory.size()},
+                      {"parts", l.parts},
                       {"time_scale", l.time_scale},
                       {"ramp_s", l.ramp_s * l.time_scale},
                       {"length_m", l.length_m},
@@ -568,7 +569,8 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
     std::ostringstream s;
     s << leg.id << " (" << legKindName(leg.shape) << (l.reversed ? ", reversed" : "") << "): " << l.trajectory.size() << " pieces, "
       << fmt(l.trajectory.duration_s()) << " s from t = " << fmt(l.start_time_s) << " s, within " << fmt(l.deviation_bound_m * 1000)
-      << " mm of the exact curve (certified)" << (l.time_scale > 1.0 ? ", flown " + fmt(l.time_scale) + "x slower than given" : "");
+      << " mm of the exact curve (certified)"
+      << (l.parts > 1 ? ", in " + std::to_string(l.parts) + " parts with rests between (blobs change there)" : "") << (l.time_scale > 1.0 ? ", flown " + fmt(l.time_scale) + "x slower than given" : "");
     out << "\n" << wrapText("  leg        ", s.str());
   }
   out << "\n  route      " << fmt(plan.ordering.length_m) << " m" << (mission.obstacles.empty() ? "" : " (around the obstacles)") << "\n";

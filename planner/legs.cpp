@@ -115,6 +115,46 @@ PlannedLeg fitOneLeg(const Mission& m, std::size_t i, bool reversed, double ramp
   return p;
 }
 
+// A leg longer than a blob region is flown in parts of equal shape time, each from rest to
+// rest (blobs change at rest only): the fewest parts that each fit a region.
+constexpr std::size_t kMaxLegParts = 64;
+void splitIntoParts(const Mission& m, PlannedLeg& leg, std::size_t region_pieces) {
+  const Shape& shape = m.legs[leg.leg].shape;
+  const double whole = shapeDuration_s(shape);
+  for (std::size_t k = 2; k <= kMaxLegParts; ++k) {
+    std::vector<Segment> segments;
+    double bound = 0.0, yaw_bound = 0.0, duration = 0.0;
+    bool fits = true;
+    for (std::size_t j = 0; j < k && fits; ++j) {
+      const std::size_t part = leg.reversed ? k - 1 - j : j;  // reversed: from the shape's end
+      LegTiming timing{leg.ramp_s, leg.reversed, whole * static_cast<double>(part) / static_cast<double>(k),
+                       part + 1 == k ? -1.0 : whole * static_cast<double>(part + 1) / static_cast<double>(k)};
+      ShapeFit f;
+      try {
+        f = fitLeg(shape, timing, {});
+      } catch (const InputError& e) {
+        throw InputError(legName(m, leg.leg) + ": " + e.what());
+      }
+      fits = f.fit.trajectory.size() <= region_pieces;
+      bound = std::max(bound, f.deviation_bound_m);
+      yaw_bound = std::max(yaw_bound, f.yaw_deviation_bound_rad);
+      duration += legDuration_s(shape, timing);
+      for (const Segment& s : f.fit.trajectory.segments()) segments.push_back(s);  // one curve: its yaw continues
+    }
+    if (!fits) continue;
+    const Trajectory t(std::move(segments));
+    leg.trajectory = leg.time_scale == 1.0 ? t : t.stretched(leg.time_scale);
+    leg.deviation_bound_m = bound;
+    leg.yaw_deviation_bound_rad = yaw_bound;
+    leg.exact_duration_s = duration;
+    leg.parts = k;
+    return;
+  }
+  throw PlanningError(legName(m, leg.leg) + ": the flight needs a blob sequence, and even in " + std::to_string(kMaxLegParts) +
+                      " parts the leg does not fit the " + std::to_string(region_pieces) +
+                      " pieces of a blob: shorten the leg, or give output.memory_bytes more room");
+}
+
 // Entry and exit of a planned leg: position and yaw where it starts and ends.
 Pose legEnd(const PlannedLeg& p, bool exit) {
   const FlatState s = p.trajectory.state(exit ? p.trajectory.duration_s() : 0.0);
@@ -273,7 +313,7 @@ std::vector<PlannedLeg> fitMissionLegs(const Mission& m, std::vector<std::string
     }
     if (p.time_scale > 1.0) {
       std::ostringstream s;
-      s.precision(3);
+      s.precision(4);
       s << legName(m, i) << ": flown " << p.time_scale << " times slower than given (peak speed " << shapeBounds(m.legs[i].shape).speed_mps
         << " -> " << shapeBounds(m.legs[i].shape).speed_mps / p.time_scale << " m/s): at the given speed " << failedChecks(*at_speed);
       warnings.push_back(s.str());
@@ -366,14 +406,8 @@ Plan planMissionWithLegs(const Mission& mission, const PlanOptions& options) {
   }
   const auto [region_pieces, whole_pieces] = tablePieceBudget(mission);
   if (settled + leg_pieces > whole_pieces && region_pieces > 0) {
-    for (const PlannedLeg& leg : plan.legs) {
-      if (leg.trajectory.size() > region_pieces) {
-        std::ostringstream s;
-        s << legName(mission, leg.leg) << ": the flight needs a blob sequence, whose blobs hold " << region_pieces
-          << " pieces, and the leg alone takes " << leg.trajectory.size()
-          << " (blobs change at rest only): shorten the leg (fewer turns), or give output.memory_bytes room for the whole flight";
-        throw PlanningError(s.str());
-      }
+    for (PlannedLeg& leg : plan.legs) {
+      if (leg.trajectory.size() > region_pieces) splitIntoParts(mission, leg, region_pieces);
     }
     for (Planned& p : parts) {
       if (!p.empty) p.knots.handover_stops = addHandOverStops(p.knots.knots, region_pieces, 0);

@@ -299,6 +299,18 @@ void requireTiming(const LegTiming& timing) {
   if (!(timing.ramp_s > 0) || !std::isfinite(timing.ramp_s)) throw InputError("leg: the ramp must be a positive number of seconds");
 }
 
+// The part of the shape flown: its start and its length in shape time.
+std::pair<double, double> shapeSpan(const Shape& shape, const LegTiming& timing) {
+  requireTiming(timing);
+  const double whole = shapeDuration_s(shape);
+  const double to = timing.to_s < 0 ? whole : timing.to_s;
+  if (!(timing.from_s >= 0) || !(to > timing.from_s) || !(to <= whole * (1 + 1e-12))) {
+    throw LogicError("leg: the part [" + std::to_string(timing.from_s) + ", " + std::to_string(to) + "] s is not inside the shape's " +
+                     std::to_string(whole) + " s");
+  }
+  return {timing.from_s, std::min(to, whole) - timing.from_s};
+}
+
 // sup |p''| on [0, h] of one polynomial in power form, by the triangle inequality.
 double secondDerivativeBound(const Polynomial& p, double h) {
   double sum = 0.0;
@@ -309,17 +321,16 @@ double secondDerivativeBound(const Polynomial& p, double h) {
 }  // namespace
 
 double legDuration_s(const Shape& shape, const LegTiming& timing) {
-  requireTiming(timing);
-  const double s = shapeDuration_s(shape);
+  const double s = shapeSpan(shape, timing).second;
   return s < timing.ramp_s ? kSmoothstepPeak1 * s : s + timing.ramp_s;
 }
 
 FlatState legState(const Shape& shape, const LegTiming& timing, double t_s) {
-  const double shape_s = shapeDuration_s(shape);
+  const auto [from, shape_s] = shapeSpan(shape, timing);
   const double duration = legDuration_s(shape, timing);
   const double t = timing.reversed ? duration - t_s : t_s;
   const auto [s, s1, s2, s3] = warp(shape_s, timing.ramp_s, t);
-  const FlatState c = shapeState(shape, s);
+  const FlatState c = shapeState(shape, from + s);
   FlatState out;
   out.position_W = c.position_W;
   out.velocity_W = c.velocity_W * s1;
@@ -342,7 +353,7 @@ FlatState legState(const Shape& shape, const LegTiming& timing, double t_s) {
 }
 
 ShapeFit fitLeg(const Shape& shape, const LegTiming& timing, const FitOptions& options) {
-  const double shape_s = shapeDuration_s(shape);
+  const double shape_s = shapeSpan(shape, timing).second;
   const double duration = legDuration_s(shape, timing);
   if (duration > kMaxFlightDuration_s) throw InputError("the leg lasts more than 24 h");
   const ShapeBounds b = shapeBounds(shape);

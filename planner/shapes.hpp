@@ -64,10 +64,14 @@ ShapeBounds shapeBounds(const Shape& shape);
 struct LegTiming {
   double ramp_s = 0.5;    ///< speed from 0 to the shape's over this time (> 0)
   bool reversed = false;  ///< flown from its end to its start (yaw along the flight turned by pi)
+  /// The part of the shape flown, in the shape's own time: [from_s, to_s] (to_s < 0: to
+  /// its end). A long leg is flown in parts, each from rest to rest.
+  double from_s = 0.0;
+  double to_s = -1.0;
 };
 
-/// How long the leg lasts: the shape's duration plus one ramp, or 35/16 of the shape's
-/// duration for a shape shorter than the ramp (then it is one smoothstep, never at speed).
+/// How long the leg lasts: the duration of the shape (or of its part) plus one ramp, or
+/// 35/16 of it when shorter than the ramp (then it is one smoothstep, never at speed).
 double legDuration_s(const Shape& shape, const LegTiming& timing);
 
 /// The leg's exact state at t in [0, legDuration_s] (derivatives 0..3; yaw 0..3).

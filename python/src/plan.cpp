@@ -187,6 +187,7 @@ void bindPlan(py::module_& m) {
           d["start_time_s"] = l.start_time_s;
           d["duration_s"] = l.trajectory.duration_s();
           d["pieces"] = l.trajectory.size();
+          d["parts"] = l.parts;
           d["time_scale"] = l.time_scale;
           d["deviation_bound_m"] = l.deviation_bound_m;
           d["yaw_deviation_bound_rad"] = l.yaw_deviation_bound_rad;

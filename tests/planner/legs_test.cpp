@@ -247,5 +247,39 @@ TEST(Legs, AMissionOfLegsAloneEndingWithALegIsFlown) {
   EXPECT_LT((end.position_W - last.trajectory.state(last.trajectory.duration_s()).position_W).norm(), 1e-9);
 }
 
+// A leg longer than a blob region is flown in parts, at rest between them, so that the blob
+// sequence can change there: every run between rests fits a region, and the parts together
+// keep the exact curve within the bound.
+TEST(Legs, ALegLongerThanABlobIsFlownInPartsWithRestsBetween) {
+  Mission m = legRoom();
+  m.waypoints.resize(1);
+  m.legs = {m.legs[0]};
+  m.legs[0].shape = OrbitShape{{-1, 0, 1.2}, 0.6, 3, 0.5, 0, OrbitYaw::kFacingCenter, 0};
+  m.output.formats = {OutputFormat::kPoly4d};
+  m.output.memory_bytes = 1024;  // 7 poly4d pieces, 3 per region
+  const Plan plan = planMission(m, {});
+  ASSERT_TRUE(plan.certificate.report.feasible());
+  ASSERT_EQ(plan.legs.size(), 1u);
+  const PlannedLeg& leg = plan.legs[0];
+  EXPECT_GT(leg.parts, 1u);
+  EXPECT_LE(leg.deviation_bound_m, 1e-3);
+  // Runs between rests inside the leg hold at most 3 pieces.
+  std::size_t run = 0, longest = 0;
+  for (std::size_t i = 0; i < leg.trajectory.size(); ++i) {
+    ++run;
+    const FlatState end = leg.trajectory.state(leg.trajectory.startTime(i + 1));
+    if (end.velocity_W.norm() + end.acceleration_W.norm() + end.jerk_W.norm() < 1e-6) {
+      longest = std::max(longest, run);
+      run = 0;
+    }
+  }
+  EXPECT_LE(longest, 3u);
+  // On the circle throughout.
+  for (int i = 0; i <= 400; ++i) {
+    const FlatState s = leg.trajectory.state(leg.trajectory.duration_s() * i / 400);
+    EXPECT_NEAR((s.position_W - Eigen::Vector3d(-1, 0, 1.2)).head<2>().norm(), 0.6, 1e-3) << i;
+  }
+}
+
 }  // namespace
 }  // namespace cfplan::planner
