@@ -109,7 +109,8 @@ int runFleetOrder(const Mission& mission, const OrderOptions& o, const GlobalOpt
 int runOrder(const OrderOptions& o, const GlobalOptions& g, std::ostream& out, std::ostream& err) {
   // Legs are ordered as one point each, at the middle of their flight (planner/legs.hpp);
   // which way each is flown is settled by solve.
-  const Mission mission = planner::orderingMission(loadMissionOrThrow(o.mission));
+  const Mission given = loadMissionOrThrow(o.mission);
+  const Mission mission = planner::orderingMission(given);
   if (mission.fleet) return runFleetOrder(mission, o, g, out, err);
   solvers::TspOptions options = solvers::missionOptions(mission);
   if (o.seed) options.seed = *o.seed;
@@ -173,7 +174,9 @@ int runOrder(const OrderOptions& o, const GlobalOptions& g, std::ostream& out, s
     return 0;
   }
   if (g.quiet) return 0;
-  out << o.mission << ": " << s.order.size() << (s.order.size() == 1 ? " waypoint" : " waypoints") << ", finish " << finishModeName(mission.finish.mode)
+  const std::size_t legs = given.legs.size(), points = s.order.size() - legs;
+  out << o.mission << ": " << points << (points == 1 ? " waypoint" : " waypoints")
+      << (legs ? " and " + std::to_string(legs) + (legs == 1 ? " leg" : " legs") : std::string()) << ", finish " << finishModeName(mission.finish.mode)
       << (as_given ? ", order as given" : "") << "\n";
   std::vector<std::string> ids;
   for (std::size_t node : s.order) ids.push_back(id(node));
