@@ -110,6 +110,11 @@ std::optional<double> delayThatSeparates(const std::vector<fleet::FleetMember>& 
 
 int runFleetSolve(Mission mission, const SolveOptions& o, const GlobalOptions& g, std::ostream& out, std::ostream& err) {
   const auto t0 = std::chrono::steady_clock::now();
+  // Legs are allocated as nodes (planner/legs.hpp): the allocation, the ids and the summary
+  // see each as a point with its flight time; each drone then flies its share of waypoints
+  // and legs in the allocation's order.
+  const Mission given = mission;
+  if (!given.legs.empty()) mission = planner::orderingMission(given);
   const FleetSpec& spec = *mission.fleet;
   for (const PadConflict& c : padConflicts(spec)) {
     throw InputError(o.mission + ": fleet: " + c.describe(spec) + "; move the pads apart (or shrink fleet.separation)");
@@ -143,11 +148,18 @@ int runFleetSolve(Mission mission, const SolveOptions& o, const GlobalOptions& g
     DroneFlight d;
     d.id = spec.drones[k].id;
     d.order = allocation.drones[k].order;
-    d.mission = planner::droneMission(mission, allocation, k);
+    planner::PlanOptions drone_options = plan_options;
+    if (given.legs.empty()) {
+      d.mission = planner::droneMission(mission, allocation, k);
+    } else {
+      planner::DroneLegMission share = planner::droneLegMission(given, allocation, k);
+      d.mission = std::move(share.mission);
+      if (!d.mission.legs.empty()) drone_options.order = std::move(share.order);
+    }
     if (!d.order.empty()) {
       say("planning " + d.id);
       try {
-        d.plan = planner::planMission(d.mission, plan_options);
+        d.plan = planner::planMission(d.mission, drone_options);
         refuseUnexportableDuration(d.mission, d.plan->trajectory());
       } catch (const Error& e) {
         throw Error(e.code(), d.id + ": " + e.what());
@@ -215,6 +227,7 @@ int runFleetSolve(Mission mission, const SolveOptions& o, const GlobalOptions& g
   std::vector<std::size_t> all_order;
   for (const DroneFlight& d : drones) all_order.insert(all_order.end(), d.order.begin(), d.order.end());
   in.scene = sceneOf(mission, all_order);
+  if (!given.legs.empty()) in.scene.legs = sceneOf(given).legs;  // the exact curves
   std::optional<geometry::CollisionWorld> collision;
   if (!mission.obstacles.empty()) collision = geometry::CollisionWorld::fromMission(mission);
   std::vector<fleet::SampledFlight> flown_flights;  // with --simulate
@@ -372,7 +385,9 @@ int runFleetSolve(Mission mission, const SolveOptions& o, const GlobalOptions& g
       out << "no waypoint, stays on its pad\n";
       continue;
     }
-    out << d.order.size() << " waypoints, " << fmt(d.plan->trajectory().duration_s()) << " s";
+    const std::size_t legs = d.mission.legs.size(), points = d.order.size() - legs;
+    out << points << (points == 1 ? " waypoint" : " waypoints") << (legs ? " and " + std::to_string(legs) + (legs == 1 ? " leg" : " legs") : std::string())
+        << ", " << fmt(d.plan->trajectory().duration_s()) << " s";
     if (d.start_delay_s > 0) out << ", starts " << fmt(d.start_delay_s) << " s late";
     // Its order (the first ids of a long one: --json has them all) and its certified peaks.
     constexpr std::size_t kIdsShown = 12;

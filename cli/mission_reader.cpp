@@ -1296,9 +1296,7 @@ class Reader {
       waypoints(root["waypoints"], m);
     }
     if (root["legs"] && !root["legs"].IsNull()) legs(root["legs"], m);
-    if (root["legs"] && root["fleet"] && has_legs) {
-      error(root["legs"], "legs", "legs are not supported in fleet missions yet: fly them in a mission of one drone");
-    }
+
     if (root["obstacles"] && !root["obstacles"].IsNull()) obstacles(root["obstacles"], m, triangles);
     if (root["solver"]) solver(root["solver"], m);
     if (root["output"]) output(root["output"], m);

@@ -261,9 +261,36 @@ Mission orderingMission(const Mission& mission) {
     w.where = leg.where;
     const LegTiming timing{legRamp_s(mission, leg), false};
     w.position_W = legState(leg.shape, timing, legDuration_s(leg.shape, timing) / 2).position_W;
+    w.hold_s = legDuration_s(leg.shape, timing);
     m.waypoints.push_back(w);
   }
   return m;
+}
+
+DroneLegMission droneLegMission(const Mission& mission, const Allocation& allocation, std::size_t drone) {
+  DroneLegMission out;
+  out.mission = droneMission(orderingMission(mission), allocation, drone);
+  Mission& m = out.mission;
+  m.waypoints.clear();
+  m.legs.clear();
+  const std::size_t n = mission.waypoints.size();
+  const std::vector<std::size_t>& nodes = allocation.drones.at(drone).order;
+  for (std::size_t node : nodes) {
+    if (node >= n) continue;
+    Waypoint w = mission.waypoints[node];
+    w.drone.clear();
+    m.waypoints.push_back(w);
+  }
+  std::size_t next_waypoint = 0;
+  for (std::size_t node : nodes) {
+    if (node < n) {
+      out.order.push_back(next_waypoint++);
+    } else {
+      out.order.push_back(m.waypoints.size() + m.legs.size());
+      m.legs.push_back(mission.legs.at(node - n));
+    }
+  }
+  return out;
 }
 
 const std::string& nodeId(const Mission& mission, std::size_t node) {
@@ -341,7 +368,12 @@ Plan planMissionWithLegs(const Mission& mission, const PlanOptions& options) {
   plan.warnings.insert(plan.warnings.end(), world.warnings.begin(), world.warnings.end());
   plan.times.routes_s = since(t0);
   say("ordering waypoints and legs");
-  plan.ordering = orderWaypoints(nodes, world, options.seed);
+  if (options.order) {
+    if (options.order->size() != nodes.waypoints.size()) throw LogicError("planMissionWithLegs: the given order does not visit every node once");
+    plan.ordering.order = *options.order;  // a fleet's allocation
+  } else {
+    plan.ordering = orderWaypoints(nodes, world, options.seed);
+  }
   plan.warnings.insert(plan.warnings.end(), plan.ordering.warnings.begin(), plan.ordering.warnings.end());
   orientLegs(mission, plan.ordering.order, plan.legs);
   plan.times.order_s = since(t0);

@@ -14,14 +14,25 @@
 #include <vector>
 
 #include "core/mission.hpp"
+#include "planner/allocate.hpp"
 #include "planner/plan.hpp"
 
 namespace cfplan::planner {
 
 /// The ordering nodes of a mission with legs: its waypoints, then one point per leg (at the
-/// middle of the leg's flight, with the leg's id and priority). Ordering.order indexes this
-/// list: indices >= mission.waypoints.size() are legs.
+/// middle of the leg's flight, with the leg's id and priority, and the leg's duration as
+/// its hold, which a fleet's allocation counts). Ordering.order indexes this list: indices
+/// >= mission.waypoints.size() are legs.
 Mission orderingMission(const Mission& mission);
+
+/// One drone's share of a fleet mission with legs: its mission (its waypoints and legs)
+/// and the allocation's order of them, for PlanOptions::order. `allocation` indexes
+/// orderingMission(mission)'s nodes.
+struct DroneLegMission {
+  Mission mission;
+  std::vector<std::size_t> order;
+};
+DroneLegMission droneLegMission(const Mission& mission, const Allocation& allocation, std::size_t drone);
 
 /// The id of ordering node `node` (a waypoint's or a leg's).
 const std::string& nodeId(const Mission& mission, std::size_t node);

@@ -26,6 +26,9 @@ using ProgressFn = std::function<void(const std::string&)>;
 struct PlanOptions {
   std::optional<std::uint64_t> seed;  ///< overrides solver.seed
   ProgressFn progress;
+  /// With legs: the flight order of the nodes (waypoints 0..N-1, then legs), as a fleet's
+  /// allocation gives it; nothing: ordered by the mission's solver.order.
+  std::optional<std::vector<std::size_t>> order;
 };
 
 struct StageTimes {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numbers>
 
 #include <gtest/gtest.h>
@@ -97,20 +98,42 @@ obstacles:
   EXPECT_FALSE(fs::exists(path("out")));
 }
 
-TEST_F(LegsCli, LegsInAFleetMissionAreRefusedAtTheirLine) {
+// A fleet shares waypoints and legs: each leg is flown by exactly one drone, after its
+// priority-1 points and before the priority-2 one, and the fleet's files pass check --fleet.
+TEST_F(LegsCli, AFleetSharesItsLegsAndEachIsFlownOnce) {
   write("fleet.yaml", R"(cfplan: 1
+name: fleetlegs
+limits: {velocity: 1.0, acceleration: 2.0}
+workspace: {min: [-3, -3, 0], max: [3, 3, 2.5]}
 fleet:
   drones:
-    - {id: cf1, start: {position: [0, 0, 0.3]}}
+    - {id: cf1, start: {position: [-1.0, -2.5, 0.3]}}
+    - {id: cf2, start: {position: [ 1.0, -2.5, 0.3]}}
 waypoints:
-  - {id: a, position: [1, 0, 1]}
+  - {id: a, position: [-2.0, 0.0, 1.0]}
+  - {id: b, position: [ 2.0, 0.0, 1.0]}
+  - {id: c, position: [ 0.0, 2.0, 1.5], priority: 2}
 legs:
-  - {id: o, orbit: {center: [1, 1, 1], radius: 0.5, speed: 0.5}}
+  - {id: orbit-west, orbit: {center: [-1.5, 1.5, 1.2], radius: 0.6, turns: 1, speed: 0.5}}
+  - {id: scan-east, line: {from: [1.0, -1.0, 1.0], to: [2.5, 1.5, 1.0], speed: 0.4}}
+output: {formats: [poly4d, json]}
 )");
-  const auto r = runCfplan("validate " + q("fleet.yaml"));
-  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
-  EXPECT_NE(r.err.find(":8:"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("fleet"), std::string::npos) << r.err;
+  const auto r = runCfplan("solve " + q("fleet.yaml") + " -o " + q("out") + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  std::map<std::string, int> flown;
+  for (const auto& d : j["drones"]) {
+    std::vector<std::string> order = d["order"];
+    for (const auto& id : order) ++flown[id];
+    // Priority 2 ("c") last in its drone's order.
+    const auto c = std::find(order.begin(), order.end(), "c");
+    if (c != order.end()) {
+      EXPECT_EQ(c + 1, order.end()) << d["order"];
+    }
+  }
+  for (const char* id : {"a", "b", "c", "orbit-west", "scan-east"}) EXPECT_EQ(flown[id], 1) << id;
+  const auto c = runCfplan("check --fleet " + q("out/fleetlegs.fleet.json"));
+  EXPECT_EQ(c.exit_code, 0) << c.out << c.err;
 }
 
 // Issue 27.4: the planned orbit keeps the clearance from the pillar, but the flown drone
