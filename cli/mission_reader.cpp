@@ -670,7 +670,7 @@ class Reader {
     for (std::size_t i = 0; i < n.size(); ++i) {
       const YAML::Node l = n[i];
       const std::string path = index("legs", i);
-      if (!checkMapping(l, path, {"id", "priority", "direction", "line", "orbit", "figure8", "sinusoid", "bezier"})) continue;
+      if (!checkMapping(l, path, {"id", "priority", "direction", "drone", "line", "orbit", "figure8", "sinusoid", "bezier"})) continue;
       Leg leg;
       leg.where = at(l);
       bool ok = true;
@@ -1008,10 +1008,13 @@ class Reader {
   void fleet(const YAML::Node& root, Mission& m) {
     const YAML::Node n = root["fleet"];
     if (!n) {
-      const YAML::Node ws = root["waypoints"];
-      for (std::size_t i = 0; ws && ws.IsSequence() && i < ws.size(); ++i) {
-        if (ws[i].IsMap() && ws[i]["drone"]) {
-          error(ws[i]["drone"], child(index("waypoints", i), "drone"), "pins the waypoint to a drone, but the mission has no fleet: section");
+      for (const char* list : {"waypoints", "legs"}) {
+        const YAML::Node ws = root[list];
+        for (std::size_t i = 0; ws && ws.IsSequence() && i < ws.size(); ++i) {
+          if (ws[i].IsMap() && ws[i]["drone"]) {
+            error(ws[i]["drone"], child(index(list, i), "drone"),
+                  std::string("pins the ") + (list[0] == 'w' ? "waypoint" : "leg") + " to a drone, but the mission has no fleet: section");
+          }
         }
       }
       return;
@@ -1109,25 +1112,30 @@ class Reader {
         if (ok) f.drones.push_back(std::move(drone));
       }
     }
-    // Waypoints pinned to a drone.
-    const YAML::Node ws = root["waypoints"];
-    for (std::size_t i = 0; ws && ws.IsSequence() && i < ws.size(); ++i) {
-      const YAML::Node w = ws[i];
-      if (!w.IsMap() || !w["drone"]) continue;
-      const std::string p = child(index("waypoints", i), "drone");
-      const auto id = string(w["drone"], p);
-      if (!id) continue;
-      if (!ids_contain(ds, *id)) {
-        std::vector<std::string> known;
-        for (std::size_t k = 0; ds && ds.IsSequence() && k < ds.size(); ++k) {
-          if (ds[k].IsMap() && ds[k]["id"] && ds[k]["id"].IsScalar()) known.push_back(ds[k]["id"].Scalar());
+    // Waypoints and legs pinned to a drone.
+    for (const char* list : {"waypoints", "legs"}) {
+      const YAML::Node ws = root[list];
+      for (std::size_t i = 0; ws && ws.IsSequence() && i < ws.size(); ++i) {
+        const YAML::Node w = ws[i];
+        if (!w.IsMap() || !w["drone"]) continue;
+        const std::string p = child(index(list, i), "drone");
+        const auto id = string(w["drone"], p);
+        if (!id) continue;
+        if (!ids_contain(ds, *id)) {
+          std::vector<std::string> known;
+          for (std::size_t k = 0; ds && ds.IsSequence() && k < ds.size(); ++k) {
+            if (ds[k].IsMap() && ds[k]["id"] && ds[k]["id"].IsScalar()) known.push_back(ds[k]["id"].Scalar());
+          }
+          error(w["drone"], p, "unknown drone id '" + *id + "'; fleet.drones has " + (known.empty() ? "none" : join(known)));
+          continue;
         }
-        error(w["drone"], p, "unknown drone id '" + *id + "'; fleet.drones has " + (known.empty() ? "none" : join(known)));
-        continue;
-      }
-      if (w["id"] && w["id"].IsScalar()) {
-        for (Waypoint& wp : m.waypoints) {
-          if (wp.id == w["id"].Scalar()) wp.drone = *id;
+        if (w["id"] && w["id"].IsScalar()) {
+          for (Waypoint& wp : m.waypoints) {
+            if (wp.id == w["id"].Scalar()) wp.drone = *id;
+          }
+          for (Leg& leg : m.legs) {
+            if (leg.id == w["id"].Scalar()) leg.drone = *id;
+          }
         }
       }
     }

@@ -83,6 +83,7 @@ struct Leg {
   int priority = 1;
   LegDirection direction = LegDirection::kEither;
   LegShape shape;
+  std::string drone;  ///< fleet missions: pinned to this drone's id; empty = any drone
   SourceLocation where;
 };
 

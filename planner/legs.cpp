@@ -258,6 +258,7 @@ Mission orderingMission(const Mission& mission) {
     Waypoint w;
     w.id = leg.id;
     w.priority = leg.priority;
+    w.drone = leg.drone;
     w.where = leg.where;
     const LegTiming timing{legRamp_s(mission, leg), false};
     w.position_W = legState(leg.shape, timing, legDuration_s(leg.shape, timing) / 2).position_W;

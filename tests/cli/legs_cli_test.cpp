@@ -98,8 +98,8 @@ obstacles:
   EXPECT_FALSE(fs::exists(path("out")));
 }
 
-// A fleet shares waypoints and legs: each leg is flown by exactly one drone, after its
-// priority-1 points and before the priority-2 one, and the fleet's files pass check --fleet.
+// A fleet shares waypoints and legs: each leg is flown by exactly one drone (a pinned one by
+// its drone), before the priority-2 point, and the fleet's files pass check --fleet.
 TEST_F(LegsCli, AFleetSharesItsLegsAndEachIsFlownOnce) {
   write("fleet.yaml", R"(cfplan: 1
 name: fleetlegs
@@ -116,6 +116,7 @@ waypoints:
 legs:
   - {id: orbit-west, orbit: {center: [-1.5, 1.5, 1.2], radius: 0.6, turns: 1, speed: 0.5}}
   - {id: scan-east, line: {from: [1.0, -1.0, 1.0], to: [2.5, 1.5, 1.0], speed: 0.4}}
+  - {id: pinned, drone: cf2, line: {from: [-2.0, -1.5, 1.0], to: [-1.0, -1.5, 1.0], speed: 0.4}}
 output: {formats: [poly4d, json]}
 )");
   const auto r = runCfplan("solve " + q("fleet.yaml") + " -o " + q("out") + " --json");
@@ -131,7 +132,12 @@ output: {formats: [poly4d, json]}
       EXPECT_EQ(c + 1, order.end()) << d["order"];
     }
   }
-  for (const char* id : {"a", "b", "c", "orbit-west", "scan-east"}) EXPECT_EQ(flown[id], 1) << id;
+  for (const char* id : {"a", "b", "c", "orbit-west", "scan-east", "pinned"}) EXPECT_EQ(flown[id], 1) << id;
+  // The pinned leg (at the west end, nearer cf1's pad) is cf2's.
+  for (const auto& d : j["drones"]) {
+    std::vector<std::string> order = d["order"];
+    EXPECT_EQ(std::find(order.begin(), order.end(), "pinned") != order.end(), d["id"] == "cf2") << d;
+  }
   const auto c = runCfplan("check --fleet " + q("out/fleetlegs.fleet.json"));
   EXPECT_EQ(c.exit_code, 0) << c.out << c.err;
 }
