@@ -110,7 +110,6 @@ PlannedLeg fitOneLeg(const Mission& m, std::size_t i, bool reversed, double ramp
   p.yaw_deviation_bound_rad = fit.yaw_deviation_bound_rad;
   p.time_scale = time_scale;
   p.trajectory = time_scale == 1.0 ? fit.fit.trajectory : fit.fit.trajectory.stretched(time_scale);
-  p.exact_duration_s = legDuration_s(leg.shape, {p.ramp_s, reversed});
   p.length_m = pathLength_m(p.trajectory);
   return p;
 }
@@ -123,7 +122,7 @@ void splitIntoParts(const Mission& m, PlannedLeg& leg, std::size_t region_pieces
   const double whole = shapeDuration_s(shape);
   for (std::size_t k = 2; k <= kMaxLegParts; ++k) {
     std::vector<Segment> segments;
-    double bound = 0.0, yaw_bound = 0.0, duration = 0.0;
+    double bound = 0.0, yaw_bound = 0.0;
     bool fits = true;
     for (std::size_t j = 0; j < k && fits; ++j) {
       const std::size_t part = leg.reversed ? k - 1 - j : j;  // reversed: from the shape's end
@@ -138,7 +137,6 @@ void splitIntoParts(const Mission& m, PlannedLeg& leg, std::size_t region_pieces
       fits = f.fit.trajectory.size() <= region_pieces;
       bound = std::max(bound, f.deviation_bound_m);
       yaw_bound = std::max(yaw_bound, f.yaw_deviation_bound_rad);
-      duration += legDuration_s(shape, timing);
       for (const Segment& s : f.fit.trajectory.segments()) segments.push_back(s);  // one curve: its yaw continues
     }
     if (!fits) continue;
@@ -146,7 +144,6 @@ void splitIntoParts(const Mission& m, PlannedLeg& leg, std::size_t region_pieces
     leg.trajectory = leg.time_scale == 1.0 ? t : t.stretched(leg.time_scale);
     leg.deviation_bound_m = bound;
     leg.yaw_deviation_bound_rad = yaw_bound;
-    leg.exact_duration_s = duration;
     leg.parts = k;
     return;
   }

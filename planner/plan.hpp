@@ -102,7 +102,6 @@ struct PlannedLeg {
   double ramp_s = 0.0;            ///< speed ramps at both ends (at time scale 1)
   double deviation_bound_m = 0.0; ///< certified |fit - exact curve| (the same at any time scale)
   double yaw_deviation_bound_rad = 0.0;
-  double exact_duration_s = 0.0;  ///< the exact curve's duration at time scale 1
   double length_m = 0.0;          ///< path length (sampled)
   std::size_t parts = 1;          ///< flown in this many parts, at rest between them (longer than a blob)
   Trajectory trajectory;          ///< the fitted pieces at time_scale, from t = 0
