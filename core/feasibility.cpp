@@ -175,8 +175,9 @@ struct SegmentPolys {
     return {{d[0][2], d[1][2], d[2][2]}, {d[0][3], d[1][3], d[2][3]}, {d[0][4], d[1][4], d[2][4]}, d[3][0], d[3][1], d[3][2]};
   }
 
-  detail::FlatInputs<Interval> at(double t) const {
-    auto value = [&](std::size_t axis, int order) { return Interval(segment.axes[axis].evaluate(t, order)); };
+  // The midpoint of the mean-value form, in plain doubles (the same map at a point).
+  detail::FlatInputs<double> at(double t) const {
+    auto value = [&](std::size_t axis, int order) { return segment.axes[axis].evaluate(t, order); };
     return {{value(0, 2), value(1, 2), value(2, 2)}, {value(0, 3), value(1, 3), value(2, 3)}, {value(0, 4), value(1, 4), value(2, 4)},
             value(3, 0),  value(3, 1),  value(3, 2)};
   }
@@ -200,8 +201,8 @@ struct SegmentPolys {
     auto with = [&](std::size_t axis, std::size_t order) { return IntervalDual(d[axis][order], d[axis][order + 1]); };
     const detail::Vec3<IntervalDual> a{with(0, 2), with(1, 2), with(2, 2)}, j{with(0, 3), with(1, 3), with(2, 3)};
     const detail::Rates<IntervalDual> over = detail::bodyRates(a, j, with(3, 0), with(3, 1), v.heading);
-    const detail::FlatInputs<Interval> m = at(0.5 * (t0 + t1));
-    const detail::Rates<Interval> mid = detail::bodyRates(m.a, m.j, m.yaw, m.yaw_rate, v.heading);
+    const detail::FlatInputs<double> m = at(0.5 * (t0 + t1));
+    const detail::Rates<double> mid = detail::bodyRates(m.a, m.j, m.yaw, m.yaw_rate, v.heading);
     return meanValueRange(mid.omega_z, over.omega_z, t0, t1);
   }
 
@@ -224,7 +225,7 @@ struct SegmentPolys {
       return slot->result;
     }
     const detail::FlatResult<IntervalDual> over = detail::flatness(enclose(t0, t1), v);
-    const detail::FlatResult<Interval> mid = detail::flatness(at(0.5 * (t0 + t1)), v);
+    const detail::FlatResult<double> mid = detail::flatness(at(0.5 * (t0 + t1)), v);
     detail::FlatResult<Interval>& r = slot->result;
     r.c = over.c.v;
     r.x_B = {over.x_B.x.v, over.x_B.y.v, over.x_B.z.v};

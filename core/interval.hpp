@@ -32,8 +32,9 @@ struct Interval {
   friend Interval operator-(const Interval& a, const Interval& b) { return {a.lo - b.hi, a.hi - b.lo}; }
   friend Interval operator-(const Interval& a) { return {-a.hi, -a.lo}; }
   friend Interval operator*(const Interval& a, const Interval& b) {
-    const double p[4] = {a.lo * b.lo, a.lo * b.hi, a.hi * b.lo, a.hi * b.hi};
-    return {*std::min_element(p, p + 4), *std::max_element(p, p + 4)};
+    // Straight-line min and max (no loop): the checker multiplies intervals millions of times.
+    const double p0 = a.lo * b.lo, p1 = a.lo * b.hi, p2 = a.hi * b.lo, p3 = a.hi * b.hi;
+    return {std::min(std::min(p0, p1), std::min(p2, p3)), std::max(std::max(p0, p1), std::max(p2, p3))};
   }
   friend Interval operator/(const Interval& a, const Interval& b) {
     if (b.lo <= 0.0 && b.hi >= 0.0) return entire();  // no bound through a possible zero

@@ -20,15 +20,30 @@ Polynomial Polynomial::fromCoefficients(std::initializer_list<double> ascending)
   return p;
 }
 
+namespace {
+
+// k! / (k - order)! for every order and k <= 7, exact in double: the same factors the loop
+// of products gave, without it (the checker evaluates pieces millions of times).
+constexpr auto kFallingFactorials = [] {
+  std::array<std::array<double, kPolynomialCoefficients>, kPolynomialCoefficients> f{};
+  for (int order = 0; order <= kPolynomialDegree; ++order) {
+    for (int k = order; k <= kPolynomialDegree; ++k) {
+      double factor = 1.0;
+      for (int m = 0; m < order; ++m) factor *= static_cast<double>(k - m);
+      f[static_cast<std::size_t>(order)][static_cast<std::size_t>(k)] = factor;
+    }
+  }
+  return f;
+}();
+
+}  // namespace
+
 double Polynomial::evaluate(double t, int order) const {
   if (order < 0 || order > kPolynomialDegree) return 0.0;
   // Horner on the differentiated coefficients: c[k] * k!/(k-order)! * t^(k-order).
+  const auto& factor = kFallingFactorials[static_cast<std::size_t>(order)];
   double result = 0.0;
-  for (int k = kPolynomialDegree; k >= order; --k) {
-    double factor = 1.0;
-    for (int m = 0; m < order; ++m) factor *= static_cast<double>(k - m);
-    result = result * t + factor * c[static_cast<std::size_t>(k)];
-  }
+  for (int k = kPolynomialDegree; k >= order; --k) result = result * t + factor[static_cast<std::size_t>(k)] * c[static_cast<std::size_t>(k)];
   return result;
 }
 

@@ -72,9 +72,29 @@ const std::vector<std::vector<double>>& reciprocalBinomials() {
   return table;
 }
 
+// The running sums below with the size known at compile time (unrolled): the sizes of
+// the flat outputs' derivatives, which the checker converts most often.
+template <std::size_t N1>
+void toBernsteinFixed(double* q, const double* inverse) {
+  for (std::size_t k = 0; k < N1; ++k) q[k] *= inverse[k];
+  for (std::size_t level = 1; level < N1; ++level) {
+    for (std::size_t i = N1 - 1; i >= level; --i) q[i] += q[i - 1];
+  }
+}
+
 // q <- the Bernstein coefficients (degree n1 - 1, on [0, 1]) of q(u) = sum_k q[k] u^k.
 void toBernstein(double* q, std::size_t n1) {
   const std::size_t n = n1 - 1;
+  switch (n1) {
+    case 2: return toBernsteinFixed<2>(q, reciprocalBinomials()[n].data());
+    case 3: return toBernsteinFixed<3>(q, reciprocalBinomials()[n].data());
+    case 4: return toBernsteinFixed<4>(q, reciprocalBinomials()[n].data());
+    case 5: return toBernsteinFixed<5>(q, reciprocalBinomials()[n].data());
+    case 6: return toBernsteinFixed<6>(q, reciprocalBinomials()[n].data());
+    case 7: return toBernsteinFixed<7>(q, reciprocalBinomials()[n].data());
+    case 8: return toBernsteinFixed<8>(q, reciprocalBinomials()[n].data());
+    default: break;
+  }
   const std::vector<double>* inverse = n < CoefficientList::kCapacity ? &reciprocalBinomials()[n] : nullptr;
   if (inverse == nullptr) {
     double binom = 1.0;  // C(n, k)
@@ -143,20 +163,27 @@ std::optional<Interval> rationalBernsteinRange(const PowerPolynomial& num, const
 }
 
 void bernsteinDerivativeRanges(const Polynomial& p, double t0, double t1, int max_order, Interval* out, int min_order) {
-  constexpr std::size_t n1 = kPolynomialCoefficients;
   const double h = t1 - t0;
-  std::array<double, n1> q = p.c;
+  // The derivatives below min_order are not wanted: differentiate in t first, so that the
+  // Taylor shift (quadratic in the size) works on the shorter polynomial.
+  const int skip = std::clamp(min_order, 0, kPolynomialDegree);
+  const std::size_t n1 = static_cast<std::size_t>(kPolynomialCoefficients - skip);
+  std::array<double, kPolynomialCoefficients> q{};
+  for (std::size_t k = 0; k < n1; ++k) {
+    double factor = 1.0;
+    for (std::size_t m = 1; m <= static_cast<std::size_t>(skip); ++m) factor *= static_cast<double>(k + m);
+    q[k] = factor * p.c[k + static_cast<std::size_t>(skip)];
+  }
   shiftToUnit(q.data(), n1, t0, h);
   // d^d/dt^d p(t0 + h u) = h^-d d^d/du^d q(u): differentiate the u-coefficients in place.
   // (Differences of the Bernstein coefficients would save the conversions but cancel: on
   // short subintervals their rounding, divided by h^d, swamps the fourth derivative.)
-  std::array<double, n1> r{};
-  for (int d = 0; d <= max_order; ++d) {
-    const std::size_t m = n1 - static_cast<std::size_t>(d);  // coefficients left
-    if (d > 0) {
+  std::array<double, kPolynomialCoefficients> r{};
+  for (int d = skip; d <= max_order; ++d) {
+    const std::size_t m = static_cast<std::size_t>(kPolynomialCoefficients - d);  // coefficients left
+    if (d > skip) {
       for (std::size_t k = 0; k < m; ++k) q[k] = q[k + 1] * static_cast<double>(k + 1) / h;
     }
-    if (d < min_order) continue;
     if (m == 1) {
       out[d] = {q[0], q[0]};
       continue;
