@@ -201,9 +201,9 @@ struct SegmentPolys {
     auto with = [&](std::size_t axis, std::size_t order) { return IntervalDual(d[axis][order], d[axis][order + 1]); };
     const detail::Vec3<IntervalDual> a{with(0, 2), with(1, 2), with(2, 2)}, j{with(0, 3), with(1, 3), with(2, 3)};
     const detail::Rates<IntervalDual> over = detail::bodyRates(a, j, with(3, 0), with(3, 1), v.heading);
-    const detail::FlatInputs<double> m = at(0.5 * (t0 + t1));
-    const detail::Rates<double> mid = detail::bodyRates(m.a, m.j, m.yaw, m.yaw_rate, v.heading);
-    return meanValueRange(mid.omega_z, over.omega_z, t0, t1);
+    const double mid = pointAt(0.5 * (t0 + t1), v, false).omega_z;
+    return twoSidedRange(over.omega_z, pointAt(t0, v, false).omega_z, pointAt(t1, v, false).omega_z, t0, t1,
+                         meanValueRange(mid, over.omega_z, t0, t1));
   }
 
   const detail::FlatResult<Interval>& flatness(double t0, double t1, const Vehicle& v, bool centred) const {
@@ -225,7 +225,7 @@ struct SegmentPolys {
       return slot->result;
     }
     const detail::FlatResult<IntervalDual> over = detail::flatness(enclose(t0, t1), v);
-    const detail::FlatResult<double> mid = detail::flatness(at(0.5 * (t0 + t1)), v);
+    const PointValues mid = pointAt(0.5 * (t0 + t1), v, true), start = pointAt(t0, v, true), end = pointAt(t1, v, true);
     detail::FlatResult<Interval>& r = slot->result;
     r.c = over.c.v;
     r.x_B = {over.x_B.x.v, over.x_B.y.v, over.x_B.z.v};
@@ -233,15 +233,74 @@ struct SegmentPolys {
     r.z_B = {over.z_B.x.v, over.z_B.y.v, over.z_B.z.v};
     r.omega_x = over.omega_x.v;
     r.omega_y = over.omega_y.v;
-    r.omega_z = meanValueRange(mid.omega_z, over.omega_z, t0, t1);
+    r.omega_z = twoSidedRange(over.omega_z, start.omega_z, end.omega_z, t0, t1, meanValueRange(mid.omega_z, over.omega_z, t0, t1));
     r.alpha_x = over.alpha_x.v;
     r.alpha_y = over.alpha_y.v;
     r.alpha_z = over.alpha_z.v;
-    for (std::size_t k = 0; k < 4; ++k) r.motor[k] = meanValueRange(mid.motor[k], over.motor[k], t0, t1);
+    for (std::size_t k = 0; k < 4; ++k) {
+      r.motor[k] = twoSidedRange(over.motor[k], start.motor[k], end.motor[k], t0, t1, meanValueRange(mid.motor[k], over.motor[k], t0, t1));
+    }
     return r;
   }
 
  private:
+  /// The body yaw rate and (with `motors`) the motor thrusts at one instant. The ends and
+  /// the midpoint of a subinterval are the ends of its halves, so the last few are kept.
+  struct PointValues {
+    double t = 0.0;
+    bool motors = false;
+    double omega_z = 0.0;
+    std::array<double, 4> motor{};
+  };
+  PointValues pointAt(double t, const Vehicle& v, bool motors) const {
+    for (const PointValues& e : points_) {
+      if (e.t == t && (e.motors || !motors)) return e;
+    }
+    PointValues p;
+    p.t = t;
+    p.motors = motors;
+    const detail::FlatInputs<double> m = at(t);
+    if (motors) {
+      const detail::FlatResult<double> f = detail::flatness(m, v);
+      p.omega_z = f.omega_z;  // the same body-rate map as below: the same bits
+      p.motor = f.motor;
+    } else {
+      p.omega_z = detail::bodyRates(m.a, m.j, m.yaw, m.yaw_rate, v.heading).omega_z;
+    }
+    if (points_.size() < kPointCacheSize) points_.push_back(p);
+    else points_[next_point_++ % kPointCacheSize] = p;
+    return p;
+  }
+
+  /// The range over [t0, t1] of a function with values y0, y1 at the ends and derivative in
+  /// over.d, intersected with `otherwise`. By the mean-value theorem from each end,
+  /// y0 + d_lo (t - t0) <= f(t) <= y0 + d_hi (t - t0) and y1 - d_hi (t1 - t) <= f(t) <=
+  /// y1 - d_lo (t1 - t): the bound is where those lines cross. Where the derivative keeps
+  /// its sign that is the larger end, exactly; at a peak it overestimates about half as
+  /// much as the mean-value form. So segments are proven below another's peak, and the
+  /// peak is pinned down, with fewer splits.
+  static Interval twoSidedRange(const IntervalDual& over, double y0, double y1, double t0, double t1, const Interval& otherwise) {
+    const double lo = over.d.lo, hi = over.d.hi, h = t1 - t0;
+    if (!std::isfinite(y0) || !std::isfinite(y1) || !std::isfinite(lo) || !std::isfinite(hi) || !(lo <= hi)) return otherwise;
+    // The crossing's time divides by hi - lo: where the slopes are (nearly) one, rounding
+    // could move it, so only the ends count then, and only when the sign is known.
+    const bool crossing = hi - lo > 1e-6 * std::max(std::abs(lo), std::abs(hi));
+    if (!crossing && !(lo > 0.0 || hi < 0.0)) return otherwise;
+    auto upperAt = [&](double tau) { return std::min(y0 + hi * tau, y1 - lo * (h - tau)); };
+    auto lowerAt = [&](double tau) { return std::max(y0 + lo * tau, y1 - hi * (h - tau)); };
+    double upper = std::max(upperAt(0.0), upperAt(h)), lower = std::min(lowerAt(0.0), lowerAt(h));
+    if (crossing) {
+      upper = std::max(upper, upperAt(std::clamp((y1 - lo * h - y0) / (hi - lo), 0.0, h)));
+      lower = std::min(lower, lowerAt(std::clamp((y0 - y1 + hi * h) / (hi - lo), 0.0, h)));
+    }
+    const Interval both(std::max(lower, otherwise.lo), std::min(upper, otherwise.hi));
+    return both.lo <= both.hi ? both : otherwise;
+  }
+
+  static constexpr std::size_t kPointCacheSize = 16;
+  mutable std::vector<PointValues> points_;
+  mutable std::size_t next_point_ = 0;
+
   struct CacheEntry {
     double t0, t1;
     bool centred;

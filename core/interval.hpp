@@ -31,7 +31,7 @@ struct Interval {
   friend Interval operator+(const Interval& a, const Interval& b) { return {a.lo + b.lo, a.hi + b.hi}; }
   friend Interval operator-(const Interval& a, const Interval& b) { return {a.lo - b.hi, a.hi - b.lo}; }
   friend Interval operator-(const Interval& a) { return {-a.hi, -a.lo}; }
-  friend Interval operator*(const Interval& a, const Interval& b) {
+  [[gnu::always_inline]] friend Interval operator*(const Interval& a, const Interval& b) {
     // Straight-line min and max (no loop): the checker multiplies intervals millions of times.
     const double p0 = a.lo * b.lo, p1 = a.lo * b.hi, p2 = a.hi * b.lo, p3 = a.hi * b.hi;
     return {std::min(std::min(p0, p1), std::min(p2, p3)), std::max(std::max(p0, p1), std::max(p2, p3))};
