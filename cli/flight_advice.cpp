@@ -58,6 +58,21 @@ std::optional<std::string> unfixable(const LimitCheck& c, const Vehicle& v, cons
   return std::nullopt;
 }
 
+// The largest speed and acceleration at 65 instants of every piece: values the flight
+// reaches, so witnesses as good as a check's.
+std::pair<double, double> sampledSpeedAndAcceleration(const Trajectory& t) {
+  double speed = 0.0, acceleration = 0.0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const Segment& s = t.segment(i);
+    for (int k = 0; k <= 64; ++k) {
+      const double at = s.duration_s * k / 64.0;
+      speed = std::max(speed, s.position(at, 1).norm());
+      acceleration = std::max(acceleration, s.position(at, 2).norm());
+    }
+  }
+  return {speed, acceleration};
+}
+
 // A first guess from the peaks: velocity and the rates scale as 1/s, acceleration as 1/s^2.
 double guess(const FeasibilityReport& report, double s0) {
   double factor = 1.0;
@@ -91,10 +106,19 @@ TimescaleAdvice minTimescale(const Trajectory& trajectory, const Vehicle& vehicl
   // (value over what the check accepts at the checked timescale, power of 1/s)
   std::vector<std::pair<double, int>> witnesses;
   const double tolerance = FeasibilityOptions{}.relative_tolerance;  // certifiedAt's
+  std::optional<std::pair<double, double>> sampled;
   for (const LimitCheck& c : report.checks) {
     const int power = c.name == "velocity" ? 1 : c.name == "acceleration" ? 2 : 0;
+    if (power == 0) continue;
     const double accept = c.limit + tolerance * std::max(c.limit, 1e-9);  // as certifyMaximum's (scale floor 1e-9)
-    if (power > 0 && c.limit > 0 && std::isfinite(c.attained) && c.attained > 0) witnesses.emplace_back(c.attained / accept, power);
+    double attained = std::isfinite(c.attained) ? c.attained : 0.0;
+    // A check with --fast stops at its verdict, so the value it found may lie well below
+    // the peak: then the samples too (at timescale 1, scaled to the checked one).
+    if (!(c.peak - attained <= 1e-3 * c.limit)) {
+      if (!sampled) sampled = sampledSpeedAndAcceleration(trajectory);
+      attained = std::max(attained, (power == 1 ? sampled->first : sampled->second) / std::pow(checked_timescale, power));
+    }
+    if (c.limit > 0 && attained > 0) witnesses.emplace_back(attained / accept, power);
   }
   auto certified = [&](double s) {
     for (const auto& [ratio, power] : witnesses) {
@@ -105,7 +129,25 @@ TimescaleAdvice minTimescale(const Trajectory& trajectory, const Vehicle& vehicl
   };
   constexpr double kLargest = 1000.0;
   double lo = checked_timescale;  // not feasible (the report says so)
-  double hi = std::max(lo * 1.001, guess(report, lo));
+  // Below the timescale where the witnesses reach the limit nothing certifies, so every
+  // printed value below the first one above it fails: where that one (or one of the next
+  // few) certifies, it is the answer, after one check instead of a bisection's dozen.
+  double witnessed = lo;
+  for (const auto& [ratio, power] : witnesses) {
+    witnessed = std::max(witnessed, checked_timescale * std::pow(ratio / (1.0 + 1e-6), 1.0 / power));
+  }
+  if (witnessed > lo && witnessed < kLargest) {
+    double s = roundUp3(witnessed);
+    for (int k = 0; k < 3; ++k, s = nextUp3(s)) {
+      if (!(s > lo)) continue;
+      if (certified(s)) {
+        out.min_timescale = s;
+        return out;
+      }
+      lo = s;
+    }
+  }
+  double hi = std::max(lo * 1.001, guess(report, checked_timescale));
   while (!certified(hi)) {
     lo = hi;
     hi *= 2.0;

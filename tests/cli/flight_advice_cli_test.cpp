@@ -60,6 +60,8 @@ TEST_F(FlightAdviceCli, InfeasibleFileGetsTheSmallestCertifiedTimescale) {
   // Certified at the value printed, and not one unit of its last digit below.
   EXPECT_EQ(runCfplan("check --timescale 2.19 " + q("fast.csv")).exit_code, 0);
   EXPECT_EQ(runCfplan("check --timescale 2.18 " + q("fast.csv")).exit_code, 1);
+  // The same with --fast, whose verdicts stop before the peaks are pinned down.
+  EXPECT_EQ(checkJson("--fast " + q("fast.csv"))["files"][0]["min_timescale"].get<double>(), s);
   // The text says the same.
   const auto text = runCfplan("check " + q("fast.csv"));
   EXPECT_NE(testing::unwrapped(text.out).find("fly it with startTrajectory(..., timescale=2.19) or check --timescale 2.19"), std::string::npos)
