@@ -76,12 +76,13 @@ Trajectory readCsv(std::string_view text, const std::string& source) {
     const std::string_view line = text.substr(line_start, line_end - line_start);
     const std::size_t line_offset = line_start;
     line_start = line_end + 1;
-    const std::string where = source + ":" + std::to_string(line_number);
+    // Error contexts are built only for an error: a check reads thousands of numbers.
+    auto where = [&] { return source + ":" + std::to_string(line_number); };
 
     if (!header_seen) {
       if (isBlank(line)) continue;
       if (!looksLikeHeader(line)) {
-        throw InputError(where + ": expected the header line `duration,x^0,...,yaw^7` (Crazyswarm loaders skip "
+        throw InputError(where() + ": expected the header line `duration,x^0,...,yaw^7` (Crazyswarm loaders skip "
                                  "the first line, so a file without one loses its first piece)");
       }
       header_seen = true;
@@ -101,29 +102,30 @@ Trajectory readCsv(std::string_view text, const std::string& source) {
       pos = comma + 1;
     }
     while (!fields.empty() && isBlank(fields.back().first)) fields.pop_back();
-    const std::string piece = "piece " + std::to_string(segments.size());
+    auto piece = [&] { return "piece " + std::to_string(segments.size()); };
     if (fields.size() != kCsvColumns) {
-      throw InputError(where + ": " + piece + " (byte offset " + std::to_string(line_offset) + "): " +
+      throw InputError(where() + ": " + piece() + " (byte offset " + std::to_string(line_offset) + "): " +
                        std::to_string(fields.size()) + " values, expected 33 (duration and 8 coefficients each for x, y, z, yaw)");
     }
     Segment s;
     for (int column = 0; column < kCsvColumns; ++column) {
       const auto& [field, field_offset] = fields[static_cast<std::size_t>(column)];
       const std::string_view value = trim(field);
-      const std::string at = where + ":" + std::to_string(field_offset + 1) + ": " + piece + ", column " +
-                             std::to_string(column + 1) + " (" + columnName(column) + ", byte offset " +
-                             std::to_string(line_offset + field_offset) + ")";
+      auto at = [&, field_offset = field_offset] {
+        return where() + ":" + std::to_string(field_offset + 1) + ": " + piece() + ", column " + std::to_string(column + 1) + " (" +
+               columnName(column) + ", byte offset " + std::to_string(line_offset + field_offset) + ")";
+      };
       double v = 0.0;
       const char* first = value.data();
       const char* last = value.data() + value.size();
       if (!value.empty() && *first == '+') ++first;  // from_chars rejects a leading '+'
       const auto result = std::from_chars(first, last, v);
       if (value.empty() || result.ec != std::errc() || result.ptr != last) {
-        throw InputError(at + ": `" + std::string(value) + "` is not a number");
+        throw InputError(at() + ": `" + std::string(value) + "` is not a number");
       }
-      if (!std::isfinite(v)) throw InputError(at + ": " + std::string(value) + " is not a finite number");
+      if (!std::isfinite(v)) throw InputError(at() + ": " + std::string(value) + " is not a finite number");
       if (column == 0) {
-        if (v <= 0.0) throw InputError(at + ": duration " + std::string(value) + " must be positive");
+        if (v <= 0.0) throw InputError(at() + ": duration " + std::string(value) + " must be positive");
         s.duration_s = v;
       } else {
         s.axes[static_cast<std::size_t>((column - 1) / 8)].c[static_cast<std::size_t>((column - 1) % 8)] = v;
