@@ -46,9 +46,11 @@ struct PeakResult {
 // value q is known to reach elsewhere (other segments): with `refine`, subintervals that
 // cannot beat it by more than the tolerance are not split, so only the segment holding the
 // overall peak is refined to full accuracy (branch and bound over the whole trajectory).
+// `known`: what an earlier pass found on [0, T] (its bound and value reached), which then
+// stand for the whole interval's enclosure and the values at its ends.
 template <class Enclose, class Value>
 PeakResult certifyMaximum(Enclose&& enclose, Value&& value, double T, double limit, double abs_floor,
-                          const FeasibilityOptions& o, bool refine, double floor) {
+                          const FeasibilityOptions& o, bool refine, double floor, const std::optional<PeakResult>& known) {
   PeakResult r;
   const double scale = std::max(std::abs(limit), abs_floor);
   const double accept = limit + o.relative_tolerance * scale;
@@ -60,11 +62,19 @@ PeakResult certifyMaximum(Enclose&& enclose, Value&& value, double T, double lim
       r.t_attained = t;
     }
   };
-  consider(0.0);
-  consider(T);
   std::priority_queue<Box> heap;
-  Interval whole = enclose(0.0, T);
-  heap.push({std::isnan(whole.hi) ? std::numeric_limits<double>::infinity() : whole.hi, 0.0, T});
+  if (known) {
+    if (!std::isnan(known->attained)) {
+      r.attained = known->attained;
+      r.t_attained = known->t_attained;
+    }
+    heap.push({std::isnan(known->upper) ? std::numeric_limits<double>::infinity() : known->upper, 0.0, T});
+  } else {
+    consider(0.0);
+    consider(T);
+    const Interval whole = enclose(0.0, T);
+    heap.push({std::isnan(whole.hi) ? std::numeric_limits<double>::infinity() : whole.hi, 0.0, T});
+  }
   int examined = 1;
   // Upper bounds of subintervals dropped because they cannot beat the peak by more than the
   // tolerance: they still bound the quantity, so the certified peak includes them.
@@ -355,17 +365,19 @@ double severity(const LimitCheck& c) {
 // against `only`. Without `refine` each limit stops as soon as its verdict is decided, so
 // its peak is a looser upper bound; the report refines the worst segments afterwards, each
 // only as far as it could beat `floor`, the extreme value found so far on other segments
-// (as maximised: for lower limits the negated smallest value).
+// (as maximised: for lower limits the negated smallest value), starting from what the first
+// pass found there (`known`).
 void checkSegment(std::vector<LimitCheck>& out, const SegmentPolys& P, double t_start, std::size_t i, const Vehicle& vehicle,
                   const Limits& limits, const std::optional<FlightVolume>& workspace, const FeasibilityOptions& o, bool refine,
-                  const char* only, double floor = -std::numeric_limits<double>::infinity()) {
+                  const char* only, double floor = -std::numeric_limits<double>::infinity(),
+                  const std::optional<PeakResult>& known = std::nullopt) {
   const Segment& seg = P.segment;
   const double T = seg.duration_s;
   const double c_min = o.min_thrust_fraction_of_g * kGravity_mps2;
   const double f_max = limits.motor_thrust_fraction * vehicle.motor_thrust_max_N;
   const double f_min = vehicle.motor_thrust_min_N;
   auto certify = [&](const Spec& spec, auto&& enclose, auto&& value) {
-    const PeakResult r = certifyMaximum(enclose, value, T, spec.limit, scaleFloor(spec.name), o, refine, floor);
+    const PeakResult r = certifyMaximum(enclose, value, T, spec.limit, scaleFloor(spec.name), o, refine, floor, known);
     out.push_back(toCheck(spec, r, t_start, i));
   };
   auto wanted = [&](const char* name) { return only == nullptr || std::string_view(only) == name; };
@@ -611,8 +623,12 @@ FeasibilityReport checkFeasibility(const Trajectory& trajectory, const Vehicle& 
       const double tolerance = o.peak_tolerance * std::max(std::abs(w.limit), scaleFloor(name));
       if (maximised(w, w.peak) - floor <= tolerance) break;  // every bound left is within the tolerance
       const std::size_t seg = w.segment;
+      PeakResult known;  // the first pass's, as maximised
+      known.upper = maximised(w, w.peak);
+      known.attained = maximised(w, w.attained);
+      known.t_attained = w.time_s - trajectory.startTime(seg);
       std::vector<LimitCheck> again;
-      checkSegment(again, polys[seg], trajectory.startTime(seg), seg, vehicle, limits, workspace, o, true, name.c_str(), floor);
+      checkSegment(again, polys[seg], trajectory.startTime(seg), seg, vehicle, limits, workspace, o, true, name.c_str(), floor, known);
       if (again.size() == 1) {
         report.per_segment[worst] = again[0];
         if (again[0].attained == again[0].attained) floor = std::max(floor, maximised(again[0], again[0].attained));
