@@ -216,6 +216,39 @@ struct SegmentPolys {
                          meanValueRange(mid, over.omega_z, t0, t1));
   }
 
+  /// The body yaw rate and (with `motors`) the motor thrusts at one instant. The ends and
+  /// the midpoint of a subinterval are the ends of its halves, so the last few are kept.
+  struct PointValues {
+    double t = 0.0;
+    bool motors = false;
+    bool defined = false;  ///< as flatnessMap's: not in free fall, nor at the heading singularity
+    double omega_z = 0.0;
+    std::array<double, 4> motor{};
+  };
+  PointValues pointAt(double t, const Vehicle& v, bool motors) const {
+    for (const PointValues& e : points_) {
+      if (e.t == t && (e.motors || !motors)) return e;
+    }
+    PointValues p;
+    p.t = t;
+    p.motors = motors;
+    const detail::FlatInputs<double> m = at(t);
+    auto defined = [](double c, double den) { return !(c < kMinNormalisedThrust_mps2) && !(den < kMinHeadingDenominator); };
+    if (motors) {
+      const detail::FlatResult<double> f = detail::flatness(m, v);
+      p.omega_z = f.omega_z;  // the same body-rate map as below: the same bits
+      p.motor = f.motor;
+      p.defined = defined(f.c, f.den);
+    } else {
+      const detail::Rates<double> r = detail::bodyRates(m.a, m.j, m.yaw, m.yaw_rate, v.heading);
+      p.omega_z = r.omega_z;
+      p.defined = defined(r.c, r.den);
+    }
+    if (points_.size() < kPointCacheSize) points_.push_back(p);
+    else points_[next_point_++ % kPointCacheSize] = p;
+    return p;
+  }
+
   const detail::FlatResult<Interval>& flatness(double t0, double t1, const Vehicle& v, bool centred) const {
     for (const auto& e : cache_) {
       if (e.t0 == t0 && e.t1 == t1 && e.centred == centred) return e.result;
@@ -254,34 +287,6 @@ struct SegmentPolys {
   }
 
  private:
-  /// The body yaw rate and (with `motors`) the motor thrusts at one instant. The ends and
-  /// the midpoint of a subinterval are the ends of its halves, so the last few are kept.
-  struct PointValues {
-    double t = 0.0;
-    bool motors = false;
-    double omega_z = 0.0;
-    std::array<double, 4> motor{};
-  };
-  PointValues pointAt(double t, const Vehicle& v, bool motors) const {
-    for (const PointValues& e : points_) {
-      if (e.t == t && (e.motors || !motors)) return e;
-    }
-    PointValues p;
-    p.t = t;
-    p.motors = motors;
-    const detail::FlatInputs<double> m = at(t);
-    if (motors) {
-      const detail::FlatResult<double> f = detail::flatness(m, v);
-      p.omega_z = f.omega_z;  // the same body-rate map as below: the same bits
-      p.motor = f.motor;
-    } else {
-      p.omega_z = detail::bodyRates(m.a, m.j, m.yaw, m.yaw_rate, v.heading).omega_z;
-    }
-    if (points_.size() < kPointCacheSize) points_.push_back(p);
-    else points_[next_point_++ % kPointCacheSize] = p;
-    return p;
-  }
-
   /// The range over [t0, t1] of a function with values y0, y1 at the ends and derivative in
   /// over.d, intersected with `otherwise`. By the mean-value theorem from each end,
   /// y0 + d_lo (t - t0) <= f(t) <= y0 + d_hi (t - t0) and y1 - d_hi (t1 - t) <= f(t) <=
@@ -440,8 +445,8 @@ void checkSegment(std::vector<LimitCheck>& out, const SegmentPolys& P, double t_
       return abs(refine ? P.centredYawRate(a, b, vehicle) : P.flatness(a, b, vehicle, false).omega_z);
     };
     auto value = [&](double t) {
-      FlatnessOutputs f = flatnessMap(seg.state(t), vehicle);
-      return f.defined ? std::abs(f.omega_B.z()) : std::numeric_limits<double>::infinity();
+      const auto p = P.pointAt(t, vehicle, false);
+      return p.defined ? std::abs(p.omega_z) : std::numeric_limits<double>::infinity();
     };
     certify(spec, enclose, value);
   }
@@ -454,8 +459,8 @@ void checkSegment(std::vector<LimitCheck>& out, const SegmentPolys& P, double t_
       return r;
     };
     auto value = [&](double t) {
-      FlatnessOutputs f = flatnessMap(seg.state(t), vehicle);
-      return f.defined ? f.motor_thrust_N.maxCoeff() : std::numeric_limits<double>::infinity();
+      const auto p = P.pointAt(t, vehicle, true);
+      return p.defined ? *std::max_element(p.motor.begin(), p.motor.end()) : std::numeric_limits<double>::infinity();
     };
     certify(spec, enclose, value);
   }
@@ -471,8 +476,8 @@ void checkSegment(std::vector<LimitCheck>& out, const SegmentPolys& P, double t_
       return r;
     };
     auto value = [&](double t) {
-      FlatnessOutputs f = flatnessMap(seg.state(t), vehicle);
-      return f.defined ? -f.motor_thrust_N.minCoeff() : std::numeric_limits<double>::infinity();
+      const auto p = P.pointAt(t, vehicle, true);
+      return p.defined ? -*std::min_element(p.motor.begin(), p.motor.end()) : std::numeric_limits<double>::infinity();
     };
     certify(spec, enclose, value);
   }

@@ -36,6 +36,7 @@ struct Interval {
     const double p0 = a.lo * b.lo, p1 = a.lo * b.hi, p2 = a.hi * b.lo, p3 = a.hi * b.hi;
     return {std::min(std::min(p0, p1), std::min(p2, p3)), std::max(std::max(p0, p1), std::max(p2, p3))};
   }
+  friend Interval operator*(double s, const Interval& a) { return s >= 0.0 ? Interval(s * a.lo, s * a.hi) : Interval(s * a.hi, s * a.lo); }
   friend Interval operator/(const Interval& a, const Interval& b) {
     if (b.lo <= 0.0 && b.hi >= 0.0) return entire();  // no bound through a possible zero
     return a * Interval(1.0 / b.hi, 1.0 / b.lo);
@@ -91,6 +92,7 @@ struct IntervalDual {
   friend IntervalDual operator-(const IntervalDual& a, const IntervalDual& b) { return {a.v - b.v, a.d - b.d}; }
   friend IntervalDual operator-(const IntervalDual& a) { return {-a.v, -a.d}; }
   friend IntervalDual operator*(const IntervalDual& a, const IntervalDual& b) { return {a.v * b.v, a.d * b.v + a.v * b.d}; }
+  friend IntervalDual operator*(double s, const IntervalDual& a) { return {s * a.v, s * a.d}; }
   friend IntervalDual operator/(const IntervalDual& a, const IntervalDual& b) {
     const Interval q = a.v / b.v;
     return {q, (a.d - q * b.d) / b.v};

@@ -17,7 +17,7 @@ namespace cfplan {
 /// segment). Degree up to kCapacity - 1; more is a LogicError.
 class CoefficientList {
  public:
-  static constexpr std::size_t kCapacity = 48;
+  static constexpr std::size_t kCapacity = 24;  // the checker's largest is |a + g e3|^4, degree 20
   CoefficientList() = default;
   CoefficientList(std::initializer_list<double> values) { assign(values.begin(), values.end()); }
   template <class It>

@@ -26,6 +26,21 @@ Vec3<S> cross(const Vec3<S>& a, const Vec3<S>& b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
 
+// With a horizontal vector h (h.z == 0, the heading vectors x_C and y_C): the products with
+// its zero left out, a tenth of the interval map's work.
+template <class S>
+S dotHorizontal(const Vec3<S>& a, const Vec3<S>& h) { return a.x * h.x + a.y * h.y; }
+
+template <class S>
+Vec3<S> crossHorizontal(const Vec3<S>& a, const Vec3<S>& h) {  // a x h
+  return {-(a.z * h.y), a.z * h.x, a.x * h.y - a.y * h.x};
+}
+
+template <class S>
+Vec3<S> horizontalCross(const Vec3<S>& h, const Vec3<S>& a) {  // h x a
+  return {h.y * a.z, -(h.x * a.z), h.x * a.y - h.y * a.x};
+}
+
 template <class S>
 S norm2(const Vec3<S>& a) {
   using cfplan::sqr;  // double and Interval; Dual by argument-dependent lookup
@@ -42,6 +57,7 @@ struct FlatInputs {
 template <class S>
 struct FlatResult {
   S c;                 // mass-normalised thrust
+  S den;               // the heading denominator (Rates::den)
   Vec3<S> x_B, y_B, z_B;
   S omega_x, omega_y, omega_z;
   S alpha_x, alpha_y, alpha_z;
@@ -73,12 +89,12 @@ Rates<S> bodyRates(const Vec3<S>& a, const Vec3<S>& j, const S& yaw, const S& ya
   r.y_C = {-sy, cy, S(0.0)};
   const bool firmware = heading == HeadingConvention::kFirmware;
   if (firmware) {
-    const Vec3<S> zb_x_xc = cross(r.z_B, r.x_C);
+    const Vec3<S> zb_x_xc = crossHorizontal(r.z_B, r.x_C);
     r.den = sqrt(norm2(zb_x_xc));
     r.y_B = (S(1.0) / r.den) * zb_x_xc;
     r.x_B = cross(r.y_B, r.z_B);
   } else {
-    const Vec3<S> yc_x_zb = cross(r.y_C, r.z_B);
+    const Vec3<S> yc_x_zb = horizontalCross(r.y_C, r.z_B);
     r.den = sqrt(norm2(yc_x_zb));
     r.x_B = (S(1.0) / r.den) * yc_x_zb;
     r.y_B = cross(r.z_B, r.x_B);
@@ -87,9 +103,9 @@ Rates<S> bodyRates(const Vec3<S>& a, const Vec3<S>& j, const S& yaw, const S& ya
   r.omega_y = dot(r.x_B, j) * r.inv_c;
   if (firmware) {
     // From x_C . y_B = 0 differentiated: psi' y_C . y_B + x_C . (-omega_z x_B + omega_x z_B) = 0.
-    r.omega_z = (yaw_rate * dot(r.y_C, r.y_B) + r.omega_x * dot(r.x_C, r.z_B)) / r.den;
+    r.omega_z = (yaw_rate * dotHorizontal(r.y_B, r.y_C) + r.omega_x * dotHorizontal(r.z_B, r.x_C)) / r.den;
   } else {
-    r.omega_z = (yaw_rate * dot(r.x_C, r.x_B) + r.omega_y * dot(r.y_C, r.z_B)) / r.den;
+    r.omega_z = (yaw_rate * dotHorizontal(r.x_B, r.x_C) + r.omega_y * dotHorizontal(r.z_B, r.y_C)) / r.den;
   }
   return r;
 }
@@ -103,6 +119,7 @@ FlatResult<S> flatness(const FlatInputs<S>& in, const Vehicle& v) {
   const Rates<S> b = bodyRates(in.a, in.j, in.yaw, in.yaw_rate, v.heading);
   FlatResult<S> r;
   r.c = b.c;
+  r.den = b.den;
   r.x_B = b.x_B;
   r.y_B = b.y_B;
   r.z_B = b.z_B;
@@ -115,39 +132,40 @@ FlatResult<S> flatness(const FlatInputs<S>& in, const Vehicle& v) {
   const S c_dot = dot(r.z_B, in.j);
   const bool firmware = v.heading == HeadingConvention::kFirmware;
 
-  r.alpha_x = (-dot(r.y_B, in.s) - S(2.0) * c_dot * r.omega_x) * inv_c + r.omega_y * r.omega_z;
-  r.alpha_y = (dot(r.x_B, in.s) - S(2.0) * c_dot * r.omega_y) * inv_c - r.omega_x * r.omega_z;
+  r.alpha_x = (-dot(r.y_B, in.s) - 2.0 * c_dot * r.omega_x) * inv_c + r.omega_y * r.omega_z;
+  r.alpha_y = (dot(r.x_B, in.s) - 2.0 * c_dot * r.omega_y) * inv_c - r.omega_x * r.omega_z;
   if (firmware) {
     // The omega_z relation differentiated once more (x_B' = omega_z y_B - omega_y z_B,
     // y_B' = -omega_z x_B + omega_x z_B, z_B' = omega_y x_B - omega_x y_B, x_C' = psi' y_C).
-    const S yc_yb = dot(y_C, r.y_B);
-    const S yc_xb = dot(y_C, r.x_B);
-    const S yc_zb = dot(y_C, r.z_B);
-    const S xc_zb = dot(x_C, r.z_B);
-    r.alpha_z = (in.yaw_acc * yc_yb - S(2.0) * in.yaw_rate * r.omega_z * yc_xb + S(2.0) * in.yaw_rate * r.omega_x * yc_zb +
+    const S yc_yb = dotHorizontal(r.y_B, y_C);
+    const S yc_xb = dotHorizontal(r.x_B, y_C);
+    const S yc_zb = dotHorizontal(r.z_B, y_C);
+    const S xc_zb = dotHorizontal(r.z_B, x_C);
+    r.alpha_z = (in.yaw_acc * yc_yb - 2.0 * in.yaw_rate * r.omega_z * yc_xb + 2.0 * in.yaw_rate * r.omega_x * yc_zb +
                  r.alpha_x * xc_zb + r.omega_x * r.omega_y * den + r.omega_y * r.omega_z * xc_zb) /
                 den;
   } else {
-    const S xc_xb = dot(x_C, r.x_B);
-    const S xc_yb = dot(x_C, r.y_B);
-    const S xc_zb = dot(x_C, r.z_B);
-    const S yc_zb = dot(y_C, r.z_B);
-    r.alpha_z = (in.yaw_acc * xc_xb + S(2.0) * in.yaw_rate * (r.omega_z * xc_yb - r.omega_y * xc_zb) -
+    const S xc_xb = dotHorizontal(r.x_B, x_C);
+    const S xc_yb = dotHorizontal(r.y_B, x_C);
+    const S xc_zb = dotHorizontal(r.z_B, x_C);
+    const S yc_zb = dotHorizontal(r.z_B, y_C);
+    r.alpha_z = (in.yaw_acc * xc_xb + 2.0 * in.yaw_rate * (r.omega_z * xc_yb - r.omega_y * xc_zb) -
                  r.omega_x * r.omega_y * den - r.omega_x * r.omega_z * yc_zb + r.alpha_y * yc_zb) /
                 den;
   }
 
-  // tau = J alpha + omega x J omega (diagonal J), then the inverse X mixer.
+  // tau = J alpha + omega x J omega (diagonal J), then the inverse X mixer. (Constants as
+  // doubles: a scalar times an interval is a third of an interval product.)
   const double jx = v.inertia_kgm2.x(), jy = v.inertia_kgm2.y(), jz = v.inertia_kgm2.z();
-  const S tau_x = S(jx) * r.alpha_x + (S(jz - jy)) * r.omega_y * r.omega_z;
-  const S tau_y = S(jy) * r.alpha_y + (S(jx - jz)) * r.omega_z * r.omega_x;
-  const S tau_z = S(jz) * r.alpha_z + (S(jy - jx)) * r.omega_x * r.omega_y;
-  const S thrust = S(v.mass_kg) * r.c;
+  const S tau_x = jx * r.alpha_x + (jz - jy) * r.omega_y * r.omega_z;
+  const S tau_y = jy * r.alpha_y + (jx - jz) * r.omega_z * r.omega_x;
+  const S tau_z = jz * r.alpha_z + (jy - jx) * r.omega_x * r.omega_y;
+  const S thrust = v.mass_kg * r.c;
   const double arm = v.arm_length_m / std::sqrt(2.0);
-  const S qt = S(0.25) * thrust;
-  const S qx = tau_x * S(0.25 / arm);
-  const S qy = tau_y * S(0.25 / arm);
-  const S qz = tau_z * S(0.25 / v.yaw_torque_coefficient_m);
+  const S qt = 0.25 * thrust;
+  const S qx = (0.25 / arm) * tau_x;
+  const S qy = (0.25 / arm) * tau_y;
+  const S qz = (0.25 / v.yaw_torque_coefficient_m) * tau_z;
   r.motor = {qt - qx - qy - qz, qt - qx + qy + qz, qt + qx + qy - qz, qt + qx - qy + qz};
   return r;
 }
