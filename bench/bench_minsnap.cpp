@@ -89,6 +89,44 @@ void BM_MinSnapFullSolution(benchmark::State& state) {
   }
 }
 
+// The phases of a solve apart (issue 27): the knot states alone (the banded solve), the
+// coefficients of every piece from given states, and the value of the trajectory at 100
+// instants per piece (what a caller evaluating it pays).
+void BM_MinSnapPhaseStates(benchmark::State& state) {
+  const std::vector<Knot> knots = randomWaypoints(static_cast<int>(state.range(0)));
+  const std::vector<double> durations = speedHeuristic(knots);
+  const MinSnapProblem problem(knots);
+  for (auto _ : state) {
+    std::vector<KnotState> states = problem.knotStates(durations);
+    benchmark::DoNotOptimize(states.data());
+  }
+}
+
+void BM_MinSnapPhaseCoefficients(benchmark::State& state) {
+  const std::vector<Knot> knots = randomWaypoints(static_cast<int>(state.range(0)));
+  const std::vector<double> durations = speedHeuristic(knots);
+  const MinSnapProblem problem(knots);
+  const std::vector<KnotState> states = problem.knotStates(durations);
+  for (auto _ : state) {
+    cfplan::Trajectory t = problem.buildTrajectory(durations, states);
+    benchmark::DoNotOptimize(t.segments().data());
+  }
+}
+
+void BM_MinSnapPhaseTrajectoryValue(benchmark::State& state) {
+  const std::vector<Knot> knots = randomWaypoints(static_cast<int>(state.range(0)));
+  const std::vector<double> durations = speedHeuristic(knots);
+  const MinSnapProblem problem(knots);
+  const cfplan::Trajectory t = problem.solve(durations).trajectory;
+  for (auto _ : state) {
+    double sum = 0.0;
+    for (const cfplan::Segment& s : t.segments()) {
+      for (int k = 0; k < 100; ++k) sum += s.position(s.duration_s * k / 100.0).sum();
+    }
+    benchmark::DoNotOptimize(sum);
+  }
+}
+
 void BM_TimeAllocationWeighted500(benchmark::State& state) {
   const std::vector<Knot> knots = randomWaypoints(static_cast<int>(state.range(0)));
   const std::vector<double> start = speedHeuristic(knots);
@@ -137,6 +175,9 @@ void BM_FastestWithinLimits(benchmark::State& state) {
 BENCHMARK(BM_MinSnapFixedTime)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MinSnapCostAndGradient)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MinSnapFullSolution)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MinSnapPhaseStates)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MinSnapPhaseCoefficients)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MinSnapPhaseTrajectoryValue)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TimeAllocationWeighted500)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FastestWithinLimits)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
 

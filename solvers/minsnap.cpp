@@ -293,6 +293,10 @@ double MinSnapProblem::cost(std::span<const double> durations_s, std::span<doubl
     throw LogicError("min-snap cost: gradient has the wrong size");
   }
   solveStates(durations_s);
+  return costOfStates(durations_s, gradient, nullptr);
+}
+
+double MinSnapProblem::costOfStates(std::span<const double> durations_s, std::span<double> gradient, MinSnapSolution* parts) const {
   const std::array<double, 4> weight{1.0, 1.0, 1.0, options_.yaw_weight};
   double total = 0.0;
   for (std::size_t i = 0; i < pieceCount(); ++i) {
@@ -311,6 +315,19 @@ double MinSnapProblem::cost(std::span<const double> durations_s, std::span<doubl
       const Eigen::Matrix<double, 8, 4> dqx = dq.lazyProduct(x);
       for (int a = 0; a < 4; ++a) gradient[i] += weight[static_cast<std::size_t>(a)] * x.col(a).dot(dqx.col(a));
     }
+    if (parts == nullptr) continue;
+    for (int a = 0; a < 4; ++a) {
+      parts->axis_cost[static_cast<std::size_t>(a)] += x.col(a).dot(qx.col(a));
+      // ∂(xᵀQx)/∂x = 2Qx; entries 0 and 4 are this piece's start and end values.
+      const double w = 2.0 * weight[static_cast<std::size_t>(a)];
+      if (a < 3) {
+        parts->cost_gradient_positions[i](a) += w * qx(0, a);
+        parts->cost_gradient_positions[i + 1](a) += w * qx(4, a);
+      } else {
+        if (free_[i](kYaw, 0) == 0.0) parts->cost_gradient_yaws[i] += w * qx(0, a);
+        if (free_[i + 1](kYaw, 0) == 0.0) parts->cost_gradient_yaws[i + 1] += w * qx(4, a);
+      }
+    }
   }
   return total;
 }
@@ -323,30 +340,15 @@ std::vector<KnotState> MinSnapProblem::knotStates(std::span<const double> durati
 
 MinSnapSolution MinSnapProblem::solve(std::span<const double> durations_s) const {
   MinSnapSolution s;
-  s.cost_gradient_durations.assign(pieceCount(), 0.0);
-  s.cost = cost(durations_s, s.cost_gradient_durations);
-  s.knot_states = states_;
-  s.durations_s.assign(durations_s.begin(), durations_s.end());
+  checkDurations(durations_s);
   const std::size_t m = pieceCount();
-  const std::array<double, 4> weight{1.0, 1.0, 1.0, options_.yaw_weight};
+  s.cost_gradient_durations.assign(m, 0.0);
   s.cost_gradient_positions.assign(m + 1, Eigen::Vector3d::Zero());
   s.cost_gradient_yaws.assign(m + 1, 0.0);
-  for (std::size_t i = 0; i < m; ++i) {
-    for (int a = 0; a < 4; ++a) {
-      const hermite::EndStates x = endStates(states_[i], states_[i + 1], a);
-      const hermite::EndStates qx = q_[i] * x;
-      s.axis_cost[static_cast<std::size_t>(a)] += x.dot(qx);
-      // ∂(xᵀQx)/∂x = 2Qx; entries 0 and 4 are this piece's start and end values.
-      const double w = 2.0 * weight[static_cast<std::size_t>(a)];
-      if (a < 3) {
-        s.cost_gradient_positions[i](a) += w * qx(0);
-        s.cost_gradient_positions[i + 1](a) += w * qx(4);
-      } else {
-        if (free_[i](kYaw, 0) == 0.0) s.cost_gradient_yaws[i] += w * qx(0);
-        if (free_[i + 1](kYaw, 0) == 0.0) s.cost_gradient_yaws[i + 1] += w * qx(4);
-      }
-    }
-  }
+  solveStates(durations_s);
+  s.cost = costOfStates(durations_s, s.cost_gradient_durations, &s);
+  s.knot_states = states_;
+  s.durations_s.assign(durations_s.begin(), durations_s.end());
   s.trajectory = buildTrajectory(durations_s, s.knot_states, &s.segment_of_piece);
   return s;
 }

@@ -125,6 +125,9 @@ class MinSnapProblem {
  private:
   void checkDurations(std::span<const double> durations_s) const;
   void solveStates(std::span<const double> durations_s) const;
+  /// J (and dJ/dT_i into `gradient` when it is not empty) from the states just solved;
+  /// with `parts`, also each axis' cost and dJ/dp, dJ/dψ at the knots, from the same products.
+  double costOfStates(std::span<const double> durations_s, std::span<double> gradient, MinSnapSolution* parts) const;
   void solveChain(const std::vector<hermite::Matrix8>& q, const std::vector<Eigen::Vector4d>& free,
                   const std::vector<Eigen::Matrix4d>& fixed, std::vector<Eigen::Matrix4d>& states) const;
 
