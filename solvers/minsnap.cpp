@@ -300,11 +300,6 @@ double MinSnapProblem::costOfStates(std::span<const double> durations_s, std::sp
   const std::array<double, 4> weight{1.0, 1.0, 1.0, options_.yaw_weight};
   double total = 0.0;
   for (std::size_t i = 0; i < pieceCount(); ++i) {
-    hermite::Matrix8 dq;
-    if (!gradient.empty()) {
-      dq = hermite::costMatrixDerivative(durations_s[i]);
-      gradient[i] = 0.0;
-    }
     Eigen::Matrix<double, 8, 4> x;  // column = axis
     x.topRows<4>() = states_[i].transpose();
     x.bottomRows<4>() = states_[i + 1].transpose();
@@ -312,8 +307,15 @@ double MinSnapProblem::costOfStates(std::span<const double> durations_s, std::sp
     for (int a = 0; a < 4; ++a) total += weight[static_cast<std::size_t>(a)] * x.col(a).dot(qx.col(a));
     if (!gradient.empty()) {
       // Envelope theorem: the free derivatives are stationary, so dJ/dT_i = xᵀ Q'(T_i) x.
-      const Eigen::Matrix<double, 8, 4> dqx = dq.lazyProduct(x);
-      for (int a = 0; a < 4; ++a) gradient[i] += weight[static_cast<std::size_t>(a)] * x.col(a).dot(dqx.col(a));
+      // Q'_mn = Q_mn (d_m + d_n - 7) / T (d: the order of entry m), so
+      // xᵀ Q' x = (2 Σ_m d_m x_m (Qx)_m - 7 xᵀ Q x) / T: from Qx, without forming Q'.
+      static constexpr std::array<double, 8> kOrder{0, 1, 2, 3, 0, 1, 2, 3};
+      gradient[i] = 0.0;
+      for (int a = 0; a < 4; ++a) {
+        double weighted = 0.0;
+        for (int m = 0; m < 8; ++m) weighted += kOrder[static_cast<std::size_t>(m)] * x(m, a) * qx(m, a);
+        gradient[i] += weight[static_cast<std::size_t>(a)] * (2.0 * weighted - 7.0 * x.col(a).dot(qx.col(a))) / durations_s[i];
+      }
     }
     if (parts == nullptr) continue;
     for (int a = 0; a < 4; ++a) {
