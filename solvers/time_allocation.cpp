@@ -74,6 +74,18 @@ TimeAllocationResult allocateTimeWeighted(const MinSnapProblem& problem, std::sp
 
   TimeAllocationResult result;
   result.summary.initial_objective = objective(nlp.x_initial.data(), nullptr);
+  // Scaling every duration by s scales the snap integral E by s^-7 (the same curve, played
+  // s times slower), so E s^-7 + w (s T + holds) is least at s = (7 E / (w T))^(1/8): one
+  // step along the start's ray for free, which saves the search a few iterations.
+  double moving = 0.0;
+  for (double t : initial_durations_s) moving += t;
+  const double snap0 = result.summary.initial_objective - w * (moving + holds);
+  if (snap0 > 0.0 && moving > 0.0) {
+    const double scale = std::pow(7.0 * snap0 / (w * moving), 1.0 / 8.0);
+    if (std::isfinite(scale) && scale > 0.0) {
+      for (double& tau : nlp.x_initial) tau = std::clamp(tau + std::log(scale), nlp.x_lower[0], nlp.x_upper[0]);
+    }
+  }
   const NlpResult r = solveWithNlopt(nlp, nlp_options);
   std::vector<double> best = r.x.size() == m ? r.x : nlp.x_initial;
   result.durations_s.resize(m);

@@ -64,6 +64,21 @@ TEST(WeightedTimeAllocation, LowersJAndEndsAtAStationaryPoint) {
               1e-9 * r.summary.final_objective);
 }
 
+// The search starts with a step along the start's ray (every duration scaled alike), so a
+// start ten times too slow or too fast ends where the heuristic's does.
+TEST(WeightedTimeAllocation, StartsTenTimesTooSlowOrFastEndAtTheSameOptimum) {
+  const MinSnapProblem problem(randomKnots(12, 7));
+  const std::vector<double> start = heuristicDurations(problem.knots(), 1.0, 1.0);
+  const TimeAllocationResult reference = allocateTimeWeighted(problem, start);
+  for (double factor : {0.1, 10.0}) {
+    std::vector<double> scaled = start;
+    for (double& t : scaled) t *= factor;
+    const TimeAllocationResult r = allocateTimeWeighted(problem, scaled);
+    EXPECT_NEAR(r.summary.final_objective, reference.summary.final_objective, 1e-4 * reference.summary.final_objective) << factor;
+    EXPECT_NEAR(r.summary.total_duration_s, reference.summary.total_duration_s, 1e-3 * reference.summary.total_duration_s) << factor;
+  }
+}
+
 TEST(WeightedTimeAllocation, IncludesHoldsInTheDurationButDoesNotMoveThem) {
   const MinSnapProblem problem(squareWithHold());
   const TimeAllocationResult r = allocateTimeWeighted(problem, heuristicDurations(problem.knots(), 1.0, 2.0));
