@@ -606,18 +606,27 @@ FeasibilityReport checkFeasibility(const Trajectory& trajectory, const Vehicle& 
   // value found so far on any segment by more than the tolerance. So only the segment that
   // holds the peak is refined to full accuracy, and refinement ends once every bound is
   // within the tolerance of a value the curve reaches.
+  // The entries of each limit (in checkNames() order), found once: comparing every entry's
+  // name for every limit cost more than some of the checks.
+  const std::vector<std::string>& names = checkNames();
+  std::vector<std::vector<std::size_t>> entries(names.size());
+  for (std::size_t k = 0; k < report.per_segment.size(); ++k) {
+    const auto at = std::find(names.begin(), names.end(), report.per_segment[k].name);
+    if (at != names.end()) entries[static_cast<std::size_t>(at - names.begin())].push_back(k);
+  }
   auto maximised = [](const LimitCheck& c, double v) { return c.lowerBound() ? -v : v; };
-  for (const std::string& name : checkNames()) {
+  for (std::size_t limit = 0; limit < names.size(); ++limit) {
+    const std::string& name = names[limit];
     if (name == "continuity" || !o.refine_peaks) continue;
     double floor = -std::numeric_limits<double>::infinity();
-    for (const LimitCheck& c : report.per_segment) {
-      if (c.name == name && c.attained == c.attained) floor = std::max(floor, maximised(c, c.attained));
+    for (std::size_t k : entries[limit]) {
+      const LimitCheck& c = report.per_segment[k];
+      if (c.attained == c.attained) floor = std::max(floor, maximised(c, c.attained));
     }
     // The segments of this limit, worst bound first: refining one changes only its own
     // entry, so one sort gives the order (a scan per step made the check quadratic).
     std::vector<std::pair<double, std::size_t>> queue;
-    for (std::size_t k = 0; k < report.per_segment.size(); ++k) {
-      if (report.per_segment[k].name != name) continue;
+    for (std::size_t k : entries[limit]) {
       const double sev = severity(report.per_segment[k]);
       queue.emplace_back(sev == sev ? sev : std::numeric_limits<double>::infinity(), k);  // NaN first
     }
@@ -642,11 +651,12 @@ FeasibilityReport checkFeasibility(const Trajectory& trajectory, const Vehicle& 
   }
 
   // Aggregate: per limit the worst segment; a violation beats indeterminate beats satisfied.
-  for (const std::string& name : checkNames()) {
+  for (std::size_t limit = 0; limit < names.size(); ++limit) {
+    const std::string& name = names[limit];
     const LimitCheck* worst = nullptr;
     bool any_violated = false, any_indeterminate = false;
-    for (const auto& c : report.per_segment) {
-      if (c.name != name) continue;
+    for (std::size_t k : entries[limit]) {
+      const LimitCheck& c = report.per_segment[k];
       any_violated |= c.verdict == Verdict::kViolated;
       any_indeterminate |= c.verdict == Verdict::kIndeterminate;
       if (!worst || severity(c) > severity(*worst)) worst = &c;
@@ -664,16 +674,17 @@ FeasibilityReport checkFeasibility(const Trajectory& trajectory, const Vehicle& 
     }
     LimitCheck agg = *worst;
     if (any_violated && agg.verdict != Verdict::kViolated) {
-      for (const auto& c : report.per_segment) {
-        if (c.name == name && c.verdict == Verdict::kViolated) agg = c;
+      for (std::size_t k : entries[limit]) {
+        if (report.per_segment[k].verdict == Verdict::kViolated) agg = report.per_segment[k];
       }
     }
     if (!any_violated) {
       // The worst bound may belong to a segment refined only against another's value: the
       // value attained (and its time) is the largest over every segment.
-      for (const auto& c : report.per_segment) {
+      for (std::size_t k : entries[limit]) {
+        const LimitCheck& c = report.per_segment[k];
         const bool higher = c.lowerBound() ? c.attained < agg.attained : c.attained > agg.attained;
-        if (c.name == name && higher) {
+        if (higher) {
           agg.attained = c.attained;
           agg.time_s = c.time_s;
           agg.segment = c.segment;

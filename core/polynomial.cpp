@@ -50,10 +50,10 @@ double Polynomial::evaluate(double t, int order) const {
 Polynomial Polynomial::derivative(int order) const {
   Polynomial d;
   if (order < 0) return *this;
+  if (order > kPolynomialDegree) return d;
+  const auto& factor = kFallingFactorials[static_cast<std::size_t>(order)];
   for (int k = order; k <= kPolynomialDegree; ++k) {
-    double factor = 1.0;
-    for (int m = 0; m < order; ++m) factor *= static_cast<double>(k - m);
-    d.c[static_cast<std::size_t>(k - order)] = factor * c[static_cast<std::size_t>(k)];
+    d.c[static_cast<std::size_t>(k - order)] = factor[static_cast<std::size_t>(k)] * c[static_cast<std::size_t>(k)];
   }
   return d;
 }
