@@ -93,6 +93,11 @@ void toBernstein(double* q, std::size_t n1) {
     case 6: return toBernsteinFixed<6>(q, reciprocalBinomials()[n].data());
     case 7: return toBernsteinFixed<7>(q, reciprocalBinomials()[n].data());
     case 8: return toBernsteinFixed<8>(q, reciprocalBinomials()[n].data());
+    // |a|^2 and |a + g e3|^2 (and tan^2 of the tilt's parts), |v|^2, the roll/pitch rate's
+    // numerator and denominator
+    case 11: return toBernsteinFixed<11>(q, reciprocalBinomials()[n].data());
+    case 13: return toBernsteinFixed<13>(q, reciprocalBinomials()[n].data());
+    case 21: return toBernsteinFixed<21>(q, reciprocalBinomials()[n].data());
     default: break;
   }
   const std::vector<double>* inverse = n < CoefficientList::kCapacity ? &reciprocalBinomials()[n] : nullptr;
