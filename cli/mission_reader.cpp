@@ -1304,7 +1304,6 @@ class Reader {
       waypoints(root["waypoints"], m);
     }
     if (root["legs"] && !root["legs"].IsNull()) legs(root["legs"], m);
-
     if (root["obstacles"] && !root["obstacles"].IsNull()) obstacles(root["obstacles"], m, triangles);
     if (root["solver"]) solver(root["solver"], m);
     if (root["output"]) output(root["output"], m);

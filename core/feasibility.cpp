@@ -129,6 +129,14 @@ PowerPolynomial sumOfProducts(std::initializer_list<std::pair<const PowerPolynom
   return r;
 }
 
+// The slot for a new entry of a small ring cache, grown on demand up to `capacity`: most
+// segments are decided by a few enclosures, so few rings fill.
+template <class T>
+T& ringSlot(std::vector<T>& ring, std::size_t& next, std::size_t capacity) {
+  if (ring.size() < capacity) return ring.emplace_back();
+  return ring[next++ % capacity];
+}
+
 // Polynomials of one segment, built once.
 struct SegmentPolys {
   std::array<PowerPolynomial, 3> p, v, a, j;
@@ -192,11 +200,6 @@ struct SegmentPolys {
             value(3, 0),  value(3, 1),  value(3, 2)};
   }
 
-  /// The interval flatness map over [t0, t1]; `centred`: in the mean-value form for what
-  /// the checker bounds through it (yaw rate, motor thrusts; the other fields stay plain
-  /// ranges), about twice the work per subinterval but far fewer subintervals to pin a peak
-  /// down. Yaw rate and both motor checks split the segment at the same points, so the last
-  /// few enclosures are kept and reused.
   /// The yaw rate alone in the mean-value form, as flatness(t0, t1, v, true).omega_z gives
   /// it (the same body-rate map on the same ranges, so the same bits) without the angular
   /// accelerations and motor thrusts, nor the snap's range: the yaw-rate check refines
@@ -244,22 +247,20 @@ struct SegmentPolys {
       p.omega_z = r.omega_z;
       p.defined = defined(r.c, r.den);
     }
-    if (points_.size() < kPointCacheSize) points_.push_back(p);
-    else points_[next_point_++ % kPointCacheSize] = p;
+    ringSlot(points_, next_point_, kPointCacheSize) = p;
     return p;
   }
 
+  /// The interval flatness map over [t0, t1]; `centred`: in the mean-value form for what
+  /// the checker bounds through it (yaw rate, motor thrusts; the other fields stay plain
+  /// ranges), about twice the work per subinterval but far fewer subintervals to pin a peak
+  /// down. Yaw rate and both motor checks split the segment at the same points, so the last
+  /// few enclosures are kept and reused.
   const detail::FlatResult<Interval>& flatness(double t0, double t1, const Vehicle& v, bool centred) const {
     for (const auto& e : cache_) {
       if (e.t0 == t0 && e.t1 == t1 && e.centred == centred) return e.result;
     }
-    // A small ring, grown on demand: most segments are decided by one or two enclosures.
-    CacheEntry* slot = nullptr;
-    if (cache_.size() < kCacheSize) {
-      slot = &cache_.emplace_back();
-    } else {
-      slot = &cache_[next_++ % kCacheSize];
-    }
+    CacheEntry* slot = &ringSlot(cache_, next_, kCacheSize);
     slot->t0 = t0;
     slot->t1 = t1;
     slot->centred = centred;
