@@ -228,7 +228,7 @@ int main(int argc, char** argv) {
   for (int n : warehouses) run(warehouseMission(dir, n));
   std::filesystem::remove_all(dir);
   if (!bundled) return 0;
-  for (const char* name : {"figure8", "photo_tour", "narrow_gap", "demo"}) {
+  for (const char* name : {"figure8", "photo_tour", "narrow_gap", "forest", "demo"}) {
     run(std::string(CFPLAN_SOURCE_DIR) + "/missions/" + name + ".yaml");
   }
   // Blob sequences: the inventory needs six poly4d blobs, each hand-over a stop.

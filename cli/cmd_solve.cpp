@@ -149,6 +149,7 @@ int runFleetSolve(Mission mission, const SolveOptions& o, const GlobalOptions& g
     d.id = spec.drones[k].id;
     d.order = allocation.drones[k].order;
     planner::PlanOptions drone_options = plan_options;
+    drone_options.one_flight_for_all_formats = true;  // the separation below is certified on one flight per drone
     if (given.legs.empty()) {
       d.mission = planner::droneMission(mission, allocation, k);
     } else {
@@ -598,7 +599,12 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
     for (OutputFormat f : mission.output.formats) {
       if (f != OutputFormat::kCompressed) others += std::string(others.empty() ? "" : ", ") + formatName(f);
     }
-    out << wrapText("  flights    ", "the compressed table holds its own, faster flight: " + std::to_string(c.trajectory.size()) + " pieces, " +
+    // Faster without the poly4d tables' hand-over stops, or slower where its millimetres
+    // needed it (short pieces) and the others' rounding did not.
+    const bool faster = c.trajectory.duration_s() < plan.trajectory().duration_s();
+    out << wrapText("  flights    ", std::string("the compressed table holds its own, ") +
+                                        (faster ? "faster flight: " : "slower flight (its millimetre rounding needed it): ") +
+                                        std::to_string(c.trajectory.size()) + " pieces, " +
                                         fmt(c.trajectory.duration_s()) + " s, " + std::to_string(c.knots.handover_stops) + " hand-over stops; " +
                                         (others.empty() ? "the report" : others) + (others.empty() ? "" : " and the report") +
                                         " hold the flight above")

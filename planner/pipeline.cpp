@@ -43,13 +43,30 @@ std::optional<FormatFlight> compressedAloneFlight(const Mission& mission, const 
     FormatFlight own;
     own.optimised = optimiseTrajectory(alone, std::move(knots), world, progress);
     own.certificate = certifyPlan(alone, own.optimised.trajectory, world);
-    if (!own.certificate.report.feasible() || own.optimised.trajectory.duration_s() >= shared.trajectory().duration_s()) return std::nullopt;
+    if (!own.certificate.report.feasible() || own.optimised.trajectory.duration_s() >= shared.trajectoryFor(OutputFormat::kCompressed).duration_s()) {
+      return std::nullopt;
+    }
     return own;
   } catch (const PlanningError&) {
     return std::nullopt;  // the shared flight serves compressed too
   } catch (const InputError&) {
     return std::nullopt;  // (the format could not hold it: the shared flight's table was certified)
   }
+}
+
+// The shared flight slowed for the compressed table alone (its rounding needed more than the
+// other formats'), certified as the flight it is; nothing when it does not certify (the
+// export then refuses the compressed table and says why).
+std::optional<FormatFlight> slowedForCompressed(const Mission& mission, const OptimisedTrajectory& shared, const MissionWorld& world) {
+  FormatFlight own;
+  own.optimised = shared;
+  own.optimised.compressed.reset();
+  own.optimised.trajectory = shared.compressed->trajectory;
+  own.optimised.time_scale = shared.compressed->time_scale;
+  own.optimised.optimiser = shared.compressed->optimiser;
+  own.certificate = certifyPlan(mission, own.optimised.trajectory, world);
+  if (!own.certificate.report.feasible()) return std::nullopt;
+  return own;
 }
 
 }  // namespace
@@ -81,7 +98,8 @@ Plan planMission(const Mission& mission, const PlanOptions& options) {
   refuseImpossibleFlight(mission, plan.ordering);
 
   t0 = Clock::now();
-  plan.optimised = optimiseTrajectory(mission, planKnots(mission, plan.ordering, world), world, options.progress);
+  const TableFlights tables = options.one_flight_for_all_formats ? TableFlights::kShared : TableFlights::kCompressedOfItsOwn;
+  plan.optimised = optimiseTrajectory(mission, planKnots(mission, plan.ordering, world), world, options.progress, tables);
   plan.warnings.insert(plan.warnings.end(), plan.optimised.warnings.begin(), plan.optimised.warnings.end());
   plan.times.trajectory_s = since(t0);
 
@@ -96,7 +114,10 @@ Plan planMission(const Mission& mission, const PlanOptions& options) {
                         ". Raise the limits (e.g. limits.velocity, limits.motor_thrust_fraction), move the waypoints or obstacles");
   }
   t0 = Clock::now();
-  plan.compressed_flight = compressedAloneFlight(mission, plan, world, options.progress);
+  if (plan.optimised.compressed) plan.compressed_flight = slowedForCompressed(mission, plan.optimised, world);
+  if (!options.one_flight_for_all_formats) {
+    if (auto own = compressedAloneFlight(mission, plan, world, options.progress)) plan.compressed_flight = std::move(own);
+  }
   plan.times.trajectory_s += since(t0);
   plan.times.total_s = since(t_total);
   return plan;
@@ -107,7 +128,6 @@ Plan slowedPlan(const Plan& plan, const Mission& mission, double scale) {
   Plan slow = plan;
   slow.optimised.trajectory = plan.trajectory().stretched(scale);
   slow.optimised.time_scale *= scale;
-  slow.compressed_flight.reset();
   for (PlannedLeg& leg : slow.legs) {
     leg.start_time_s *= scale;
     leg.time_scale *= scale;
@@ -118,6 +138,14 @@ Plan slowedPlan(const Plan& plan, const Mission& mission, double scale) {
   slow.certificate = certifyPlan(mission, slow.optimised.trajectory, world);
   if (!slow.certificate.report.feasible()) {
     throw PlanningError(mission.file + ": the flight " + std::to_string(scale) + " times slower is not certified: " + failedChecks(slow.certificate.report));
+  }
+  if (slow.compressed_flight) {
+    // The compressed table's own flight, slowed alike (its rounding may still need it).
+    OptimisedTrajectory& c = slow.compressed_flight->optimised;
+    c.trajectory = c.trajectory.stretched(scale);
+    c.time_scale *= scale;
+    slow.compressed_flight->certificate = certifyPlan(mission, c.trajectory, world);
+    if (!slow.compressed_flight->certificate.report.feasible()) slow.compressed_flight.reset();
   }
   return slow;
 }

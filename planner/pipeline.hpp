@@ -13,7 +13,7 @@ Plan planMission(const Mission& mission, const PlanOptions& options);
 
 /// The same flight `scale` (> 1) times slower, certified again: the same path, every
 /// speed divided by `scale` (what solve --simulate does when the flown path comes too close).
-/// The compressed table's own flight is dropped (the slowed flight serves every format).
+/// The compressed table's own flight is slowed alike, and dropped when that does not certify.
 Plan slowedPlan(const Plan& plan, const Mission& mission, double scale);
 
 }  // namespace cfplan::planner

@@ -29,6 +29,9 @@ struct PlanOptions {
   /// With legs: the flight order of the nodes (waypoints 0..N-1, then legs), as a fleet's
   /// allocation gives it; nothing: ordered by the mission's solver.order.
   std::optional<std::vector<std::size_t>> order;
+  /// Every file holds the same flight, compressed too (a fleet: the drones' separation is
+  /// certified on one flight each); false: the compressed table may hold a flight of its own.
+  bool one_flight_for_all_formats = false;
 };
 
 struct StageTimes {
@@ -69,6 +72,13 @@ struct Candidate {
   solvers::StretchResult result;
 };
 
+/// The chosen flight slowed for one table format alone (the same path and knots).
+struct SlowedFlight {
+  Trajectory trajectory;
+  double time_scale = 1.0;
+  std::string optimiser;
+};
+
 /// Stages 4 and 5: the chosen trajectory, collision-free after repair and playable from the
 /// firmware tables.
 struct OptimisedTrajectory {
@@ -78,6 +88,10 @@ struct OptimisedTrajectory {
   std::size_t repair_rounds = 0;  ///< rounds of knots added where a curve came too close
   KnotPlan knots;             ///< the knots after repair and hand-over stops
   std::vector<std::string> warnings;  ///< fallbacks taken, and why
+  /// With TableFlights::kCompressedOfItsOwn: the flight the compressed table holds when its
+  /// rounding (millimetres, which short pieces amplify) needs it slower than the other
+  /// formats do; nothing when the compressed table of `trajectory` certifies.
+  std::optional<SlowedFlight> compressed;
 };
 
 /// Stage 6: the certificate of the whole curve.
@@ -114,10 +128,12 @@ struct Plan {
   std::vector<PlannedLeg> legs;
   OptimisedTrajectory optimised;
   Certificate certificate;
-  /// The compressed table's own flight, when the mission also writes poly4d tables that
-  /// need hand-over stops and compressed alone holds the flight in one blob (its pieces are
-  /// smaller): planned with compressed alone, kept when certified and shorter. Nothing:
-  /// every format holds trajectory().
+  /// The compressed table's own flight, when the mission also writes other formats and
+  /// either (a) the compressed table's rounding needs the flight slower than the others do
+  /// (the same path, slowed for compressed alone), or (b) the poly4d tables need hand-over
+  /// stops and compressed alone holds the flight in one blob (its pieces are smaller):
+  /// planned with compressed alone, kept when certified and shorter. Nothing: every format
+  /// holds trajectory().
   std::optional<FormatFlight> compressed_flight;
   std::vector<std::string> warnings;  ///< every stage's
   StageTimes times;

@@ -180,6 +180,21 @@ bool slowForFirmwareTables(const Mission& mission, const solvers::MinSnapProblem
   return false;
 }
 
+bool writesCompressedAndOthers(const Mission& m) {
+  const auto& f = m.output.formats;
+  return f.size() > 1 && std::find(f.begin(), f.end(), OutputFormat::kCompressed) != f.end();
+}
+
+// Whether the compressed table of `t` breaks a limit (`compressed` writes compressed alone);
+// a table the format cannot hold is the export's to explain.
+bool compressedTableFails(const Trajectory& t, const Mission& compressed) {
+  try {
+    return !firmwareFailureTimes(t, compressed).empty();
+  } catch (const InputError&) {
+    return false;
+  }
+}
+
 }  // namespace
 
 // Why knots on the route rather than signed-distance constraints in the NLP or convex
@@ -192,7 +207,7 @@ bool slowForFirmwareTables(const Mission& mission, const solvers::MinSnapProblem
 // the path, so clearance is checked once per candidate. The cost is more knots than a
 // corridor method needs on cluttered maps.
 OptimisedTrajectory optimiseTrajectory(const Mission& mission, KnotPlan knots, const MissionWorld& world,
-                                       const ProgressFn& progress) {
+                                       const ProgressFn& progress, TableFlights tables) {
   OptimisedTrajectory out;
   out.knots = std::move(knots);
   std::vector<solvers::Knot>& k = out.knots.knots;
@@ -252,12 +267,31 @@ OptimisedTrajectory optimiseTrajectory(const Mission& mission, KnotPlan knots, c
       const bool changed = polishRuns(mission, snap, oracle, world, polished, polished_name, progress);
       // A polished flight whose tables no slowing certifies (a rounding that moves the path
       // out of the workspace) never replaces the chosen one.
-      const bool chosen_flies = slowForFirmwareTables(mission, snap, oracle, chosen, out.optimiser, progress);
-      if (changed && slowForFirmwareTables(mission, snap, oracle, polished, polished_name, progress)) {
-        if (!chosen_flies || polished.trajectory.duration_s() < chosen.trajectory.duration_s()) {
-          chosen = std::move(polished);
-          out.optimiser = std::move(polished_name);
+      auto flying = [&](const Mission& tables_of, std::string& name) {
+        solvers::StretchResult c = chosen, p = polished;
+        std::string c_name = out.optimiser, p_name = polished_name;
+        const bool chosen_flies = slowForFirmwareTables(tables_of, snap, oracle, c, c_name, progress);
+        if (changed && slowForFirmwareTables(tables_of, snap, oracle, p, p_name, progress) &&
+            (!chosen_flies || p.trajectory.duration_s() < c.trajectory.duration_s())) {
+          name = std::move(p_name);
+          return p;
         }
+        name = std::move(c_name);
+        return c;
+      };
+      if (tables == TableFlights::kCompressedOfItsOwn && writesCompressedAndOthers(mission)) {
+        // The compressed table's millimetres cost short pieces far more than poly4d's
+        // floats (the forest: a join's jerk needed the whole flight 18 % slower): only the
+        // compressed file pays for them.
+        Mission others = mission, compressed = mission;
+        std::erase(others.output.formats, OutputFormat::kCompressed);
+        compressed.output.formats = {OutputFormat::kCompressed};
+        std::string compressed_name;
+        const solvers::StretchResult own = flying(compressed, compressed_name);
+        chosen = flying(others, out.optimiser);
+        if (compressedTableFails(chosen.trajectory, compressed)) out.compressed = SlowedFlight{own.trajectory, own.scale, compressed_name};
+      } else {
+        chosen = flying(mission, out.optimiser);
       }
       break;
     }

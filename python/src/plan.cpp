@@ -45,7 +45,7 @@ std::vector<ExportedCheck> certifyTables(const planner::Plan& plan, const Missio
   for (OutputFormat f : mission.output.formats) {
     if (f != OutputFormat::kPoly4d && f != OutputFormat::kCompressed) continue;
     const FeasibilityReport r =
-        checkFeasibility(planner::asFlown(plan.trajectory(), f, mission), mission.vehicle, mission.limits, mission.flightVolume());
+        checkFeasibility(planner::asFlown(plan.trajectoryFor(f), f, mission), mission.vehicle, mission.limits, mission.flightVolume());
     out.push_back({formatName(f), r.feasible()});
     if (!r.feasible()) {
       throw PlanningError(mission.file + ": the " + formatName(f) + " table is not certified after the format's rounding (" +
