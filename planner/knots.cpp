@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <queue>
 
 #include "export/memory_plan.hpp"
 #include "solvers/tsp_mission.hpp"
@@ -37,11 +38,11 @@ std::vector<solvers::Knot> mergeCoincident(const std::vector<solvers::Knot>& kno
 // One degree-7 piece from rest to rest has a peak speed 35/16 of its mean, so a long
 // straight leg between two stops (a turn-around, the way to a hold) flies at under half the
 // speed limit. Pass-through knots on the chord (collision-free: it is a route edge) give the
-// optimiser pieces to accelerate, cruise and brake in. Legs longer than the distance flown
-// at the speed limit in kLegSeconds are split evenly, the longest first, as long as the
-// flight still fits one poly4d table in the trajectory memory (more pieces would cost the
-// user a blob sequence).
-constexpr double kLegSeconds = 2.0;
+// optimiser pieces to accelerate, cruise and brake in. While the flight still fits one
+// poly4d table in the trajectory memory (more pieces would cost the user a blob sequence),
+// the longest piece is split, one knot at a time, until none is longer than the distance
+// flown at the speed limit in kLegSeconds.
+constexpr double kLegSeconds = 0.7;
 std::vector<solvers::Knot> splitLongLegs(const std::vector<solvers::Knot>& knots, const Mission& m, std::size_t other_pieces) {
   if (knots.size() < 2) return knots;
   const double longest_m = std::max(0.25, m.limits.velocity_mps * kLegSeconds);
@@ -49,16 +50,20 @@ std::vector<solvers::Knot> splitLongLegs(const std::vector<solvers::Knot>& knots
   for (const auto& k : knots) pieces += k.hold_s > 0.0 ? 1 : 0;
   const std::size_t capacity = firmware::poly4dPiecesPerBlob(m.output.memory_bytes);
   std::size_t spare = capacity > pieces ? capacity - pieces : 0;
-  std::vector<std::size_t> legs(knots.size() - 1);
-  for (std::size_t i = 0; i < legs.size(); ++i) legs[i] = i;
+  const std::size_t legs = knots.size() - 1;
   auto length = [&](std::size_t leg) { return (knots[leg + 1].position_W - knots[leg].position_W).norm(); };
-  std::stable_sort(legs.begin(), legs.end(), [&](std::size_t a, std::size_t b) { return length(a) > length(b); });
-  std::vector<std::size_t> extra(legs.size(), 0);
-  for (std::size_t leg : legs) {
-    const auto wanted = static_cast<std::size_t>(std::ceil(length(leg) / longest_m));
-    if (wanted < 2 || spare == 0) continue;
-    extra[leg] = std::min(wanted - 1, spare);
-    spare -= extra[leg];
+  std::vector<std::size_t> extra(legs, 0);
+  // (piece length, leg): the longest piece first, the earlier leg among equals.
+  using Piece = std::pair<double, std::size_t>;
+  auto shorter = [](const Piece& a, const Piece& b) { return a.first < b.first || (a.first == b.first && a.second > b.second); };
+  std::priority_queue<Piece, std::vector<Piece>, decltype(shorter)> longest(shorter);
+  for (std::size_t leg = 0; leg < legs; ++leg) longest.emplace(length(leg), leg);
+  while (spare > 0 && !longest.empty() && longest.top().first > longest_m) {
+    const std::size_t leg = longest.top().second;
+    longest.pop();
+    ++extra[leg];
+    --spare;
+    longest.emplace(length(leg) / static_cast<double>(extra[leg] + 1), leg);
   }
   std::vector<solvers::Knot> out{knots.front()};
   for (std::size_t leg = 0; leg < extra.size(); ++leg) {

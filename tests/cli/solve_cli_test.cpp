@@ -434,8 +434,10 @@ output: {formats: [json, csv]}
       }
       EXPECT_LE(p.z(), 1.6 - room + tol);
       EXPECT_GE(p.z(), -tol);
-      if (p.z() < room - 1e-6) {
-        // On a pad column: straight above the start or the finish.
+      if (p.z() < room - 1e-3) {
+        // On a pad column: straight above the start or the finish. (Elsewhere the centre
+        // may dip below radius + clearance by the millimetre the certificate allows for the
+        // tables' rounding: passing 'low', 5 mm above it, the flight dips 0.6 mm below.)
         ++near_floor;
         const double to_start = std::hypot(p.x() - 0.4, p.y() + 0.3), to_finish = std::hypot(p.x() + 0.6, p.y() - 0.2);
         EXPECT_LT(std::min(to_start, to_finish), 1e-9) << p.transpose();

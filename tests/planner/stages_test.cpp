@@ -132,8 +132,28 @@ TEST(Knots, LongLegsGetPassThroughKnotsOnTheirChord) {
   ASSERT_GT(split.size(), 2u);
   for (const auto& k : split) EXPECT_NEAR(k.position_W.y(), 0.0, 1e-12);
   for (std::size_t i = 1; i < split.size(); ++i) {
-    EXPECT_LE((split[i].position_W - split[i - 1].position_W).norm(), m.limits.velocity_mps * 2.0 + 1e-9);
+    EXPECT_LE((split[i].position_W - split[i - 1].position_W).norm(), m.limits.velocity_mps * 0.7 + 1e-9);
   }
+}
+
+// The spare pieces of one poly4d table go to the longest pieces first: with room for six
+// pieces, a 10 m leg and a 2 m leg become five pieces of 2 m and the 2 m leg.
+TEST(Knots, SparePiecesSplitTheLongestPiecesFirst) {
+  Mission m = room();
+  m.output.memory_bytes = 6 * 132;
+  std::vector<solvers::Knot> knots(3);
+  knots[0].position_W = {0, 0, 1};
+  knots[1].position_W = {10, 0, 1};
+  knots[2].position_W = {10, 2, 1};
+  const std::vector<solvers::Knot> split = splitLongLegs(knots, m);
+  ASSERT_EQ(split.size(), 7u);
+  for (std::size_t i = 1; i < split.size(); ++i) {
+    EXPECT_NEAR((split[i].position_W - split[i - 1].position_W).norm(), 2.0, 1e-12) << "piece " << i - 1;
+  }
+  EXPECT_EQ(split[5].position_W, knots[1].position_W);
+  // No spare piece, no split.
+  m.output.memory_bytes = 2 * 132;
+  EXPECT_EQ(splitLongLegs(knots, m).size(), 3u);
 }
 
 TEST(Candidates, ShortestFirstAndEachCertified) {
