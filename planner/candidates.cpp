@@ -11,6 +11,22 @@ namespace {
 
 const char* backendName(TrajectoryBackend b) { return b == TrajectoryBackend::kIpopt ? "Ipopt" : "NLopt"; }
 
+// The compressed table stores control points in millimetres, so a piece of T seconds has
+// its jerk rounded by about 0.2 m / T^3 per millimetre: below half a second that breaks
+// the certificate's 5 m/s^3 join tolerance, and slowing the runs afterwards costs more
+// than never making such pieces (warehouse of 500 points: 1.89 against 1.47 x route / v).
+// The whole-flight NLP has the floor when compressed is the only firmware table (on the
+// bundled missions and the forest, compressed flights 0 to 7 % shorter; demo 38.26 ->
+// 35.46 s); with poly4d tables too, the shared flight keeps short pieces (the floor made
+// two of five flights longer) and the compressed table gets a flight of its own.
+constexpr double kCompressedPieceFloor_s = 0.5;
+
+bool compressedIsTheOnlyTable(const Mission& m) {
+  const auto& f = m.output.formats;
+  auto writes = [&](OutputFormat x) { return std::find(f.begin(), f.end(), x) != f.end(); };
+  return writes(OutputFormat::kCompressed) && !writes(OutputFormat::kPoly4d) && !writes(OutputFormat::kHeader);
+}
+
 }  // namespace
 
 solvers::FastestOptions fastestOptions(const Mission& mission) {
@@ -29,18 +45,12 @@ solvers::FastestOptions fastestOptions(const Mission& mission) {
   // The iteration count bounds the NLP, so that the same mission gives the same bytes on
   // any machine; the time limit is only a safety net (a run cut by it may differ).
   fo.time_limit_s = ts.time_limit_s;
+  if (compressedIsTheOnlyTable(mission)) fo.min_duration_s = std::max(fo.min_duration_s, kCompressedPieceFloor_s);
   return fo;
 }
 
 namespace {
 
-// The compressed table stores control points in millimetres, so a piece of T seconds has
-// its jerk rounded by about 0.2 m / T^3 per millimetre: below half a second that breaks
-// the certificate's 5 m/s^3 join tolerance, and slowing the runs afterwards costs more
-// than never making such pieces (warehouse of 500 points: 1.89 against 1.47 x route / v).
-// The whole-flight NLP keeps its floor: on the bundled missions this one made two of five
-// flights longer.
-constexpr double kCompressedPieceFloor_s = 0.5;
 constexpr std::size_t kWindowPieces = 40;
 
 }  // namespace

@@ -25,20 +25,26 @@ bool writes(const Mission& m, OutputFormat f) {
 
 // One flight per format (issue 21): the knots' hand-over stops serve the poly4d tables (15
 // pieces per region); compressed pieces are smaller, so a compressed table often holds the
-// flight in one blob without them. Plan it again for compressed alone, on the same order
-// and world, and keep it when it certifies and is shorter.
+// flight in one blob without them. And the shared flight's short pieces cost the
+// compressed table a slower flight of its own (its millimetres), where planning for it
+// alone keeps every piece at least half a second long. In either case plan it again for
+// compressed alone, on the same order and world, and keep it when it certifies and is
+// shorter.
 std::optional<FormatFlight> compressedAloneFlight(const Mission& mission, const Plan& shared, const MissionWorld& world,
                                                   const ProgressFn& progress) {
-  if (!writes(mission, OutputFormat::kCompressed) || shared.optimised.knots.handover_stops == 0) return std::nullopt;
-  if (!writes(mission, OutputFormat::kPoly4d) && !writes(mission, OutputFormat::kHeader)) return std::nullopt;
+  if (!writes(mission, OutputFormat::kCompressed) || mission.output.formats.size() < 2) return std::nullopt;
+  const bool stops = shared.optimised.knots.handover_stops > 0 && (writes(mission, OutputFormat::kPoly4d) || writes(mission, OutputFormat::kHeader));
+  const bool slowed = shared.compressed_flight.has_value();
+  if (!stops && !slowed) return std::nullopt;
   Mission alone = mission;
   alone.output.formats = {OutputFormat::kCompressed};
-  // Only when compressed holds the flight in one blob: planning again costs a second
-  // optimisation, which is cheap for flights of at most 90 pieces but would double the
-  // time of a long mission that needs stops in either format.
+  // Only when compressed holds the flight in one blob, and only for flights the whole NLP
+  // plans: planning again costs a second optimisation, which is cheap for flights of at
+  // most 90 pieces but would double the time of a long mission.
   KnotPlan knots = planKnots(alone, shared.ordering, world);
   if (knots.handover_stops > 0) return std::nullopt;
-  if (progress) progress("planning the compressed table's own flight (fewer hand-over stops)");
+  if (!stops && knots.knots.size() > static_cast<std::size_t>(mission.solver.trajectory.nlp_max_knots)) return std::nullopt;
+  if (progress) progress(stops ? "planning the compressed table's own flight (fewer hand-over stops)" : "planning the compressed table's own flight (longer pieces)");
   try {
     FormatFlight own;
     own.optimised = optimiseTrajectory(alone, std::move(knots), world, progress);

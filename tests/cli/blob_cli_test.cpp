@@ -402,10 +402,11 @@ TEST_F(BlobCli, TheCompressedTableHoldsItsOwnFasterFlightWhenPoly4dNeedsStops) {
 }
 
 // Issue 27: the compressed table's millimetres amplify in short pieces (jerk by 210 / T^3
-// per millimetre), so the forest's bends round its pillars need the flight slower for
-// compressed than for poly4d. Only the compressed file pays: each file holds the flight
-// that its format alone gets, and each certifies as written.
-TEST_F(BlobCli, TheCompressedTableAloneIsSlowedForItsRounding) {
+// per millimetre), so the shared flight's bends round the forest's pillars break its joins.
+// The compressed file gets the flight planned for compressed alone (pieces of at least
+// 0.5 s); poly4d keeps the shared one. Each file holds the flight its format alone gets,
+// and each certifies as written.
+TEST_F(BlobCli, TheCompressedTableGetsItsOwnFlightWhenItsRoundingBreaksTheShared) {
   const std::string forest = q(std::string(CFPLAN_SOURCE_DIR) + "/missions/forest.yaml");
   auto solved = [&](const std::string& formats, const std::string& out) {
     const auto r = runCfplan("solve --json --no-report --formats " + formats + " " + forest + " -o " + q(out));
@@ -417,20 +418,22 @@ TEST_F(BlobCli, TheCompressedTableAloneIsSlowedForItsRounding) {
   const auto compressed = solved("compressed", "compressed");
   ASSERT_TRUE(both["compressed_flight"].is_object()) << both.dump();
   const double shared = both["duration_s"].get<double>(), own = both["compressed_flight"]["duration_s"].get<double>();
-  EXPECT_GT(own, shared * 1.01);
-  EXPECT_GT(both["compressed_flight"]["time_scale"].get<double>(), both["time_scale"].get<double>());
   EXPECT_DOUBLE_EQ(shared, poly4d["duration_s"].get<double>());
   EXPECT_DOUBLE_EQ(own, compressed["duration_s"].get<double>());
   EXPECT_TRUE(compressed["compressed_flight"].is_null());
+  // Slowing the shared flight until its compressed table certified cost 15 % here.
+  EXPECT_LT(own, 1.01 * shared);
   for (const auto& o : both["outputs"]) EXPECT_DOUBLE_EQ(o["duration_s"].get<double>(), o["format"] == "compressed" ? own : shared) << o;
   for (const char* file : {"both/forest.poly4d", "both/forest.compressed", "both/forest.csv"}) {
     EXPECT_EQ(runCfplan("check --quiet --mission " + forest + " " + q(file)).exit_code, 0) << file;
   }
-  // The compressed table of the faster flight is the one that fails (a join's jerk).
+  // The compressed table of the shared flight is the one that fails (a join's jerk).
   EXPECT_EQ(runCfplan("export " + q("both/forest.csv") + " --to compressed -o " + q("fast.compressed")).exit_code, 0);
-  EXPECT_EQ(runCfplan("check --quiet --mission " + forest + " " + q("fast.compressed")).exit_code, 1);
+  const auto check = runCfplan("check --json --mission " + forest + " " + q("fast.compressed"));
+  EXPECT_EQ(check.exit_code, 1) << check.out;
+  EXPECT_NE(check.out.find("continuity"), std::string::npos);
   const auto text = runCfplan("solve --no-report --formats poly4d,compressed " + forest + " -o " + q("text"));
-  EXPECT_NE(testing::unwrapped(text.out).find("the compressed table holds its own, slower flight"), std::string::npos) << text.out;
+  EXPECT_NE(testing::unwrapped(text.out).find("the compressed table holds its own"), std::string::npos) << text.out;
   std::printf("forest: poly4d %.3f s, compressed %.3f s\n", shared, own);
 }
 
