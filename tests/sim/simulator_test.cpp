@@ -40,6 +40,22 @@ TEST_P(BothControllers, HoverHoldsItsPointAndLevel) {
   std::printf("[ figures  ] hover %s: max %.3g m, rms %.3g m\n", controllerName(GetParam()), r.max_position_error_m, r.rms_position_error_m);
 }
 
+// A flight from a pad on the floor back down onto it (what a mission with its start on the
+// floor plans): the touchdown is a landing, not a crash. A flight whose plan stays in the
+// air but sinks onto the floor (a drone too heavy for its motors) still crashes.
+TEST_P(BothControllers, LandingOnThePadIsNoCrash) {
+  const Eigen::Vector3d pad{0.2, 0.1, 0.0}, up{0.2, 0.1, 0.5}, away{1.0, 0.1, 0.5};
+  const Trajectory t({restToRest(pad, up, 1.5), restToRest(up, away, 2.0), restToRest(away, up, 2.0), restToRest(up, pad, 1.5), hover(pad, 0.5)});
+  const SimulationResult r = simulate(t, cf21(), with(GetParam()));
+  EXPECT_EQ(r.status, FlightStatus::kTracked) << r.message;
+  EXPECT_LT(r.max_position_error_m, 0.05);
+  Vehicle heavy = cf21();
+  heavy.mass_kg *= 3.0;  // more than the motors lift: it sinks from the hover at 0.5 m
+  const SimulationResult sunk = simulate(Trajectory({hover(up, 3.0)}), heavy, with(GetParam()));
+  EXPECT_EQ(sunk.status, FlightStatus::kCrashed) << sunk.message;
+  EXPECT_NE(sunk.message.find("hit the floor"), std::string::npos) << sunk.message;
+}
+
 TEST_P(BothControllers, SmoothTourTracksWithinCentimetres) {
   const SimulationResult r = simulate(simtest::tour(), cf21(), with(GetParam()));
   EXPECT_EQ(r.status, FlightStatus::kTracked) << r.message;
