@@ -609,8 +609,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
                                         (others.empty() ? "the report" : others) + (others.empty() ? "" : " and the report") +
                                         " hold the flight above")
         << "\n";
-  } else if (plan.optimised.knots.handover_stops > 0 &&
-             std::find(mission.output.formats.begin(), mission.output.formats.end(), OutputFormat::kCompressed) != mission.output.formats.end()) {
+  } else if (plan.optimised.knots.handover_stops > 0 && mission.output.writes(OutputFormat::kCompressed)) {
     out << wrapText("  flights    ", "every file holds this flight, the compressed one too, with its " +
                                         std::to_string(plan.optimised.knots.handover_stops) + " hand-over stops")
         << "\n";

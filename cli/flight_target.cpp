@@ -82,8 +82,7 @@ FirmwareUse firmwareFor(const firmware::LoadedTrajectory& loaded, const std::opt
 namespace cfplan::cli {
 
 void refuseUnflyableMission(const Mission& m) {
-  const auto& f = m.output.formats;
-  if (std::find(f.begin(), f.end(), OutputFormat::kCompressed) == f.end() || decodesCompressedYaw(m.output.firmware)) return;
+  if (!m.output.writes(OutputFormat::kCompressed) || decodesCompressedYaw(m.output.firmware)) return;
   std::string where;
   double yaw = 0.0;
   auto note = [&](const std::string& key, double value) {

@@ -39,6 +39,8 @@ std::vector<OutputFormat> allOutputFormats() {
           OutputFormat::kHeader};
 }
 
+bool OutputSettings::writes(OutputFormat f) const { return std::find(formats.begin(), formats.end(), f) != formats.end(); }
+
 const char* fleetObjectiveName(FleetObjective o) {
   switch (o) {
     case FleetObjective::kMakespan: return "makespan";

@@ -182,6 +182,7 @@ std::vector<OutputFormat> allOutputFormats();
 struct OutputSettings {
   std::string directory = "out";
   std::vector<OutputFormat> formats = allOutputFormats();
+  bool writes(OutputFormat f) const;   ///< whether `formats` holds f
   std::size_t memory_bytes = 4096;     ///< trajectory memory per blob
   /// Two 132-byte poly4d pieces: a flight longer than the memory is double-buffered, and
   /// each half must hold a piece. Checked by the mission reader and the CLI alike.

@@ -22,9 +22,8 @@ const char* backendName(TrajectoryBackend b) { return b == TrajectoryBackend::kI
 constexpr double kCompressedPieceFloor_s = 0.5;
 
 bool compressedIsTheOnlyTable(const Mission& m) {
-  const auto& f = m.output.formats;
-  auto writes = [&](OutputFormat x) { return std::find(f.begin(), f.end(), x) != f.end(); };
-  return writes(OutputFormat::kCompressed) && !writes(OutputFormat::kPoly4d) && !writes(OutputFormat::kHeader);
+  const OutputSettings& o = m.output;
+  return o.writes(OutputFormat::kCompressed) && !o.writes(OutputFormat::kPoly4d) && !o.writes(OutputFormat::kHeader);
 }
 
 }  // namespace
@@ -59,9 +58,7 @@ solvers::WindowedOptions windowedOptions(const Mission& mission, std::size_t kno
   solvers::WindowedOptions wo;
   wo.fastest = fastestOptions(mission);
   wo.window_pieces = kWindowPieces;
-  const auto& f = mission.output.formats;
-  if (knots > static_cast<std::size_t>(mission.solver.trajectory.nlp_max_knots) &&
-      std::find(f.begin(), f.end(), OutputFormat::kCompressed) != f.end()) {
+  if (knots > static_cast<std::size_t>(mission.solver.trajectory.nlp_max_knots) && mission.output.writes(OutputFormat::kCompressed)) {
     wo.fastest.min_duration_s = std::max(wo.fastest.min_duration_s, kCompressedPieceFloor_s);
   }
   return wo;

@@ -120,9 +120,7 @@ std::size_t addHandOverStops(std::vector<solvers::Knot>& knots, std::size_t regi
 // (poly4d when it writes poly4d or a header, which also serves compressed; compressed alone
 // at its largest piece, 59 bytes, or 45 with a constant yaw); zeros when it writes neither.
 std::pair<std::size_t, std::size_t> tablePieceBudget(const Mission& m) {
-  const auto wants = [&](OutputFormat f) {
-    return std::find(m.output.formats.begin(), m.output.formats.end(), f) != m.output.formats.end();
-  };
+  const auto wants = [&](OutputFormat f) { return m.output.writes(f); };
   const std::size_t memory = m.output.memory_bytes;
   if (wants(OutputFormat::kPoly4d) || wants(OutputFormat::kHeader)) {
     return {firmware::poly4dPiecesPerRegion(memory), firmware::poly4dPiecesPerBlob(memory)};

@@ -19,10 +19,6 @@ using Clock = std::chrono::steady_clock;
 
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-bool writes(const Mission& m, OutputFormat f) {
-  return std::find(m.output.formats.begin(), m.output.formats.end(), f) != m.output.formats.end();
-}
-
 // One flight per format (issue 21): the knots' hand-over stops serve the poly4d tables (15
 // pieces per region); compressed pieces are smaller, so a compressed table often holds the
 // flight in one blob without them. And the shared flight's short pieces cost the
@@ -32,8 +28,8 @@ bool writes(const Mission& m, OutputFormat f) {
 // shorter.
 std::optional<FormatFlight> compressedAloneFlight(const Mission& mission, const Plan& shared, const MissionWorld& world,
                                                   const ProgressFn& progress) {
-  if (!writes(mission, OutputFormat::kCompressed) || mission.output.formats.size() < 2) return std::nullopt;
-  const bool stops = shared.optimised.knots.handover_stops > 0 && (writes(mission, OutputFormat::kPoly4d) || writes(mission, OutputFormat::kHeader));
+  if (!mission.output.writes(OutputFormat::kCompressed) || mission.output.formats.size() < 2) return std::nullopt;
+  const bool stops = shared.optimised.knots.handover_stops > 0 && (mission.output.writes(OutputFormat::kPoly4d) || mission.output.writes(OutputFormat::kHeader));
   const bool slowed = shared.compressed_flight.has_value();
   if (!stops && !slowed) return std::nullopt;
   Mission alone = mission;

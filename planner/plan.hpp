@@ -129,11 +129,11 @@ struct Plan {
   OptimisedTrajectory optimised;
   Certificate certificate;
   /// The compressed table's own flight, when the mission also writes other formats and
-  /// either (a) the compressed table's rounding needs the flight slower than the others do
-  /// (the same path, slowed for compressed alone), or (b) the poly4d tables need hand-over
-  /// stops and compressed alone holds the flight in one blob (its pieces are smaller):
-  /// planned with compressed alone, kept when certified and shorter. Nothing: every format
-  /// holds trajectory().
+  /// either (a) the compressed table's rounding needs the flight slower than the others do,
+  /// or (b) the poly4d tables need hand-over stops and compressed alone holds the flight in
+  /// one blob (its pieces are smaller). It is planned for compressed alone (for (a) only
+  /// when the whole NLP plans it) and kept when certified and shorter; for (a) it is else
+  /// the same path slowed for compressed alone. Nothing: every format holds trajectory().
   std::optional<FormatFlight> compressed_flight;
   std::vector<std::string> warnings;  ///< every stage's
   StageTimes times;

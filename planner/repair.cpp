@@ -180,10 +180,7 @@ bool slowForFirmwareTables(const Mission& mission, const solvers::MinSnapProblem
   return false;
 }
 
-bool writesCompressedAndOthers(const Mission& m) {
-  const auto& f = m.output.formats;
-  return f.size() > 1 && std::find(f.begin(), f.end(), OutputFormat::kCompressed) != f.end();
-}
+bool writesCompressedAndOthers(const Mission& m) { return m.output.formats.size() > 1 && m.output.writes(OutputFormat::kCompressed); }
 
 // Whether the compressed table of `t` breaks a limit (`compressed` writes compressed alone);
 // a table the format cannot hold is the export's to explain.
@@ -286,10 +283,15 @@ OptimisedTrajectory optimiseTrajectory(const Mission& mission, KnotPlan knots, c
         Mission others = mission, compressed = mission;
         std::erase(others.output.formats, OutputFormat::kCompressed);
         compressed.output.formats = {OutputFormat::kCompressed};
-        std::string compressed_name;
-        const solvers::StretchResult own = flying(compressed, compressed_name);
-        chosen = flying(others, out.optimiser);
-        if (compressedTableFails(chosen.trajectory, compressed)) out.compressed = SlowedFlight{own.trajectory, own.scale, compressed_name};
+        std::string shared_name;
+        solvers::StretchResult shared = flying(others, shared_name);
+        if (compressedTableFails(shared.trajectory, compressed)) {
+          std::string compressed_name;
+          const solvers::StretchResult own = flying(compressed, compressed_name);
+          out.compressed = SlowedFlight{own.trajectory, own.scale, compressed_name};
+        }
+        chosen = std::move(shared);
+        out.optimiser = std::move(shared_name);
       } else {
         chosen = flying(mission, out.optimiser);
       }
