@@ -17,6 +17,7 @@
 #include <numeric>
 #include <queue>
 #include <thread>
+#include <unordered_map>
 
 namespace cfplan::geometry {
 namespace {
@@ -300,9 +301,19 @@ class Roadmap {
   }
 
   /// Greedy line-of-sight shortcut of a node path (relax() pulls the rest taut).
-  std::vector<Eigen::Vector3d> shortcut(const std::vector<std::size_t>& path, Counters& c) const {
+  /// `seen` (optional) remembers the node pairs shown free or not: the all-pairs matrix
+  /// asks about the same few bends (the nodes round an obstacle's corners) for many pairs.
+  std::vector<Eigen::Vector3d> shortcut(const std::vector<std::size_t>& path, Counters& c,
+                                        std::unordered_map<std::uint64_t, bool>* seen = nullptr) const {
+    auto sees = [&](std::size_t a, std::size_t b) {
+      if (!seen) return free(path[a], path[b], c);
+      const std::uint64_t lo = std::min(path[a], path[b]), hi = std::max(path[a], path[b]);
+      const auto [it, added] = seen->try_emplace(lo << 32 | hi, false);
+      if (added) it->second = free(path[a], path[b], c);
+      return it->second;
+    };
     std::vector<Eigen::Vector3d> out;
-    for (std::size_t k : farthestVisible(path.size() - 1, [&](std::size_t a, std::size_t b) { return free(path[a], path[b], c); })) {
+    for (std::size_t k : farthestVisible(path.size() - 1, sees)) {
       out.push_back(nodes_[path[k]]);
     }
     return out;
@@ -518,6 +529,7 @@ RouteMap buildRoutes(const CollisionWorld& world, std::vector<Eigen::Vector3d> p
   unsigned threads = options.threads > 0 ? static_cast<unsigned>(options.threads) : std::max(1u, std::thread::hardware_concurrency());
   threads = std::min<unsigned>(threads, static_cast<unsigned>(std::max<std::size_t>(1, n)));
   std::vector<Counters> counters(threads);
+  std::vector<std::unordered_map<std::uint64_t, bool>> seen(threads);
   std::atomic<std::size_t> next_row{0};
   auto work = [&](unsigned worker) {
     for (std::size_t i = next_row++; i < n; i = next_row++) {
@@ -532,7 +544,7 @@ RouteMap buildRoutes(const CollisionWorld& world, std::vector<Eigen::Vector3d> p
         for (std::size_t v = j; v != Roadmap::kNone && nodes.size() <= prev.size(); v = prev[v]) nodes.push_back(v);
         if (nodes.size() > prev.size()) throw LogicError("buildRoutes: the shortest-path tree has a cycle");
         std::reverse(nodes.begin(), nodes.end());
-        auto line = map.relax(map.shortcut(nodes, counters[worker]), counters[worker]);
+        auto line = map.relax(map.shortcut(nodes, counters[worker], &seen[worker]), counters[worker]);
         const double length = polylineLength(line);
         out.distances_(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = length;
         out.distances_(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(i)) = length;
