@@ -88,6 +88,21 @@ std::string stressMission(const std::filesystem::path& dir) {
   return (dir / "stress.yaml").string();
 }
 
+// An obstacle-free zigzag of eight 3 m legs at 0.3 m spacing, each corner a near-reversal,
+// with two holds and two yaw targets, flown in the given order and back to the start.
+std::string zigzagMission(const std::filesystem::path& dir) {
+  std::filesystem::create_directories(dir);
+  std::ofstream m(dir / "zigzag.yaml");
+  m << "cfplan: 1\nname: zigzag\nvehicle: cf21\nlimits: {velocity: 1.5, acceleration: 2.5}\n"
+    << "workspace: {min: [-1, -1, 0], max: [5, 5, 3]}\nstart: {position: [0, 0, 1]}\nwaypoints:\n";
+  for (int k = 0; k < 8; ++k) {
+    m << "  - {id: z" << k << ", position: [" << (k % 2 == 0 ? 3 : 0) << ", " << 0.3 * (k + 1) << ", " << (k % 3 == 1 ? 1.2 : 1.0) << "]"
+      << (k == 1 ? ", hold: 1.0" : k == 4 ? ", hold: 0.5" : "") << (k == 2 ? ", yaw: 1.57" : k == 5 ? ", yaw: 0" : "") << "}\n";
+  }
+  m << "solver: {seed: 1, order: as_given}\n";
+  return (dir / "zigzag.yaml").string();
+}
+
 // A warehouse of `n` waypoints: six shelf rows of 18 x 0.8 x 3 m in a 24 x 16 x 4 m hall,
 // waypoints in the aisles at three heights, three priority classes, a take-off pad on the
 // floor. Routes go round the rows' ends or over them (1 m below the ceiling).
@@ -230,6 +245,11 @@ int main(int argc, char** argv) {
   if (!bundled) return 0;
   for (const char* name : {"figure8", "photo_tour", "narrow_gap", "forest", "demo"}) {
     run(std::string(CFPLAN_SOURCE_DIR) + "/missions/" + name + ".yaml");
+  }
+  {
+    const auto zigzag_dir = std::filesystem::temp_directory_path() / "cfplan-bench-zigzag";
+    run(zigzagMission(zigzag_dir));
+    std::filesystem::remove_all(zigzag_dir);
   }
   // Blob sequences: the inventory needs six poly4d blobs, each hand-over a stop.
   const std::string inventory = std::string(CFPLAN_SOURCE_DIR) + "/missions/inventory.yaml";
