@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -103,6 +104,31 @@ TEST_F(FleetSolve, OneDroneFleetFliesTheSingleDronePlan) {
   ASSERT_EQ(f.exit_code, 0) << f.err;
   ASSERT_EQ(p.exit_code, 0) << p.err;
   EXPECT_NEAR(Json::parse(f.out)["makespan_s"].get<double>(), Json::parse(p.out)["duration_s"].get<double>(), 1e-9);
+}
+
+// The separation is certified on one flight per drone, so every file of a drone holds that
+// flight: in the forest the compressed table's rounding would give a single drone a
+// compressed flight of its own (missions/forest.yaml, BlobCli), which no pair was certified on.
+TEST_F(FleetSolve, EveryFileOfADroneHoldsTheFlightItsSeparationIsCertifiedOn) {
+  std::ifstream in(std::string(CFPLAN_SOURCE_DIR) + "/missions/forest.yaml");
+  std::string m((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string pad = "start: {position: [0.5, 0.5, 0]}\n";
+  ASSERT_NE(m.find(pad), std::string::npos);
+  m.replace(m.find(pad), pad.size(),
+            "fleet:\n  drones:\n    - {id: cf1, start: {position: [0.5, 0.5, 0]}}\n    - {id: cf2, start: {position: [9.5, 0.5, 0]}}\n"
+            "output: {formats: [poly4d, compressed]}\n");
+  write("m.yaml", m);
+  const auto r = runCfplan("solve --json --no-report " + q("m.yaml") + " -o " + q("out"));
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  for (const char* id : {"cf1", "cf2"}) {
+    auto duration = [&](const std::string& ext) {
+      const auto info = runCfplan("info --json " + q(std::string("out/forest.") + id + "." + ext));
+      EXPECT_EQ(info.exit_code, 0) << info.err;
+      return Json::parse(info.out)["duration_s"].get<double>();
+    };
+    EXPECT_NEAR(duration("poly4d"), duration("compressed"), 1e-3) << id;  // (compressed: whole milliseconds)
+  }
+  EXPECT_EQ(Json::parse(r.out)["separation"]["verdict"], "satisfied") << r.out;
 }
 
 TEST_F(FleetSolve, TheBundledFleetMissionSolvesAndCheckAgrees) {
