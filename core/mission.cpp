@@ -112,6 +112,13 @@ std::optional<FlightVolume> Mission::flightVolume() const {
   FlightVolume v(workspace->shrunk(requiredClearance_m()));
   std::vector<Eigen::Vector3d> ends{start.position_W};
   if (finish.mode == FinishMode::kFixed) ends.push_back(finish.pose.position_W);
+  if (fleet) {
+    // Every drone's pads: `check --mission` of a fleet's files flies each from its own.
+    for (const FleetDrone& d : fleet->drones) {
+      ends.push_back(d.start.position_W);
+      if (auto f = d.finishPosition()) ends.push_back(*f);
+    }
+  }
   for (const Eigen::Vector3d& p : ends) {
     if (v.interior.empty() || v.interior.contains(p)) continue;
     const Eigen::Vector3d exit = v.interior.clamp(p);

@@ -272,7 +272,8 @@ struct Mission {
   /// workspace's faces.
   double requiredClearance_m() const { return vehicle.radius_m + clearance_m; }
   /// The workspace shrunk by requiredClearance_m(), with a pad at the start and at a fixed
-  /// finish when they lie in that margin; nothing without a workspace.
+  /// finish (for a fleet, every drone's) when they lie in that margin; nothing without a
+  /// workspace.
   std::optional<FlightVolume> flightVolume() const;
   /// Where the flight has room after leaving `p` (a start or finish) along the faces'
   /// normals: the nearest interior point; `p` itself without a workspace.

@@ -129,6 +129,10 @@ TEST_F(FleetSolve, EveryFileOfADroneHoldsTheFlightItsSeparationIsCertifiedOn) {
     EXPECT_NEAR(duration("poly4d"), duration("compressed"), 1e-3) << id;  // (compressed: whole milliseconds)
   }
   EXPECT_EQ(Json::parse(r.out)["separation"]["verdict"], "satisfied") << r.out;
+  // `check --mission` of the fleet's manifest flies each drone from its own pad on the floor
+  // (it knew only the mission's start: cf2's take-off left "the workspace").
+  const auto c = runCfplan("check --json --mission " + q("m.yaml") + " " + q("out/forest.fleet.json"));
+  EXPECT_EQ(c.exit_code, 0) << c.out << c.err;
 }
 
 TEST_F(FleetSolve, TheBundledFleetMissionSolvesAndCheckAgrees) {
