@@ -301,14 +301,13 @@ class Roadmap {
   }
 
   /// Greedy line-of-sight shortcut of a node path (relax() pulls the rest taut).
-  /// `seen` (optional) remembers the node pairs shown free or not: the all-pairs matrix
-  /// asks about the same few bends (the nodes round an obstacle's corners) for many pairs.
+  /// `seen` remembers the node pairs shown free or not: the all-pairs matrix asks about the
+  /// same few bends (the nodes round an obstacle's corners) for many pairs.
   std::vector<Eigen::Vector3d> shortcut(const std::vector<std::size_t>& path, Counters& c,
-                                        std::unordered_map<std::uint64_t, bool>* seen = nullptr) const {
+                                        std::unordered_map<std::uint64_t, bool>& seen) const {
     auto sees = [&](std::size_t a, std::size_t b) {
-      if (!seen) return free(path[a], path[b], c);
       const std::uint64_t lo = std::min(path[a], path[b]), hi = std::max(path[a], path[b]);
-      const auto [it, added] = seen->try_emplace(lo << 32 | hi, false);
+      const auto [it, added] = seen.try_emplace(lo << 32 | hi, false);
       if (added) it->second = free(path[a], path[b], c);
       return it->second;
     };
@@ -544,7 +543,7 @@ RouteMap buildRoutes(const CollisionWorld& world, std::vector<Eigen::Vector3d> p
         for (std::size_t v = j; v != Roadmap::kNone && nodes.size() <= prev.size(); v = prev[v]) nodes.push_back(v);
         if (nodes.size() > prev.size()) throw LogicError("buildRoutes: the shortest-path tree has a cycle");
         std::reverse(nodes.begin(), nodes.end());
-        auto line = map.relax(map.shortcut(nodes, counters[worker], &seen[worker]), counters[worker]);
+        auto line = map.relax(map.shortcut(nodes, counters[worker], seen[worker]), counters[worker]);
         const double length = polylineLength(line);
         out.distances_(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = length;
         out.distances_(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(i)) = length;

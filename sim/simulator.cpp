@@ -178,13 +178,14 @@ SimulationResult simulate(const Trajectory& trajectory, const Vehicle& vehicle, 
       if (config.record_log) r.log.push_back({t, x, sp, trajectory.state(t).position_W, cmd.thrust_N});
     }
     if (airborne) min_height = std::min(min_height, x.p_W.z() - config.floor_z_m);
-    if (airborne && x.p_W.z() < config.floor_z_m && trajectory.state(std::min(t, trajectory.duration_s())).position_W.z() <= config.floor_z_m + kTakeOffHeight_m) {
-      // Touching down where the plan lands (a pad on the floor): the floor holds it.
-      airborne = false;
-    } else if (airborne && x.p_W.z() < config.floor_z_m) {
-      r.status = FlightStatus::kCrashed;
-      r.message = "hit the floor (z = " + at(config.floor_z_m) + " m) at t = " + at(t) + " s";
-      stop = true;
+    if (airborne && x.p_W.z() < config.floor_z_m) {
+      if (trajectory.state(std::min(t, trajectory.duration_s())).position_W.z() <= config.floor_z_m + kTakeOffHeight_m) {
+        airborne = false;  // touching down where the plan lands (a pad on the floor): the floor holds it
+      } else {
+        r.status = FlightStatus::kCrashed;
+        r.message = "hit the floor (z = " + at(config.floor_z_m) + " m) at t = " + at(t) + " s";
+        stop = true;
+      }
     }
     r.simulated_s = t;
     if (stop || k == ticks) break;
