@@ -19,7 +19,6 @@
 #include <initializer_list>
 #include <cmath>
 #include <numbers>
-#include <queue>
 #include <string_view>
 
 #include "core/detail/flatness_impl.hpp"
@@ -62,31 +61,40 @@ PeakResult certifyMaximum(Enclose&& enclose, Value&& value, double T, double lim
       r.t_attained = t;
     }
   };
-  std::priority_queue<Box> heap;
+  // A max-heap of boxes by upper bound, in storage kept between calls (each check runs a
+  // few hundred of these; allocating a queue for each cost more than some of them).
+  thread_local std::vector<Box> storage;
+  std::vector<Box>& heap = storage;
+  heap.clear();
+  auto push = [&](const Box& b) {
+    heap.push_back(b);
+    std::push_heap(heap.begin(), heap.end());
+  };
   if (known) {
     if (!std::isnan(known->attained)) {
       r.attained = known->attained;
       r.t_attained = known->t_attained;
     }
-    heap.push({std::isnan(known->upper) ? std::numeric_limits<double>::infinity() : known->upper, 0.0, T});
+    push({std::isnan(known->upper) ? std::numeric_limits<double>::infinity() : known->upper, 0.0, T});
   } else {
     consider(0.0);
     consider(T);
     const Interval whole = enclose(0.0, T);
-    heap.push({std::isnan(whole.hi) ? std::numeric_limits<double>::infinity() : whole.hi, 0.0, T});
+    push({std::isnan(whole.hi) ? std::numeric_limits<double>::infinity() : whole.hi, 0.0, T});
   }
   int examined = 1;
   // Upper bounds of subintervals dropped because they cannot beat the peak by more than the
   // tolerance: they still bound the quantity, so the certified peak includes them.
   double dropped_upper = -std::numeric_limits<double>::infinity();
-  auto bound = [&] { return std::max({heap.empty() ? r.attained : heap.top().upper, r.attained, dropped_upper}); };
+  auto bound = [&] { return std::max({heap.empty() ? r.attained : heap.front().upper, r.attained, dropped_upper}); };
   auto best = [&] { return std::max(r.attained, floor); };
   while (!heap.empty()) {
-    const Box top = heap.top();
+    const Box top = heap.front();
     if (bound() - best() <= o.peak_tolerance * scale) break;  // peak pinned down
     if (!refine && (bound() <= accept || r.attained > accept)) break;  // verdict decided
     if (examined >= o.max_subintervals) break;
-    heap.pop();
+    std::pop_heap(heap.begin(), heap.end());
+    heap.pop_back();
     const double mid = 0.5 * (top.t0 + top.t1);
     if (!(mid > top.t0 && mid < top.t1)) {  // cannot split further in floating point
       dropped_upper = std::max(dropped_upper, top.upper);
@@ -96,7 +104,7 @@ PeakResult certifyMaximum(Enclose&& enclose, Value&& value, double T, double lim
     for (const auto& [a, b] : {std::pair{top.t0, mid}, std::pair{mid, top.t1}}) {
       const Interval e = enclose(a, b);
       const double hi = std::isnan(e.hi) ? std::numeric_limits<double>::infinity() : e.hi;
-      if (hi > best() + o.peak_tolerance * scale * 0.5) heap.push({hi, a, b});
+      if (hi > best() + o.peak_tolerance * scale * 0.5) push({hi, a, b});
       else dropped_upper = std::max(dropped_upper, hi);
       ++examined;
     }
@@ -130,10 +138,14 @@ PowerPolynomial sumOfProducts(std::initializer_list<std::pair<const PowerPolynom
 }
 
 // The slot for a new entry of a small ring cache, grown on demand up to `capacity`: most
-// segments are decided by a few enclosures, so few rings fill.
+// segments are decided by a few enclosures, so few rings fill. (Growing from a quarter of
+// it: doubling from one entry copied the ring five times over.)
 template <class T>
 T& ringSlot(std::vector<T>& ring, std::size_t& next, std::size_t capacity) {
-  if (ring.size() < capacity) return ring.emplace_back();
+  if (ring.size() < capacity) {
+    if (ring.empty()) ring.reserve(capacity / 4);
+    return ring.emplace_back();
+  }
   return ring[next++ % capacity];
 }
 
@@ -204,7 +216,7 @@ struct SegmentPolys {
   /// it (the same body-rate map on the same ranges, so the same bits) without the angular
   /// accelerations and motor thrusts, nor the snap's range: the yaw-rate check refines
   /// its own subintervals, which the motor checks seldom share.
-  Interval centredYawRate(double t0, double t1, const Vehicle& v) const {
+  [[gnu::flatten]] Interval centredYawRate(double t0, double t1, const Vehicle& v) const {
     for (const auto& e : cache_) {
       if (e.t0 == t0 && e.t1 == t1 && e.centred) return e.result.omega_z;
     }
@@ -251,12 +263,18 @@ struct SegmentPolys {
     return p;
   }
 
-  /// The interval flatness map over [t0, t1]; `centred`: in the mean-value form for what
-  /// the checker bounds through it (yaw rate, motor thrusts; the other fields stay plain
-  /// ranges), about twice the work per subinterval but far fewer subintervals to pin a peak
-  /// down. Yaw rate and both motor checks split the segment at the same points, so the last
-  /// few enclosures are kept and reused.
-  const detail::FlatResult<Interval>& flatness(double t0, double t1, const Vehicle& v, bool centred) const {
+  /// What the checker bounds through the interval flatness map: the body yaw rate and the
+  /// motor thrusts.
+  struct MapRanges {
+    Interval omega_z;
+    std::array<Interval, 4> motor;
+  };
+
+  /// The interval flatness map over [t0, t1]; `centred`: in the mean-value form, about
+  /// twice the work per subinterval but far fewer subintervals to pin a peak down. Yaw
+  /// rate and both motor checks split the segment at the same points, so the last few
+  /// enclosures are kept and reused.
+  [[gnu::flatten]] const MapRanges& flatness(double t0, double t1, const Vehicle& v, bool centred) const {
     for (const auto& e : cache_) {
       if (e.t0 == t0 && e.t1 == t1 && e.centred == centred) return e.result;
     }
@@ -264,23 +282,16 @@ struct SegmentPolys {
     slot->t0 = t0;
     slot->t1 = t1;
     slot->centred = centred;
+    MapRanges& r = slot->result;
     if (!centred) {
-      slot->result = detail::flatness(plainInputs(t0, t1), v);
-      return slot->result;
+      const detail::FlatResult<Interval> plain = detail::flatness(plainInputs(t0, t1), v);
+      r.omega_z = plain.omega_z;
+      r.motor = plain.motor;
+      return r;
     }
     const detail::FlatResult<IntervalDual> over = detail::flatness(enclose(t0, t1), v);
     const PointValues mid = pointAt(0.5 * (t0 + t1), v, true), start = pointAt(t0, v, true), end = pointAt(t1, v, true);
-    detail::FlatResult<Interval>& r = slot->result;
-    r.c = over.c.v;
-    r.x_B = {over.x_B.x.v, over.x_B.y.v, over.x_B.z.v};
-    r.y_B = {over.y_B.x.v, over.y_B.y.v, over.y_B.z.v};
-    r.z_B = {over.z_B.x.v, over.z_B.y.v, over.z_B.z.v};
-    r.omega_x = over.omega_x.v;
-    r.omega_y = over.omega_y.v;
     r.omega_z = twoSidedRange(over.omega_z, start.omega_z, end.omega_z, t0, t1, meanValueRange(mid.omega_z, over.omega_z, t0, t1));
-    r.alpha_x = over.alpha_x.v;
-    r.alpha_y = over.alpha_y.v;
-    r.alpha_z = over.alpha_z.v;
     for (std::size_t k = 0; k < 4; ++k) {
       r.motor[k] = twoSidedRange(over.motor[k], start.motor[k], end.motor[k], t0, t1, meanValueRange(mid.motor[k], over.motor[k], t0, t1));
     }
@@ -320,7 +331,7 @@ struct SegmentPolys {
   struct CacheEntry {
     double t0, t1;
     bool centred;
-    detail::FlatResult<Interval> result;
+    MapRanges result;
   };
   static constexpr std::size_t kCacheSize = 32;
   mutable std::vector<CacheEntry> cache_;

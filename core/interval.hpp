@@ -91,7 +91,7 @@ struct IntervalDual {
   friend IntervalDual operator+(const IntervalDual& a, const IntervalDual& b) { return {a.v + b.v, a.d + b.d}; }
   friend IntervalDual operator-(const IntervalDual& a, const IntervalDual& b) { return {a.v - b.v, a.d - b.d}; }
   friend IntervalDual operator-(const IntervalDual& a) { return {-a.v, -a.d}; }
-  friend IntervalDual operator*(const IntervalDual& a, const IntervalDual& b) { return {a.v * b.v, a.d * b.v + a.v * b.d}; }
+  [[gnu::always_inline]] friend IntervalDual operator*(const IntervalDual& a, const IntervalDual& b) { return {a.v * b.v, a.d * b.v + a.v * b.d}; }
   friend IntervalDual operator*(double s, const IntervalDual& a) { return {s * a.v, s * a.d}; }
   friend IntervalDual operator/(const IntervalDual& a, const IntervalDual& b) {
     const Interval q = a.v / b.v;

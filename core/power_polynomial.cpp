@@ -4,6 +4,7 @@
 #include <array>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include "core/error.hpp"
 
@@ -167,8 +168,100 @@ std::optional<Interval> rationalBernsteinRange(const PowerPolynomial& num, const
   return r;
 }
 
+namespace {
+
+// bernsteinDerivativeRanges with its orders known at compile time (the checker's four
+// combinations). Written as independent sums with constant weights instead of the general
+// case's running sums, whose chains of dependent additions (and a division per
+// coefficient) the processor must wait on: the same terms, all with positive weights, so
+// the same accuracy, in about half the time.
+//   shift:  s_j = h^j sum_{k>=j} C(k, j) t0^(k-j) c_k   (p(t0 + h u) = sum_j s_j u^j)
+//   order e of p's derivatives in u has Bernstein coefficients (degree m - 1 = n1 - 1 - e)
+//           b_i = sum_{j<=i} C(i, j) / C(m - 1, j) * (j + e)! / j! * s_{j+e},
+//   and its range in t is h^-e [min b, max b].
+template <std::size_t N1>
+constexpr std::array<std::array<double, N1>, N1> kPascal = [] {
+  std::array<std::array<double, N1>, N1> c{};
+  for (std::size_t k = 0; k < N1; ++k) {
+    c[k][0] = 1.0;
+    for (std::size_t j = 1; j <= k; ++j) c[k][j] = c[k - 1][j - 1] + (j < k ? c[k - 1][j] : 0.0);
+  }
+  return c;
+}();
+
+// W[i][j] for Bernstein degree M - 1 of the order-E u-derivative.
+template <std::size_t M, std::size_t E>
+constexpr std::array<std::array<double, M>, M> kDerivativeToBernstein = [] {
+  std::array<std::array<double, M>, M> w{};
+  const auto& binom = kPascal<M>;
+  for (std::size_t i = 0; i < M; ++i) {
+    for (std::size_t j = 0; j <= i; ++j) {
+      double falling = 1.0;
+      for (std::size_t r = 1; r <= E; ++r) falling *= static_cast<double>(j + r);
+      w[i][j] = binom[i][j] / binom[M - 1][j] * falling;
+    }
+  }
+  return w;
+}();
+
+template <int Skip, int MaxOrder>
+void derivativeRangesFixed(const Polynomial& p, double t0, double h, Interval* out) {
+  constexpr std::size_t n1 = kPolynomialCoefficients - Skip;
+  std::array<double, n1> c;  // the Skip-th derivative's coefficients in t
+  for (std::size_t k = 0; k < n1; ++k) {
+    double factor = 1.0;
+    for (std::size_t m = 1; m <= static_cast<std::size_t>(Skip); ++m) factor *= static_cast<double>(k + m);
+    c[k] = factor * p.c[k + static_cast<std::size_t>(Skip)];
+  }
+  std::array<double, n1> t0k, hk;  // powers
+  t0k[0] = hk[0] = 1.0;
+  for (std::size_t k = 1; k < n1; ++k) {
+    t0k[k] = t0k[k - 1] * t0;
+    hk[k] = hk[k - 1] * h;
+  }
+  const auto& binom = kPascal<n1>;
+  std::array<double, n1> s;
+  for (std::size_t j = 0; j < n1; ++j) {
+    double sum = 0.0;
+    for (std::size_t k = j; k < n1; ++k) sum += binom[k][j] * t0k[k - j] * c[k];
+    s[j] = sum * hk[j];
+  }
+  [&]<int... E>(std::integer_sequence<int, E...>) {
+    (
+        [&] {
+          constexpr std::size_t e = static_cast<std::size_t>(E);
+          constexpr std::size_t m = n1 - e;
+          if constexpr (m == 1) {
+            // a constant in u: e! s_e / h^e
+            double falling = 1.0;
+            for (std::size_t r = 1; r <= e; ++r) falling *= static_cast<double>(r);
+            const double v = falling * s[e] / hk[e];
+            out[Skip + E] = {v, v};
+          } else {
+            const auto& w = kDerivativeToBernstein<m, e>;
+            double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+            for (std::size_t i = 0; i < m; ++i) {
+              double b = 0.0;
+              for (std::size_t j = 0; j <= i; ++j) b += w[i][j] * s[j + e];
+              lo = std::min(lo, b);
+              hi = std::max(hi, b);
+            }
+            out[Skip + E] = e == 0 ? Interval(lo, hi) : Interval(lo / hk[e], hi / hk[e]);
+          }
+        }(),
+        ...);
+  }(std::make_integer_sequence<int, MaxOrder - Skip + 1>{});
+}
+
+}  // namespace
+
 void bernsteinDerivativeRanges(const Polynomial& p, double t0, double t1, int max_order, Interval* out, int min_order) {
   const double h = t1 - t0;
+  if (min_order == 2 && max_order == 5) return derivativeRangesFixed<2, 5>(p, t0, h, out);
+  if (min_order == 2 && max_order == 4) return derivativeRangesFixed<2, 4>(p, t0, h, out);
+  if (min_order == 0 && max_order == 3) return derivativeRangesFixed<0, 3>(p, t0, h, out);
+  if (min_order == 0 && max_order == 2) return derivativeRangesFixed<0, 2>(p, t0, h, out);
+
   // The derivatives below min_order are not wanted: differentiate in t first, so that the
   // Taylor shift (quadratic in the size) works on the shorter polynomial.
   const int skip = std::clamp(min_order, 0, kPolynomialDegree);

@@ -4,6 +4,7 @@
 // Only core/*.cpp include this file.
 #include <array>
 #include <cmath>
+#include <utility>
 
 #include "core/interval.hpp"
 #include "core/vehicle.hpp"
@@ -47,6 +48,19 @@ S norm2(const Vec3<S>& a) {
   return sqr(a.x) + sqr(a.y) + sqr(a.z);
 }
 
+/// cos x and sin x together: an interval's pair shares its end values (the yaw's four
+/// interval functions cost eight cosines otherwise).
+template <class S>
+std::pair<S, S> cosAndSin(const S& x) {
+  using std::cos;
+  using std::sin;
+  return {cos(x), sin(x)};
+}
+inline std::pair<IntervalDual, IntervalDual> cosAndSin(const IntervalDual& x) {
+  const Interval c = cos(x.v), s = sin(x.v);
+  return {IntervalDual(c, -s * x.d), IntervalDual(s, c * x.d)};
+}
+
 /// Inputs of the map: acceleration, jerk, snap (world frame) and yaw with two derivatives.
 template <class S>
 struct FlatInputs {
@@ -76,15 +90,13 @@ struct Rates {
 
 template <class S>
 Rates<S> bodyRates(const Vec3<S>& a, const Vec3<S>& j, const S& yaw, const S& yaw_rate, HeadingConvention heading) {
-  using std::cos;
-  using std::sin;
   using std::sqrt;
   Rates<S> r;
   const Vec3<S> t{a.x, a.y, a.z + S(kGravity_mps2)};
   r.c = sqrt(norm2(t));
   r.inv_c = S(1.0) / r.c;
   r.z_B = r.inv_c * t;
-  const S cy = cos(yaw), sy = sin(yaw);
+  const auto [cy, sy] = cosAndSin(yaw);
   r.x_C = {cy, sy, S(0.0)};
   r.y_C = {-sy, cy, S(0.0)};
   const bool firmware = heading == HeadingConvention::kFirmware;
