@@ -1,6 +1,7 @@
 #include "cli/flight_advice.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
@@ -61,16 +62,34 @@ std::optional<std::string> unfixable(const LimitCheck& c, const Vehicle& v, cons
 // The largest speed and acceleration at 65 instants of every piece: values the flight
 // reaches, so witnesses as good as a check's.
 std::pair<double, double> sampledSpeedAndAcceleration(const Trajectory& t) {
-  double speed = 0.0, acceleration = 0.0;
+  // Horner on the derivatives' coefficients, differentiated once per piece (evaluating
+  // each derivative from the piece at every sample cost more than the check it serves).
+  auto horner = [](const Polynomial& p, int n, double at) {
+    double r = 0.0;
+    for (int k = n - 1; k >= 0; --k) r = r * at + p.c[static_cast<std::size_t>(k)];
+    return r;
+  };
+  double speed2 = 0.0, acceleration2 = 0.0;
   for (std::size_t i = 0; i < t.size(); ++i) {
     const Segment& s = t.segment(i);
+    std::array<Polynomial, 3> v, a;
+    for (std::size_t axis = 0; axis < 3; ++axis) {
+      v[axis] = s.axes[axis].derivative(1);
+      a[axis] = s.axes[axis].derivative(2);
+    }
     for (int k = 0; k <= 64; ++k) {
       const double at = s.duration_s * k / 64.0;
-      speed = std::max(speed, s.position(at, 1).norm());
-      acceleration = std::max(acceleration, s.position(at, 2).norm());
+      double sv = 0.0, sa = 0.0;
+      for (std::size_t axis = 0; axis < 3; ++axis) {
+        const double va = horner(v[axis], kPolynomialDegree, at), aa = horner(a[axis], kPolynomialDegree - 1, at);
+        sv += va * va;
+        sa += aa * aa;
+      }
+      speed2 = std::max(speed2, sv);
+      acceleration2 = std::max(acceleration2, sa);
     }
   }
-  return {speed, acceleration};
+  return {std::sqrt(speed2), std::sqrt(acceleration2)};
 }
 
 // A first guess from the peaks: velocity and the rates scale as 1/s, acceleration as 1/s^2.

@@ -627,7 +627,14 @@ FeasibilityReport checkFeasibility(const Trajectory& trajectory, const Vehicle& 
     if (at != names.end()) entries[static_cast<std::size_t>(at - names.begin())].push_back(k);
   }
   auto maximised = [](const LimitCheck& c, double v) { return c.lowerBound() ? -v : v; };
-  for (std::size_t limit = 0; limit < names.size(); ++limit) {
+  // The motor thrusts before the yaw rate: the yaw-rate search then finds the enclosures
+  // of the boxes both split (the first levels) in the cache.
+  std::vector<std::size_t> refine_order(names.size());
+  for (std::size_t k = 0; k < names.size(); ++k) refine_order[k] = k;
+  const auto yaw = static_cast<std::size_t>(std::find(names.begin(), names.end(), "yaw_rate") - names.begin());
+  std::rotate(refine_order.begin() + static_cast<std::ptrdiff_t>(yaw), refine_order.begin() + static_cast<std::ptrdiff_t>(yaw) + 1,
+              refine_order.begin() + static_cast<std::ptrdiff_t>(yaw) + 3);
+  for (const std::size_t limit : refine_order) {
     const std::string& name = names[limit];
     if (name == "continuity" || !o.refine_peaks) continue;
     double floor = -std::numeric_limits<double>::infinity();
