@@ -116,24 +116,43 @@ PeakResult certifyMaximum(Enclose&& enclose, Value&& value, double T, double lim
   return r;
 }
 
-// a0 b0 + a1 b1 + a2 b2 - (c0 d0 + ...) style products written straight into one
-// coefficient vector: the checker builds these for every segment, and temporaries of the
-// generic operators cost more than the arithmetic.
-PowerPolynomial sumOfProducts(std::initializer_list<std::pair<const PowerPolynomial*, const PowerPolynomial*>> plus,
-                              std::initializer_list<std::pair<const PowerPolynomial*, const PowerPolynomial*>> minus = {}) {
+// The products the checker builds for every segment, written straight into coefficient
+// lists: temporaries of the generic operators cost more than the arithmetic.
+// x^2 from the products on and above the diagonal (those below are the same): half the
+// multiplications of x * x.
+PowerPolynomial square(const PowerPolynomial& x) {
+  const std::size_t n = x.c.size();
+  PowerPolynomial r;
+  r.c.assign(2 * n - 1, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    r.c[2 * i] += x.c[i] * x.c[i];
+    const double twice = 2.0 * x.c[i];
+    for (std::size_t k = i + 1; k < n; ++k) r.c[i + k] += twice * x.c[k];
+  }
+  return r;
+}
+
+// x y - u w (the components of a cross product).
+PowerPolynomial productDifference(const PowerPolynomial& x, const PowerPolynomial& y, const PowerPolynomial& u, const PowerPolynomial& w) {
+  PowerPolynomial r;
+  r.c.assign(std::max(x.c.size() + y.c.size(), u.c.size() + w.c.size()) - 1, 0.0);
+  for (std::size_t i = 0; i < x.c.size(); ++i) {
+    for (std::size_t k = 0; k < y.c.size(); ++k) r.c[i + k] += x.c[i] * y.c[k];
+  }
+  for (std::size_t i = 0; i < u.c.size(); ++i) {
+    for (std::size_t k = 0; k < w.c.size(); ++k) r.c[i + k] -= u.c[i] * w.c[k];
+  }
+  return r;
+}
+
+PowerPolynomial sum(std::initializer_list<const PowerPolynomial*> terms) {
   std::size_t n = 0;
-  for (const auto& [x, y] : plus) n = std::max(n, x->c.size() + y->c.size() - 1);
-  for (const auto& [x, y] : minus) n = std::max(n, x->c.size() + y->c.size() - 1);
+  for (const PowerPolynomial* t : terms) n = std::max(n, t->c.size());
   PowerPolynomial r;
   r.c.assign(n, 0.0);
-  auto accumulate = [&](const PowerPolynomial& x, const PowerPolynomial& y, double sign) {
-    for (std::size_t i = 0; i < x.c.size(); ++i) {
-      const double xi = sign * x.c[i];
-      for (std::size_t k = 0; k < y.c.size(); ++k) r.c[i + k] += xi * y.c[k];
-    }
-  };
-  for (const auto& [x, y] : plus) accumulate(*x, *y, 1.0);
-  for (const auto& [x, y] : minus) accumulate(*x, *y, -1.0);
+  for (const PowerPolynomial* t : terms) {
+    for (std::size_t i = 0; i < t->c.size(); ++i) r.c[i] += t->c[i];
+  }
   return r;
 }
 
@@ -172,19 +191,22 @@ struct SegmentPolys {
       a[k] = d(q, 2);
       j[k] = d(q, 3);
     }
-    speed2 = sumOfProducts({{&v[0], &v[0]}, {&v[1], &v[1]}, {&v[2], &v[2]}});
-    accel2 = sumOfProducts({{&a[0], &a[0]}, {&a[1], &a[1]}, {&a[2], &a[2]}});
+    const PowerPolynomial vx2 = square(v[0]), vy2 = square(v[1]), vz2 = square(v[2]);
+    speed2 = sum({&vx2, &vy2, &vz2});
     tz = a[2];
     tz.c[0] += kGravity_mps2;
-    thrust2 = sumOfProducts({{&a[0], &a[0]}, {&a[1], &a[1]}, {&tz, &tz}});
+    const PowerPolynomial ax2 = square(a[0]), ay2 = square(a[1]), az2 = square(a[2]);
+    horizontal2 = sum({&ax2, &ay2});
+    tz2 = square(tz);
+    accel2 = sum({&horizontal2, &az2});
+    thrust2 = sum({&horizontal2, &tz2});
     // j x t with t = (a_x, a_y, a_z + g)
-    const PowerPolynomial cx = sumOfProducts({{&j[1], &tz}}, {{&j[2], &a[1]}});
-    const PowerPolynomial cy = sumOfProducts({{&j[2], &a[0]}}, {{&j[0], &tz}});
-    const PowerPolynomial cz = sumOfProducts({{&j[0], &a[1]}}, {{&j[1], &a[0]}});
-    rate_num = sumOfProducts({{&cx, &cx}, {&cy, &cy}, {&cz, &cz}});
-    horizontal2 = sumOfProducts({{&a[0], &a[0]}, {&a[1], &a[1]}});
-    tz2 = sumOfProducts({{&tz, &tz}});
-    thrust4 = sumOfProducts({{&thrust2, &thrust2}});
+    const PowerPolynomial cx = productDifference(j[1], tz, j[2], a[1]);
+    const PowerPolynomial cy = productDifference(j[2], a[0], j[0], tz);
+    const PowerPolynomial cz = productDifference(j[0], a[1], j[1], a[0]);
+    const PowerPolynomial cx2 = square(cx), cy2 = square(cy), cz2 = square(cz);
+    rate_num = sum({&cx2, &cy2, &cz2});
+    thrust4 = square(thrust2);
   }
 
   /// The flatness map's inputs over [t0, t1], each with its time derivative's range (the

@@ -133,10 +133,13 @@ def test_load_reads_every_format_the_cli_wrote(solved):
     cli = solved(SOURCE_DIR / "missions" / "figure8.yaml")
     ref = cfplan.Trajectory.load(str(cli.files["figure8.csv"]))
     assert ref.format == "csv"
+    # The compressed file may hold a flight of its own (solve's compressed_flight).
+    own = cli.json.get("compressed_flight")
     for name in ("figure8.json", "figure8.poly4d", "figure8.compressed"):
         t = cfplan.Trajectory.load(str(cli.files[name]))
         assert t.n_pieces() == ref.n_pieces() or name.endswith("compressed")
-        assert t.duration == pytest.approx(ref.duration, abs=2e-3)
+        expected = own["duration_s"] if own and name.endswith("compressed") else ref.duration
+        assert t.duration == pytest.approx(expected, abs=2e-3)
     js = cfplan.Trajectory.load(str(cli.files["figure8.json"]))
     assert js.to_csv() == ref.to_csv()  # full precision
     assert js.mission_name == "figure8"
