@@ -247,7 +247,7 @@ struct SegmentPolys {
     bernsteinDerivativeRanges(segment.axes[3], t0, t1, 2, d[3].data());
     auto with = [&](std::size_t axis, std::size_t order) { return IntervalDual(d[axis][order], d[axis][order + 1]); };
     const detail::Vec3<IntervalDual> a{with(0, 2), with(1, 2), with(2, 2)}, j{with(0, 3), with(1, 3), with(2, 3)};
-    const detail::Rates<IntervalDual> over = detail::bodyRates(a, j, with(3, 0), with(3, 1), v.heading);
+    const detail::Rates<IntervalDual> over = detail::bodyRatesInHeadingFrame(a, j, with(3, 0), with(3, 1), v.heading);
     const double mid = pointAt(0.5 * (t0 + t1), v, false).omega_z;
     return twoSidedRange(over.omega_z, pointAt(t0, v, false).omega_z, pointAt(t1, v, false).omega_z, t0, t1,
                          meanValueRange(mid, over.omega_z, t0, t1));
@@ -306,12 +306,12 @@ struct SegmentPolys {
     slot->centred = centred;
     MapRanges& r = slot->result;
     if (!centred) {
-      const detail::FlatResult<Interval> plain = detail::flatness(plainInputs(t0, t1), v);
+      const detail::FlatResult<Interval> plain = detail::flatnessInHeadingFrame(plainInputs(t0, t1), v);
       r.omega_z = plain.omega_z;
       r.motor = plain.motor;
       return r;
     }
-    const detail::FlatResult<IntervalDual> over = detail::flatness(enclose(t0, t1), v);
+    const detail::FlatResult<IntervalDual> over = detail::flatnessInHeadingFrame(enclose(t0, t1), v);
     const PointValues mid = pointAt(0.5 * (t0 + t1), v, true), start = pointAt(t0, v, true), end = pointAt(t1, v, true);
     r.omega_z = twoSidedRange(over.omega_z, start.omega_z, end.omega_z, t0, t1, meanValueRange(mid.omega_z, over.omega_z, t0, t1));
     for (std::size_t k = 0; k < 4; ++k) {

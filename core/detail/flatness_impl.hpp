@@ -42,6 +42,19 @@ Vec3<S> horizontalCross(const Vec3<S>& h, const Vec3<S>& a) {  // h x a
   return {h.y * a.z, -(h.x * a.z), h.x * a.y - h.y * a.x};
 }
 
+// The heading frame's unit x and y (see turnedByMinus) as types: the products with their
+// zero and unit components are left out instead of computed in interval arithmetic.
+struct UnitX {};
+struct UnitY {};
+template <class S>
+S dotHorizontal(const Vec3<S>& a, UnitX) { return a.x; }
+template <class S>
+S dotHorizontal(const Vec3<S>& a, UnitY) { return a.y; }
+template <class S>
+Vec3<S> crossHorizontal(const Vec3<S>& a, UnitX) { return {S(0.0), a.z, -a.y}; }  // a x e_x
+template <class S>
+Vec3<S> horizontalCross(UnitY, const Vec3<S>& a) { return {a.z, S(0.0), -a.x}; }  // e_y x a
+
 template <class S>
 S norm2(const Vec3<S>& a) {
   using cfplan::sqr;  // double and Interval; Dual by argument-dependent lookup
@@ -84,29 +97,29 @@ struct FlatResult {
 template <class S>
 struct Rates {
   S c, inv_c, den;
-  Vec3<S> x_C, y_C, x_B, y_B, z_B;
+  Vec3<S> x_B, y_B, z_B;
   S omega_x, omega_y, omega_z;
 };
 
-template <class S>
-Rates<S> bodyRates(const Vec3<S>& a, const Vec3<S>& j, const S& yaw, const S& yaw_rate, HeadingConvention heading) {
+/// bodyRates with the heading axes x_C and y_C given (horizontal unit vectors, or UnitX
+/// and UnitY in the heading frame).
+template <class S, class XAxis, class YAxis>
+Rates<S> bodyRatesAbout(const Vec3<S>& a, const Vec3<S>& j, const XAxis& x_C, const YAxis& y_C, const S& yaw_rate,
+                        HeadingConvention heading) {
   using std::sqrt;
   Rates<S> r;
   const Vec3<S> t{a.x, a.y, a.z + S(kGravity_mps2)};
   r.c = sqrt(norm2(t));
   r.inv_c = S(1.0) / r.c;
   r.z_B = r.inv_c * t;
-  const auto [cy, sy] = cosAndSin(yaw);
-  r.x_C = {cy, sy, S(0.0)};
-  r.y_C = {-sy, cy, S(0.0)};
   const bool firmware = heading == HeadingConvention::kFirmware;
   if (firmware) {
-    const Vec3<S> zb_x_xc = crossHorizontal(r.z_B, r.x_C);
+    const Vec3<S> zb_x_xc = crossHorizontal(r.z_B, x_C);
     r.den = sqrt(norm2(zb_x_xc));
     r.y_B = (S(1.0) / r.den) * zb_x_xc;
     r.x_B = cross(r.y_B, r.z_B);
   } else {
-    const Vec3<S> yc_x_zb = horizontalCross(r.y_C, r.z_B);
+    const Vec3<S> yc_x_zb = horizontalCross(y_C, r.z_B);
     r.den = sqrt(norm2(yc_x_zb));
     r.x_B = (S(1.0) / r.den) * yc_x_zb;
     r.y_B = cross(r.z_B, r.x_B);
@@ -115,20 +128,44 @@ Rates<S> bodyRates(const Vec3<S>& a, const Vec3<S>& j, const S& yaw, const S& ya
   r.omega_y = dot(r.x_B, j) * r.inv_c;
   if (firmware) {
     // From x_C . y_B = 0 differentiated: psi' y_C . y_B + x_C . (-omega_z x_B + omega_x z_B) = 0.
-    r.omega_z = (yaw_rate * dotHorizontal(r.y_B, r.y_C) + r.omega_x * dotHorizontal(r.z_B, r.x_C)) / r.den;
+    r.omega_z = (yaw_rate * dotHorizontal(r.y_B, y_C) + r.omega_x * dotHorizontal(r.z_B, x_C)) / r.den;
   } else {
-    r.omega_z = (yaw_rate * dotHorizontal(r.x_B, r.x_C) + r.omega_y * dotHorizontal(r.z_B, r.y_C)) / r.den;
+    r.omega_z = (yaw_rate * dotHorizontal(r.x_B, x_C) + r.omega_y * dotHorizontal(r.z_B, y_C)) / r.den;
   }
   return r;
+}
+
+template <class S>
+Rates<S> bodyRates(const Vec3<S>& a, const Vec3<S>& j, const S& yaw, const S& yaw_rate, HeadingConvention heading) {
+  const auto [cy, sy] = cosAndSin(yaw);
+  return bodyRatesAbout(a, j, Vec3<S>{cy, sy, S(0.0)}, Vec3<S>{-sy, cy, S(0.0)}, yaw_rate, heading);
+}
+
+/// v in the heading frame: turned by -yaw about the vertical, so that x_C and y_C become
+/// the unit x and y. Every body rate, angular acceleration and motor thrust is a dot or
+/// cross product of vectors at one instant, so it is the same in that frame. With
+/// intervals it is far tighter there: in the world frame x_C's components range over
+/// cos and sin of the yaw's range, and y_B . y_C (about 1) spreads with them; in the
+/// heading frame only the horizontal components (small next to gravity) do.
+template <class S>
+Vec3<S> turnedByMinus(const Vec3<S>& v, const S& cos_yaw, const S& sin_yaw) {
+  return {cos_yaw * v.x + sin_yaw * v.y, cos_yaw * v.y - sin_yaw * v.x, v.z};
+}
+
+/// bodyRates evaluated in the heading frame (the same rates; x_B, y_B, z_B in that frame).
+template <class S>
+Rates<S> bodyRatesInHeadingFrame(const Vec3<S>& a, const Vec3<S>& j, const S& yaw, const S& yaw_rate, HeadingConvention heading) {
+  const auto [cy, sy] = cosAndSin(yaw);
+  return bodyRatesAbout(turnedByMinus(a, cy, sy), turnedByMinus(j, cy, sy), UnitX{}, UnitY{}, yaw_rate, heading);
 }
 
 /// Sections 6.1-6.3 of the vehicle notes, in the vehicle's heading convention. The caller
 /// guarantees c > 0 (checked separately as the free-fall limit); with intervals, a c or a
 /// heading denominator that may reach zero makes every quantity unbounded, which the
 /// checker reports as indeterminate.
-template <class S>
-FlatResult<S> flatness(const FlatInputs<S>& in, const Vehicle& v) {
-  const Rates<S> b = bodyRates(in.a, in.j, in.yaw, in.yaw_rate, v.heading);
+template <class S, class XAxis, class YAxis>
+FlatResult<S> flatnessAbout(const FlatInputs<S>& in, const XAxis& x_C, const YAxis& y_C, const Vehicle& v) {
+  const Rates<S> b = bodyRatesAbout(in.a, in.j, x_C, y_C, in.yaw_rate, v.heading);
   FlatResult<S> r;
   r.c = b.c;
   r.den = b.den;
@@ -139,8 +176,6 @@ FlatResult<S> flatness(const FlatInputs<S>& in, const Vehicle& v) {
   r.omega_y = b.omega_y;
   r.omega_z = b.omega_z;
   const S inv_c = b.inv_c, den = b.den;
-  const Vec3<S>& x_C = b.x_C;
-  const Vec3<S>& y_C = b.y_C;
   const S c_dot = dot(r.z_B, in.j);
   const bool firmware = v.heading == HeadingConvention::kFirmware;
 
@@ -180,6 +215,24 @@ FlatResult<S> flatness(const FlatInputs<S>& in, const Vehicle& v) {
   const S qz = (0.25 / v.yaw_torque_coefficient_m) * tau_z;
   r.motor = {qt - qx - qy - qz, qt - qx + qy + qz, qt + qx + qy - qz, qt + qx - qy + qz};
   return r;
+}
+
+template <class S>
+FlatResult<S> flatness(const FlatInputs<S>& in, const Vehicle& v) {
+  const auto [cy, sy] = cosAndSin(in.yaw);
+  return flatnessAbout(in, Vec3<S>{cy, sy, S(0.0)}, Vec3<S>{-sy, cy, S(0.0)}, v);
+}
+
+/// flatness() evaluated in the heading frame (see turnedByMinus): the same thrust, rates,
+/// angular accelerations and motor thrusts; x_B, y_B, z_B in that frame.
+template <class S>
+FlatResult<S> flatnessInHeadingFrame(const FlatInputs<S>& in, const Vehicle& v) {
+  const auto [cy, sy] = cosAndSin(in.yaw);
+  FlatInputs<S> turned = in;
+  turned.a = turnedByMinus(in.a, cy, sy);
+  turned.j = turnedByMinus(in.j, cy, sy);
+  turned.s = turnedByMinus(in.s, cy, sy);
+  return flatnessAbout(turned, UnitX{}, UnitY{}, v);
 }
 
 }  // namespace cfplan::detail
