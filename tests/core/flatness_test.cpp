@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include "core/detail/flatness_impl.hpp"
 #include "core/segment.hpp"
 
 namespace cfplan {
@@ -236,6 +237,43 @@ TEST(Flatness, AttitudeSatisfiesTheTranslationalDynamics) {
   // heading: the seed's ZYX convention keeps x_B . y_C = 0
   const FlatnessOutputs seed = flatnessMap(st, kSeedHeading);
   EXPECT_NEAR(seed.R_WB.col(0).dot(Eigen::Vector3d(-std::sin(st.yaw_rad), std::cos(st.yaw_rad), 0)), 0.0, 1e-12);
+}
+
+// The checker evaluates the map in the heading frame (acceleration, jerk and snap turned by
+// -yaw). At a point that is the same map; over intervals it is tighter, because the
+// world frame spreads y_B . y_C over the cosine and sine of the yaw's range.
+TEST(Flatness, TheHeadingFrameGivesTheSameMapAndTighterEnclosures) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  using detail::FlatInputs;
+  for (HeadingConvention h : kBoth) {
+    const Vehicle v = withHeading(h);
+    double world_width = 0.0, frame_width = 0.0;
+    for (int trial = 0; trial < 200; ++trial) {
+      FlatInputs<double> p{{2 * u(rng), 2 * u(rng), 2 * u(rng)}, {3 * u(rng), 3 * u(rng), 3 * u(rng)}, {5 * u(rng), 5 * u(rng), 5 * u(rng)},
+                           3 * u(rng), u(rng), u(rng)};
+      const auto world = detail::flatness(p, v), frame = detail::flatnessInHeadingFrame(p, v);
+      EXPECT_NEAR(frame.c, world.c, 1e-12);
+      EXPECT_NEAR(frame.omega_x, world.omega_x, 1e-11);
+      EXPECT_NEAR(frame.omega_y, world.omega_y, 1e-11);
+      EXPECT_NEAR(frame.omega_z, world.omega_z, 1e-11);
+      EXPECT_NEAR(frame.alpha_z, world.alpha_z, 1e-9 * (1 + std::abs(world.alpha_z)));
+      for (std::size_t k = 0; k < 4; ++k) EXPECT_NEAR(frame.motor[k], world.motor[k], 1e-12);
+      // Boxes around the point (the yaw spread over half a radian): both enclose it.
+      auto box = [&](double x, double w) { return Interval(x - w, x + w); };
+      FlatInputs<Interval> b{{box(p.a.x, 0.05), box(p.a.y, 0.05), box(p.a.z, 0.05)},
+                             {box(p.j.x, 0.1), box(p.j.y, 0.1), box(p.j.z, 0.1)},
+                             {box(p.s.x, 0.1), box(p.s.y, 0.1), box(p.s.z, 0.1)},
+                             box(p.yaw, 0.25), box(p.yaw_rate, 0.05), box(p.yaw_acc, 0.05)};
+      const auto wide = detail::flatness(b, v), tight = detail::flatnessInHeadingFrame(b, v);
+      if (!std::isfinite(wide.omega_z.width()) || !std::isfinite(tight.omega_z.width())) continue;  // near the singularity
+      EXPECT_TRUE(tight.omega_z.contains(world.omega_z));
+      for (std::size_t k = 0; k < 4; ++k) EXPECT_TRUE(tight.motor[k].contains(world.motor[k]));
+      world_width += wide.omega_z.width() + wide.motor[0].width() / 0.01;
+      frame_width += tight.omega_z.width() + tight.motor[0].width() / 0.01;
+    }
+    EXPECT_LT(frame_width, 0.5 * world_width) << headingName(h);  // about a third
+  }
 }
 
 }  // namespace

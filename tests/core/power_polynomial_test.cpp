@@ -39,6 +39,35 @@ TEST(BernsteinRange, OverestimationShrinksQuadraticallyUnderSubdivision) {
   EXPECT_NEAR(e1 / e2, 4.0, 1e-9);
 }
 
+// The checker's derivative ranges (orders 2..5 and 0..3, written for their sizes) against
+// the general path (orders 1..5 and 0..4 of the same polynomial) and against samples.
+TEST(BernsteinRange, DerivativeRangesOfEveryPathAgreeAndEncloseTheDerivatives) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-2, 2);
+  for (int trial = 0; trial < 200; ++trial) {
+    Polynomial p;
+    for (double& c : p.c) c = u(rng);
+    const double t0 = 2.0 + u(rng), t1 = t0 + std::pow(10.0, -3.0 * std::abs(u(rng)) / 2.0);  // widths 1e-3 .. 1
+    for (const auto [lo_fixed, hi_fixed, lo_general, hi_general] : {std::array{2, 5, 1, 5}, std::array{0, 3, 0, 4}, std::array{2, 4, 1, 4},
+                                                                    std::array{0, 2, 0, 4}, std::array{2, 3, 1, 3}, std::array{0, 1, 0, 4}}) {
+      std::array<Interval, 8> fixed{}, general{};
+      bernsteinDerivativeRanges(p, t0, t1, hi_fixed, fixed.data(), lo_fixed);
+      bernsteinDerivativeRanges(p, t0, t1, hi_general, general.data(), lo_general);
+      for (int d = lo_fixed; d <= hi_fixed; ++d) {
+        const auto k = static_cast<std::size_t>(d);
+        const double scale = 1e-12 * (1.0 + std::max(std::abs(general[k].lo), std::abs(general[k].hi)));
+        EXPECT_NEAR(fixed[k].lo, general[k].lo, scale) << "order " << d;
+        EXPECT_NEAR(fixed[k].hi, general[k].hi, scale) << "order " << d;
+        for (int i = 0; i <= 50; ++i) {
+          const double v = p.evaluate(t0 + (t1 - t0) * i / 50.0, d);
+          EXPECT_LE(v, fixed[k].hi + 1e-9 * (1 + std::abs(v)));
+          EXPECT_GE(v, fixed[k].lo - 1e-9 * (1 + std::abs(v)));
+        }
+      }
+    }
+  }
+}
+
 TEST(PowerPolynomial, MultipliesAndAddsLikeFunctions) {
   PowerPolynomial a({1, 2}), b({-1, 0, 3});
   for (double t : {-1.0, 0.3, 2.0}) {
