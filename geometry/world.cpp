@@ -1,13 +1,9 @@
-// The one file that includes FCL. Meshes are FCL bounding-volume hierarchies (OBBRSS) that
-// give the distance to the surface, plus a winding-number test for the inside of closed
-// meshes (FCL reports no inside for a mesh). Boxes, spheres and vertical cylinders use
+// Meshes are FCL bounding-volume hierarchies (OBBRSS, surface_distance.hpp) that give the
+// distance to the surface, plus a winding-number test for the inside of closed meshes (FCL
+// reports no inside for a mesh). Boxes, spheres and vertical cylinders use
 // their exact closed-form signed distances: FCL's GJK/EPA gives them only approximate
 // penetration depths, which would make the sign and the gradient inside unreliable.
 #include "geometry/world.hpp"
-
-#include <fcl/geometry/bvh/BVH_model.h>
-#include <fcl/geometry/shape/sphere.h>
-#include <fcl/narrowphase/distance.h>
 
 #include <algorithm>
 #include <cmath>
@@ -17,6 +13,7 @@
 
 #include "core/error.hpp"
 #include "geometry/inside_test.hpp"
+#include "geometry/surface_distance.hpp"
 
 namespace cfplan::geometry {
 namespace {
@@ -46,7 +43,7 @@ double aabbDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& lo, const E
 struct WorldObstacle {
   ObstacleInfo info;
   // mesh
-  std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> model;
+  std::shared_ptr<const SurfaceDistance> model;
   std::unique_ptr<WindingNumberTest> inside_test;
   // primitives
   Eigen::Vector3d center_W = Eigen::Vector3d::Zero();
@@ -80,17 +77,10 @@ bool WorldObstacle::queryMesh(const Eigen::Vector3d& p, double cap_m, PointHit* 
   // Inside, the depth is wanted whatever the cap (it is negative, below any useful cap).
   const double surface_cap = inside ? kInf : cap_m;
   if (!(surface_cap > 0)) return false;
-  static const fcl::Sphered probe(0.0);
-  fcl::Transform3d at = fcl::Transform3d::Identity();
-  at.translation() = p;
-  fcl::DistanceRequestd request;
-  request.enable_nearest_points = true;
-  // Starting from the cap lets FCL prune every bounding volume farther than it.
-  fcl::DistanceResultd result(std::isfinite(surface_cap) ? surface_cap : std::numeric_limits<double>::max());
-  fcl::distance(model.get(), fcl::Transform3d::Identity(), &probe, at, request, result);
-  if (!(result.min_distance < surface_cap)) return false;
-  const double d = std::max(0.0, result.min_distance);
-  hit->nearest_W = d > 0 ? Eigen::Vector3d(result.nearest_points[0]) : p;
+  const std::optional<SurfacePoint> surface = model->nearest(p, surface_cap);
+  if (!surface) return false;
+  const double d = std::max(0.0, surface->distance_m);
+  hit->nearest_W = d > 0 ? surface->nearest_W : p;
   hit->inside = inside;
   const Eigen::Vector3d fallback = direction(0.5 * (info.bounds_min_W + info.bounds_max_W), p, Eigen::Vector3d::UnitZ());
   if (inside) {
@@ -247,15 +237,7 @@ std::size_t CollisionWorld::addMesh(const TriangleMesh& mesh_W, std::string id) 
   if (mesh_W.triangles.empty() || !o.info.bounds_min_W.allFinite() || !o.info.bounds_max_W.allFinite()) {
     throw InputError("obstacle '" + o.info.id + "': mesh has no triangle with finite corners");
   }
-  std::vector<fcl::Triangle> triangles;
-  triangles.reserve(mesh_W.triangles.size());
-  for (const auto& t : mesh_W.triangles) {
-    triangles.emplace_back(static_cast<std::size_t>(t[0]), static_cast<std::size_t>(t[1]), static_cast<std::size_t>(t[2]));
-  }
-  o.model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-  o.model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(mesh_W.vertices.size()));
-  o.model->addSubModel(mesh_W.vertices, triangles);
-  o.model->endModel();
+  o.model = surfaceDistance(mesh_W.vertices, mesh_W.triangles);
   o.info.inside_detected = isClosedAndOriented(mesh_W);
   if (o.info.inside_detected) o.inside_test = std::make_unique<WindingNumberTest>(mesh_W);
   return impl_->add(std::move(o));

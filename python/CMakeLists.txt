@@ -18,4 +18,6 @@ configure_file(${CMAKE_CURRENT_SOURCE_DIR}/cfplan.pyi ${PROJECT_BINARY_DIR}/pyth
 set(CFPLAN_PYTHON_INSTALL_DIR "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/site-packages"
     CACHE STRING "Where cmake --install puts the Python module, relative to the prefix")
 install(TARGETS cfplan_python LIBRARY DESTINATION ${CFPLAN_PYTHON_INSTALL_DIR})
+# The modules Ipopt and FCL live in (core/module.hpp): beside the module, where it looks.
+install(TARGETS cfplan_ipopt cfplan_fcl LIBRARY DESTINATION ${CFPLAN_PYTHON_INSTALL_DIR})
 install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/cfplan.pyi DESTINATION ${CFPLAN_PYTHON_INSTALL_DIR})

@@ -1,4 +1,6 @@
-// The one file that includes Ipopt.
+// The one file that includes Ipopt: built alone as the module libcfplan_ipopt.so (see
+// core/module.hpp), whose entry point solveWithIpopt (nlp.cpp) calls. It uses nothing of
+// cfplan but the types of solvers/nlp.hpp.
 #include <IpIpoptApplication.hpp>
 #include <IpIpoptData.hpp>
 #include <IpTNLP.hpp>
@@ -107,15 +109,8 @@ class TnlpAdapter : public Ipopt::TNLP {
   NlpResult& r_;
 };
 
-}  // namespace
-
-NlpResult solveWithIpopt(const NlpProblem& problem, const NlpOptions& options) {
-  NlpResult result;
+void solveWithIpoptHere(const NlpProblem& problem, const NlpOptions& options, NlpResult& result) {
   result.backend = NlpBackend::kIpopt;
-  if (std::string why = problem.problem(); !why.empty()) {
-    result.message = "invalid problem: " + why;
-    return result;
-  }
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetIntegerValue("print_level", options.verbose ? 5 : 0);
   app->Options()->SetStringValue("sb", "yes");  // no banner
@@ -127,11 +122,22 @@ NlpResult solveWithIpopt(const NlpProblem& problem, const NlpOptions& options) {
   app->Options()->SetNumericValue("nlp_upper_bound_inf", kNlpInfinity);
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     result.message = "Ipopt could not be initialised";
-    return result;
+    return;
   }
   Ipopt::SmartPtr<Ipopt::TNLP> nlp = new TnlpAdapter(problem, result);
   app->OptimizeTNLP(nlp);
-  return result;
 }
 
+}  // namespace
 }  // namespace cfplan::solvers
+
+// The module's entry point (C linkage: found by name). Exceptions stay inside.
+extern "C" void cfplan_ipopt_solve(const cfplan::solvers::NlpProblem* problem, const cfplan::solvers::NlpOptions* options,
+                                   cfplan::solvers::NlpResult* result) {
+  try {
+    cfplan::solvers::solveWithIpoptHere(*problem, *options, *result);
+  } catch (const std::exception& e) {
+    result->termination = cfplan::solvers::NlpTermination::kFailed;
+    result->message = std::string("Ipopt failed: ") + e.what();
+  }
+}

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/module.hpp"
+
 namespace cfplan::solvers {
 
 std::string NlpProblem::problem() const {
@@ -35,6 +37,20 @@ const char* terminationName(NlpTermination t) {
     case NlpTermination::kFailed: return "failed";
   }
   return "?";
+}
+
+NlpResult solveWithIpopt(const NlpProblem& problem, const NlpOptions& options) {
+  NlpResult result;
+  result.backend = NlpBackend::kIpopt;
+  if (std::string why = problem.problem(); !why.empty()) {
+    result.message = "invalid problem: " + why;
+    return result;
+  }
+  // Ipopt and its linear algebra are loaded only when a problem is solved with them.
+  using Entry = void (*)(const NlpProblem*, const NlpOptions*, NlpResult*);
+  static const auto entry = reinterpret_cast<Entry>(moduleSymbol("ipopt", "cfplan_ipopt_solve"));
+  entry(&problem, &options, &result);
+  return result;
 }
 
 NlpResult solve(const NlpProblem& problem, NlpBackend backend, const NlpOptions& options) {
