@@ -181,15 +181,21 @@ struct SegmentPolys {
   explicit SegmentPolys(const Segment& seg) : segment(seg) {
     // Derivative k of a degree-7 piece has degree 7 - k: drop its zero tail, which keeps
     // the products (speed^2 has degree 12, not 14) and every Bernstein range small.
-    auto d = [](const Polynomial& q, int order) {
-      return PowerPolynomial(q.derivative(order), static_cast<std::size_t>(kPolynomialCoefficients - order));
+    auto d = [](PowerPolynomial& out, const Polynomial& q, std::size_t order) {
+      const std::size_t n = static_cast<std::size_t>(kPolynomialCoefficients) - order;
+      out.c.assign(n, 0.0);
+      for (std::size_t k = 0; k < n; ++k) {
+        double factor = 1.0;  // (k + order)! / k!, exact
+        for (std::size_t m = 1; m <= order; ++m) factor *= static_cast<double>(k + m);
+        out.c[k] = factor * q.c[k + order];
+      }
     };
-    for (int k = 0; k < 3; ++k) {
-      const Polynomial& q = seg.axes[static_cast<std::size_t>(k)];
-      p[k] = d(q, 0);
-      v[k] = d(q, 1);
-      a[k] = d(q, 2);
-      j[k] = d(q, 3);
+    for (std::size_t k = 0; k < 3; ++k) {
+      const Polynomial& q = seg.axes[k];
+      d(p[k], q, 0);
+      d(v[k], q, 1);
+      d(a[k], q, 2);
+      d(j[k], q, 3);
     }
     const PowerPolynomial vx2 = square(v[0]), vy2 = square(v[1]), vz2 = square(v[2]);
     speed2 = sum({&vx2, &vy2, &vz2});

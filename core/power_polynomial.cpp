@@ -10,15 +10,8 @@
 
 namespace cfplan {
 
-void CoefficientList::assign(std::size_t n, double value) {
-  if (n > kCapacity) throw LogicError("PowerPolynomial: degree " + std::to_string(n - 1) + " is beyond the supported " + std::to_string(kCapacity - 1));
-  n_ = n;
-  std::fill(d_.begin(), d_.begin() + static_cast<std::ptrdiff_t>(n), value);
-}
-
-void CoefficientList::push_back(double value) {
-  if (n_ == kCapacity) throw LogicError("PowerPolynomial: degree beyond the supported " + std::to_string(kCapacity - 1));
-  d_[n_++] = value;
+void CoefficientList::tooLong(std::size_t n) {
+  throw LogicError("PowerPolynomial: degree " + std::to_string(n - 1) + " is beyond the supported " + std::to_string(kCapacity - 1));
 }
 
 double PowerPolynomial::evaluate(double t) const {

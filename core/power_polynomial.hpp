@@ -28,8 +28,17 @@ class CoefficientList {
     n_ = 0;
     for (; first != last; ++first) push_back(*first);
   }
-  void assign(std::size_t n, double value);
-  void push_back(double value);
+  // Inline: the checker fills some twenty lists per segment. (Beyond the capacity: a
+  // LogicError, thrown out of line.)
+  void assign(std::size_t n, double value) {
+    if (n > kCapacity) tooLong(n);
+    n_ = n;
+    for (std::size_t i = 0; i < n; ++i) d_[i] = value;
+  }
+  void push_back(double value) {
+    if (n_ == kCapacity) tooLong(n_ + 1);
+    d_[n_++] = value;
+  }
   std::size_t size() const { return n_; }
   bool empty() const { return n_ == 0; }
   double& operator[](std::size_t i) { return d_[i]; }
@@ -40,6 +49,7 @@ class CoefficientList {
   const double* end() const { return d_.data() + n_; }
 
  private:
+  [[noreturn]] static void tooLong(std::size_t n);
   std::array<double, kCapacity> d_;
   std::size_t n_ = 0;
 };
