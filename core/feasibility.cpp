@@ -615,6 +615,7 @@ const LimitCheck* FeasibilityReport::find(const std::string& name) const {
 FeasibilityReport checkFeasibility(const Trajectory& trajectory, const Vehicle& vehicle, const Limits& limits,
                                    const std::optional<FlightVolume>& workspace, const FeasibilityOptions& o) {
   FeasibilityReport report;
+  report.per_segment.reserve(trajectory.size() * checkNames().size());
   // Built once: the refinement below returns to the same segments for every limit.
   std::vector<SegmentPolys> polys;
   polys.reserve(trajectory.size());
@@ -662,6 +663,7 @@ FeasibilityReport checkFeasibility(const Trajectory& trajectory, const Vehicle& 
   const auto yaw = static_cast<std::size_t>(std::find(names.begin(), names.end(), "yaw_rate") - names.begin());
   std::rotate(refine_order.begin() + static_cast<std::ptrdiff_t>(yaw), refine_order.begin() + static_cast<std::ptrdiff_t>(yaw) + 1,
               refine_order.begin() + static_cast<std::ptrdiff_t>(yaw) + 3);
+  std::vector<LimitCheck> again;  // one refined entry at a time
   for (const std::size_t limit : refine_order) {
     const std::string& name = names[limit];
     if (name == "continuity" || !o.refine_peaks) continue;
@@ -688,11 +690,11 @@ FeasibilityReport checkFeasibility(const Trajectory& trajectory, const Vehicle& 
       known.upper = maximised(w, w.peak);
       known.attained = maximised(w, w.attained);
       known.t_attained = w.time_s - trajectory.startTime(seg);
-      std::vector<LimitCheck> again;
+      again.clear();
       checkSegment(again, polys[seg], trajectory.startTime(seg), seg, vehicle, limits, workspace, o, true, name.c_str(), floor, known);
       if (again.size() == 1) {
-        report.per_segment[worst] = again[0];
-        if (again[0].attained == again[0].attained) floor = std::max(floor, maximised(again[0], again[0].attained));
+        const LimitCheck& refined = report.per_segment[worst] = std::move(again[0]);
+        if (refined.attained == refined.attained) floor = std::max(floor, maximised(refined, refined.attained));
       }
     }
   }
