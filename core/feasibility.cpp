@@ -170,7 +170,7 @@ T& ringSlot(std::vector<T>& ring, std::size_t& next, std::size_t capacity) {
 
 // Polynomials of one segment, built once.
 struct SegmentPolys {
-  std::array<PowerPolynomial, 3> p, v, a, j;
+  std::array<PowerPolynomial, 3> p;         // position (the workspace check's)
   PowerPolynomial speed2, accel2, thrust2;  // |v|^2, |a|^2, |a + g e3|^2
   PowerPolynomial tz;                      // a_z + g
   PowerPolynomial rate_num;                // |j x (a + g e3)|^2
@@ -190,6 +190,7 @@ struct SegmentPolys {
         out.c[k] = factor * q.c[k + order];
       }
     };
+    std::array<PowerPolynomial, 3> v, a, j;  // only the products below need these
     for (std::size_t k = 0; k < 3; ++k) {
       const Polynomial& q = seg.axes[k];
       d(p[k], q, 0);
