@@ -47,9 +47,14 @@ struct PeakResult {
 // overall peak is refined to full accuracy (branch and bound over the whole trajectory).
 // `known`: what an earlier pass found on [0, T] (its bound and value reached), which then
 // stand for the whole interval's enclosure and the values at its ends.
+// Levels of the bisection whose split points are sampled for the floor (2: 3 points;
+// deeper costs more than it saves).
+constexpr int kFloorSampleDepth = 2;
+
 template <class Enclose, class Value>
 PeakResult certifyMaximum(Enclose&& enclose, Value&& value, double T, double limit, double abs_floor,
-                          const FeasibilityOptions& o, bool refine, double floor, const std::optional<PeakResult>& known) {
+                          const FeasibilityOptions& o, bool refine, double floor, const std::optional<PeakResult>& known,
+                          int sample_depth = 0) {
   PeakResult r;
   const double scale = std::max(std::abs(limit), abs_floor);
   const double accept = limit + o.relative_tolerance * scale;
@@ -76,6 +81,23 @@ PeakResult certifyMaximum(Enclose&& enclose, Value&& value, double T, double lim
       r.t_attained = known->t_attained;
     }
     push({std::isnan(known->upper) ? std::numeric_limits<double>::infinity() : known->upper, 0.0, T});
+    if (sample_depth > 0) {
+      // Only values at the points the bisection would split at, `sample_depth` levels deep
+      // (computed as it computes them, so the point caches serve it later): the refinement
+      // of every segment then starts from a floor near the peak.
+      auto sample = [&](auto&& self, double a, double b, int depth) -> void {
+        const double mid = 0.5 * (a + b);
+        consider(mid);
+        if (depth > 1) {
+          self(self, a, mid, depth - 1);
+          self(self, mid, b, depth - 1);
+        }
+      };
+      sample(sample, 0.0, T, sample_depth);
+      r.upper = heap.front().upper;
+      r.verdict = r.attained > accept ? Verdict::kViolated : r.upper <= accept ? Verdict::kSatisfied : Verdict::kIndeterminate;
+      return r;
+    }
   } else {
     consider(0.0);
     consider(T);
@@ -416,14 +438,14 @@ double severity(const LimitCheck& c) {
 void checkSegment(std::vector<LimitCheck>& out, const SegmentPolys& P, double t_start, std::size_t i, const Vehicle& vehicle,
                   const Limits& limits, const std::optional<FlightVolume>& workspace, const FeasibilityOptions& o, bool refine,
                   const char* only, double floor = -std::numeric_limits<double>::infinity(),
-                  const std::optional<PeakResult>& known = std::nullopt) {
+                  const std::optional<PeakResult>& known = std::nullopt, int sample_depth = 0) {
   const Segment& seg = P.segment;
   const double T = seg.duration_s;
   const double c_min = o.min_thrust_fraction_of_g * kGravity_mps2;
   const double f_max = limits.motor_thrust_fraction * vehicle.motor_thrust_max_N;
   const double f_min = vehicle.motor_thrust_min_N;
   auto certify = [&](const Spec& spec, auto&& enclose, auto&& value) {
-    const PeakResult r = certifyMaximum(enclose, value, T, spec.limit, scaleFloor(spec.name), o, refine, floor, known);
+    const PeakResult r = certifyMaximum(enclose, value, T, spec.limit, scaleFloor(spec.name), o, refine, floor, known, sample_depth);
     out.push_back(toCheck(spec, r, t_start, i));
   };
   auto wanted = [&](const char* name) { return only == nullptr || std::string_view(only) == name; };
@@ -681,18 +703,36 @@ FeasibilityReport checkFeasibility(const Trajectory& trajectory, const Vehicle& 
       queue.emplace_back(sev == sev ? sev : std::numeric_limits<double>::infinity(), k);  // NaN first
     }
     std::stable_sort(queue.begin(), queue.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    auto knownOf = [&](const LimitCheck& w) {
+      PeakResult known;  // the first pass's, as maximised
+      known.upper = maximised(w, w.peak);
+      known.attained = maximised(w, w.attained);
+      known.t_attained = w.time_s - trajectory.startTime(w.segment);
+      return known;
+    };
+    // First a few values of every segment that may hold the peak, so that each is refined
+    // against a floor near the peak, not against the values of the segments before it.
+    for (const auto& [sev, worst] : queue) {
+      (void)sev;
+      const LimitCheck& w = report.per_segment[worst];
+      const double tolerance = o.peak_tolerance * std::max(std::abs(w.limit), scaleFloor(name));
+      if (maximised(w, w.peak) - floor <= tolerance) break;
+      again.clear();
+      checkSegment(again, polys[w.segment], trajectory.startTime(w.segment), w.segment, vehicle, limits, workspace, o, true, name.c_str(), floor,
+                   knownOf(w), kFloorSampleDepth);
+      if (again.size() == 1) {
+        const LimitCheck& sampled = report.per_segment[worst] = std::move(again[0]);
+        if (sampled.attained == sampled.attained) floor = std::max(floor, maximised(sampled, sampled.attained));
+      }
+    }
     for (const auto& [sev, worst] : queue) {
       (void)sev;
       const LimitCheck& w = report.per_segment[worst];
       const double tolerance = o.peak_tolerance * std::max(std::abs(w.limit), scaleFloor(name));
       if (maximised(w, w.peak) - floor <= tolerance) break;  // every bound left is within the tolerance
       const std::size_t seg = w.segment;
-      PeakResult known;  // the first pass's, as maximised
-      known.upper = maximised(w, w.peak);
-      known.attained = maximised(w, w.attained);
-      known.t_attained = w.time_s - trajectory.startTime(seg);
       again.clear();
-      checkSegment(again, polys[seg], trajectory.startTime(seg), seg, vehicle, limits, workspace, o, true, name.c_str(), floor, known);
+      checkSegment(again, polys[seg], trajectory.startTime(seg), seg, vehicle, limits, workspace, o, true, name.c_str(), floor, knownOf(w));
       if (again.size() == 1) {
         const LimitCheck& refined = report.per_segment[worst] = std::move(again[0]);
         if (refined.attained == refined.attained) floor = std::max(floor, maximised(refined, refined.attained));
