@@ -15,9 +15,9 @@ namespace cfplan::cli {
 namespace {
 
 std::string num(double v, int precision = 3) {
-  std::ostringstream s;
-  s << std::setprecision(precision) << v;
-  return s.str();
+  char text[64];  // as `stream << setprecision(precision) << v` (%g), without a stream
+  std::snprintf(text, sizeof text, "%.*g", precision, v);
+  return text;
 }
 
 // x rounded up to 3 significant digits, as the double nearest to its decimal text (what a

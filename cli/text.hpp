@@ -1,6 +1,7 @@
 #pragma once
 // Text helpers shared by the commands' tables and XML (cli/ only).
 #include <cmath>
+#include <cstdio>
 #include <iomanip>
 #include <sstream>
 #include <string>
@@ -11,9 +12,11 @@ namespace cfplan::cli {
 inline std::string fmt(double v, int precision = 4) {
   if (std::isnan(v)) return "nan";
   if (!std::isfinite(v)) return v > 0 ? "inf" : "-inf";
-  std::ostringstream s;
-  s << std::setprecision(precision) << v;
-  return s.str();
+  // What `stream << setprecision(precision) << v` prints (the standard defines it as %g),
+  // without a stream per number: a check prints hundreds of them.
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*g", precision, v);
+  return text;
 }
 
 /// Text for an XML attribute or element (JUnit): the five entities, and control
