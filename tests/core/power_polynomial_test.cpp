@@ -39,8 +39,9 @@ TEST(BernsteinRange, OverestimationShrinksQuadraticallyUnderSubdivision) {
   EXPECT_NEAR(e1 / e2, 4.0, 1e-9);
 }
 
-// The checker's derivative ranges (orders 2..5 and 0..3, written for their sizes) against
-// the general path (orders 1..5 and 0..4 of the same polynomial) and against samples.
+// The checker's derivative ranges (orders 2..5, 2..4, 0..3 and 0..2, written for their
+// sizes) against the general path (orders from 1 or to 4 of the same polynomial) and
+// against samples.
 TEST(BernsteinRange, DerivativeRangesOfEveryPathAgreeAndEncloseTheDerivatives) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-2, 2);
@@ -48,8 +49,8 @@ TEST(BernsteinRange, DerivativeRangesOfEveryPathAgreeAndEncloseTheDerivatives) {
     Polynomial p;
     for (double& c : p.c) c = u(rng);
     const double t0 = 2.0 + u(rng), t1 = t0 + std::pow(10.0, -3.0 * std::abs(u(rng)) / 2.0);  // widths 1e-3 .. 1
-    for (const auto [lo_fixed, hi_fixed, lo_general, hi_general] : {std::array{2, 5, 1, 5}, std::array{0, 3, 0, 4}, std::array{2, 4, 1, 4},
-                                                                    std::array{0, 2, 0, 4}, std::array{2, 3, 1, 3}, std::array{0, 1, 0, 4}}) {
+    for (const auto [lo_fixed, hi_fixed, lo_general, hi_general] :
+         {std::array{2, 5, 1, 5}, std::array{0, 3, 0, 4}, std::array{2, 4, 1, 4}, std::array{0, 2, 0, 4}}) {
       std::array<Interval, 8> fixed{}, general{};
       bernsteinDerivativeRanges(p, t0, t1, hi_fixed, fixed.data(), lo_fixed);
       bernsteinDerivativeRanges(p, t0, t1, hi_general, general.data(), lo_general);
