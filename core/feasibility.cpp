@@ -423,10 +423,12 @@ double scaleFloor(std::string_view name) {
   return 1e-9;
 }
 
-double severity(const LimitCheck& c) {
+// `lower`: c.lowerBound(), known for every entry of a limit (the checker asks it of every
+// entry several times, and it compares names).
+double severity(const LimitCheck& c, bool lower) {
   // How far into (positive) or away from (negative) the limit, in units of the limit.
   const double scale = std::max(std::abs(c.limit), 1e-9);
-  return c.lowerBound() ? (c.limit - c.peak) / scale : (c.peak - c.limit) / scale;
+  return lower ? (c.limit - c.peak) / scale : (c.peak - c.limit) / scale;
 }
 
 // Checks one segment (starting at absolute time t_start) against every limit, or only
@@ -678,7 +680,7 @@ FeasibilityReport checkFeasibility(const Trajectory& trajectory, const Vehicle& 
     const auto at = std::find(names.begin(), names.end(), report.per_segment[k].name);
     if (at != names.end()) entries[static_cast<std::size_t>(at - names.begin())].push_back(k);
   }
-  auto maximised = [](const LimitCheck& c, double v) { return c.lowerBound() ? -v : v; };
+  auto lowerOf = [&](std::size_t limit) { return !entries[limit].empty() && report.per_segment[entries[limit].front()].lowerBound(); };
   // The motor thrusts before the yaw rate: the yaw-rate search then finds the enclosures
   // of the boxes both split (the first levels) in the cache.
   std::vector<std::size_t> refine_order(names.size());
@@ -689,24 +691,26 @@ FeasibilityReport checkFeasibility(const Trajectory& trajectory, const Vehicle& 
   std::vector<LimitCheck> again;  // one refined entry at a time
   for (const std::size_t limit : refine_order) {
     const std::string& name = names[limit];
+    const bool lower = lowerOf(limit);
+    auto maximised = [lower](double v) { return lower ? -v : v; };
     if (name == "continuity" || !o.refine_peaks) continue;
     double floor = -std::numeric_limits<double>::infinity();
     for (std::size_t k : entries[limit]) {
       const LimitCheck& c = report.per_segment[k];
-      if (c.attained == c.attained) floor = std::max(floor, maximised(c, c.attained));
+      if (c.attained == c.attained) floor = std::max(floor, maximised(c.attained));
     }
     // The segments of this limit, worst bound first: refining one changes only its own
     // entry, so one sort gives the order (a scan per step made the check quadratic).
     std::vector<std::pair<double, std::size_t>> queue;
     for (std::size_t k : entries[limit]) {
-      const double sev = severity(report.per_segment[k]);
+      const double sev = severity(report.per_segment[k], lower);
       queue.emplace_back(sev == sev ? sev : std::numeric_limits<double>::infinity(), k);  // NaN first
     }
     std::stable_sort(queue.begin(), queue.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
     auto knownOf = [&](const LimitCheck& w) {
       PeakResult known;  // the first pass's, as maximised
-      known.upper = maximised(w, w.peak);
-      known.attained = maximised(w, w.attained);
+      known.upper = maximised(w.peak);
+      known.attained = maximised(w.attained);
       known.t_attained = w.time_s - trajectory.startTime(w.segment);
       return known;
     };
@@ -716,26 +720,26 @@ FeasibilityReport checkFeasibility(const Trajectory& trajectory, const Vehicle& 
       (void)sev;
       const LimitCheck& w = report.per_segment[worst];
       const double tolerance = o.peak_tolerance * std::max(std::abs(w.limit), scaleFloor(name));
-      if (maximised(w, w.peak) - floor <= tolerance) break;
+      if (maximised(w.peak) - floor <= tolerance) break;
       again.clear();
       checkSegment(again, polys[w.segment], trajectory.startTime(w.segment), w.segment, vehicle, limits, workspace, o, true, name.c_str(), floor,
                    knownOf(w), kFloorSampleDepth);
       if (again.size() == 1) {
         const LimitCheck& sampled = report.per_segment[worst] = std::move(again[0]);
-        if (sampled.attained == sampled.attained) floor = std::max(floor, maximised(sampled, sampled.attained));
+        if (sampled.attained == sampled.attained) floor = std::max(floor, maximised(sampled.attained));
       }
     }
     for (const auto& [sev, worst] : queue) {
       (void)sev;
       const LimitCheck& w = report.per_segment[worst];
       const double tolerance = o.peak_tolerance * std::max(std::abs(w.limit), scaleFloor(name));
-      if (maximised(w, w.peak) - floor <= tolerance) break;  // every bound left is within the tolerance
+      if (maximised(w.peak) - floor <= tolerance) break;  // every bound left is within the tolerance
       const std::size_t seg = w.segment;
       again.clear();
       checkSegment(again, polys[seg], trajectory.startTime(seg), seg, vehicle, limits, workspace, o, true, name.c_str(), floor, knownOf(w));
       if (again.size() == 1) {
         const LimitCheck& refined = report.per_segment[worst] = std::move(again[0]);
-        if (refined.attained == refined.attained) floor = std::max(floor, maximised(refined, refined.attained));
+        if (refined.attained == refined.attained) floor = std::max(floor, maximised(refined.attained));
       }
     }
   }
@@ -743,13 +747,14 @@ FeasibilityReport checkFeasibility(const Trajectory& trajectory, const Vehicle& 
   // Aggregate: per limit the worst segment; a violation beats indeterminate beats satisfied.
   for (std::size_t limit = 0; limit < names.size(); ++limit) {
     const std::string& name = names[limit];
+    const bool lower = lowerOf(limit);
     const LimitCheck* worst = nullptr;
     bool any_violated = false, any_indeterminate = false;
     for (std::size_t k : entries[limit]) {
       const LimitCheck& c = report.per_segment[k];
       any_violated |= c.verdict == Verdict::kViolated;
       any_indeterminate |= c.verdict == Verdict::kIndeterminate;
-      if (!worst || severity(c) > severity(*worst)) worst = &c;
+      if (!worst || severity(c, lower) > severity(*worst, lower)) worst = &c;
     }
     if (!worst) {
       if (name == "continuity") {
@@ -773,7 +778,7 @@ FeasibilityReport checkFeasibility(const Trajectory& trajectory, const Vehicle& 
       // value attained (and its time) is the largest over every segment.
       for (std::size_t k : entries[limit]) {
         const LimitCheck& c = report.per_segment[k];
-        const bool higher = c.lowerBound() ? c.attained < agg.attained : c.attained > agg.attained;
+        const bool higher = lower ? c.attained < agg.attained : c.attained > agg.attained;
         if (higher) {
           agg.attained = c.attained;
           agg.time_s = c.time_s;
