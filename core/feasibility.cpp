@@ -707,41 +707,31 @@ FeasibilityReport checkFeasibility(const Trajectory& trajectory, const Vehicle& 
       queue.emplace_back(sev == sev ? sev : std::numeric_limits<double>::infinity(), k);  // NaN first
     }
     std::stable_sort(queue.begin(), queue.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
-    auto knownOf = [&](const LimitCheck& w) {
-      PeakResult known;  // the first pass's, as maximised
-      known.upper = maximised(w.peak);
-      known.attained = maximised(w.attained);
-      known.t_attained = w.time_s - trajectory.startTime(w.segment);
-      return known;
+    // Each segment in that order, until every bound left is within the tolerance of the
+    // floor: `sample_depth` > 0 takes only values at the first split points, 0 refines.
+    auto visit = [&](int sample_depth) {
+      for (const auto& [sev, worst] : queue) {
+        (void)sev;
+        const LimitCheck& w = report.per_segment[worst];
+        const double tolerance = o.peak_tolerance * std::max(std::abs(w.limit), scaleFloor(name));
+        if (maximised(w.peak) - floor <= tolerance) break;
+        PeakResult known;  // the first pass's, as maximised
+        known.upper = maximised(w.peak);
+        known.attained = maximised(w.attained);
+        known.t_attained = w.time_s - trajectory.startTime(w.segment);
+        again.clear();
+        checkSegment(again, polys[w.segment], trajectory.startTime(w.segment), w.segment, vehicle, limits, workspace, o, true, name.c_str(),
+                     floor, known, sample_depth);
+        if (again.size() == 1) {
+          const LimitCheck& found = report.per_segment[worst] = std::move(again[0]);
+          if (found.attained == found.attained) floor = std::max(floor, maximised(found.attained));
+        }
+      }
     };
     // First a few values of every segment that may hold the peak, so that each is refined
     // against a floor near the peak, not against the values of the segments before it.
-    for (const auto& [sev, worst] : queue) {
-      (void)sev;
-      const LimitCheck& w = report.per_segment[worst];
-      const double tolerance = o.peak_tolerance * std::max(std::abs(w.limit), scaleFloor(name));
-      if (maximised(w.peak) - floor <= tolerance) break;
-      again.clear();
-      checkSegment(again, polys[w.segment], trajectory.startTime(w.segment), w.segment, vehicle, limits, workspace, o, true, name.c_str(), floor,
-                   knownOf(w), kFloorSampleDepth);
-      if (again.size() == 1) {
-        const LimitCheck& sampled = report.per_segment[worst] = std::move(again[0]);
-        if (sampled.attained == sampled.attained) floor = std::max(floor, maximised(sampled.attained));
-      }
-    }
-    for (const auto& [sev, worst] : queue) {
-      (void)sev;
-      const LimitCheck& w = report.per_segment[worst];
-      const double tolerance = o.peak_tolerance * std::max(std::abs(w.limit), scaleFloor(name));
-      if (maximised(w.peak) - floor <= tolerance) break;  // every bound left is within the tolerance
-      const std::size_t seg = w.segment;
-      again.clear();
-      checkSegment(again, polys[seg], trajectory.startTime(seg), seg, vehicle, limits, workspace, o, true, name.c_str(), floor, knownOf(w));
-      if (again.size() == 1) {
-        const LimitCheck& refined = report.per_segment[worst] = std::move(again[0]);
-        if (refined.attained == refined.attained) floor = std::max(floor, maximised(refined.attained));
-      }
-    }
+    visit(kFloorSampleDepth);
+    visit(0);
   }
 
   // Aggregate: per limit the worst segment; a violation beats indeterminate beats satisfied.
