@@ -9,16 +9,14 @@
 #include <utility>
 #include <vector>
 
+#include "cli/text.hpp"
 #include "sim/controllers.hpp"
 
 namespace cfplan::cli {
 namespace {
 
-std::string num(double v, int precision = 3) {
-  char text[64];  // as `stream << setprecision(precision) << v` (%g), without a stream
-  std::snprintf(text, sizeof text, "%.*g", precision, v);
-  return text;
-}
+// The advice's numbers: three significant digits.
+std::string num(double v, int precision = 3) { return fmt(v, precision); }
 
 // x rounded up to 3 significant digits, as the double nearest to its decimal text (what a
 // user types after reading it).
