@@ -15,6 +15,7 @@
 #include "solvers/time_allocation.hpp"
 #include "support/demo_limits.hpp"
 #include "support/dense_minsnap.hpp"
+#include "support/minco_reference.hpp"
 
 namespace {
 
@@ -127,6 +128,35 @@ void BM_MinSnapPhaseTrajectoryValue(benchmark::State& state) {
   }
 }
 
+// MINCO's fixed-time solve and trajectory, as a reference beside BM_MinSnapFullSolution
+// (bench/support/minco_reference.hpp). The counter is the largest difference between its
+// position coefficients and solveMinSnap's, relative to the largest coefficient.
+void BM_MincoReference(benchmark::State& state) {
+  const std::vector<Knot> knots = randomWaypoints(static_cast<int>(state.range(0)));
+  const std::vector<double> durations = speedHeuristic(knots);
+  std::vector<Eigen::Vector3d> points;
+  for (const Knot& k : knots) points.push_back(k.position_W);
+  cfplan::bench::MincoSnapReference minco;
+  std::vector<cfplan::bench::MincoPiece> pieces;
+  for (auto _ : state) {
+    minco.setParameters(points, durations);
+    pieces = minco.getTrajectory();
+    benchmark::DoNotOptimize(pieces.data());
+  }
+  const cfplan::Trajectory ours = solveMinSnap(knots, durations).trajectory;
+  double largest = 0.0, difference = 0.0;
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    for (int a = 0; a < 3; ++a) {
+      for (int k = 0; k < 8; ++k) {
+        const double c = ours.segments()[i].axes[static_cast<std::size_t>(a)].c[static_cast<std::size_t>(k)];
+        largest = std::max(largest, std::abs(c));
+        difference = std::max(difference, std::abs(c - pieces[i].coefficients(a, 7 - k)));
+      }
+    }
+  }
+  state.counters["coeff_rel_diff"] = difference / largest;
+}
+
 void BM_TimeAllocationWeighted500(benchmark::State& state) {
   const std::vector<Knot> knots = randomWaypoints(static_cast<int>(state.range(0)));
   const std::vector<double> start = speedHeuristic(knots);
@@ -178,6 +208,7 @@ BENCHMARK(BM_MinSnapFullSolution)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark:
 BENCHMARK(BM_MinSnapPhaseStates)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MinSnapPhaseCoefficients)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MinSnapPhaseTrajectoryValue)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MincoReference)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TimeAllocationWeighted500)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FastestWithinLimits)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
 
