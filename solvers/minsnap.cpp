@@ -14,12 +14,60 @@ constexpr int kYaw = 3;
 
 std::string knotName(std::size_t k) { return "knot " + std::to_string(k); }
 
-hermite::EndStates endStates(const KnotState& start, const KnotState& end, int axis) {
-  hermite::EndStates x;
-  x.head<4>() = start.row(axis).transpose();
-  x.tail<4>() = end.row(axis).transpose();
-  return x;
-}
+// One piece through its end states, all axes at once (minsnap_hermite.hpp): the orders
+// 4..7 of its normalised coefficients ĉ_hi = highFromScaled() S x, with S = diag(T^d_m),
+// and its real coefficients c (row = power, column = axis).
+struct HermitePiece {
+  Eigen::Matrix4d high;
+  Eigen::Matrix<double, 8, 4> c;
+  double inverse7;  // T^-7
+
+  HermitePiece(const KnotState& start, const KnotState& end, double t) {
+    const double t2 = t * t, powers[4] = {1.0, t, t2, t2 * t};
+    Eigen::Matrix<double, 8, 4> y;
+    for (int d = 0; d < 4; ++d) {
+      y.row(d) = start.col(d).transpose() * powers[d];
+      y.row(4 + d) = end.col(d).transpose() * powers[d];
+    }
+    high.noalias() = hermite::highFromScaled() * y;
+    // c_k = ĉ_k T^-k: the low orders are the start's derivatives over k!.
+    c.row(0) = start.col(0).transpose();
+    c.row(1) = start.col(1).transpose();
+    c.row(2) = start.col(2).transpose() * 0.5;
+    c.row(3) = start.col(3).transpose() * (1.0 / 6.0);
+    const double inv = 1.0 / t, inv2 = inv * inv, inv4 = inv2 * inv2;
+    c.row(4) = high.row(0) * inv4;
+    c.row(5) = high.row(1) * (inv4 * inv);
+    c.row(6) = high.row(2) * (inv4 * inv2);
+    inverse7 = inv4 * inv2 * inv;
+    c.row(7) = high.row(3) * inverse7;
+  }
+
+  // ∫_0^T (p⁽⁴⁾)² dt of each axis: T^-7 ĉ_hiᵀ G ĉ_hi.
+  Eigen::Vector4d axisCost() const {
+    return high.cwiseProduct(hermite::snapGram() * high).colwise().sum().transpose() * inverse7;
+  }
+
+  // dJ/dT of each axis with the end states held. J is the optimal cost of the fixed-end
+  // problem min ∫ u², u = p⁽⁴⁾, so dJ/dT is its Hamiltonian, which is constant along the
+  // piece: dJ/dT = -p⁽⁴⁾² + 2 p⁽³⁾ p⁽⁵⁾ - 2 p⁽²⁾ p⁽⁶⁾ + 2 p⁽¹⁾ p⁽⁷⁾, here at t = 0 (from rest:
+  // -p⁽⁴⁾(0)², a longer piece costs less).
+  Eigen::Vector4d durationGradient() const {
+    return (-576.0 * c.row(4).cwiseAbs2() + 1440.0 * c.row(3).cwiseProduct(c.row(5)) -
+            2880.0 * c.row(2).cwiseProduct(c.row(6)) + 10080.0 * c.row(1).cwiseProduct(c.row(7)))
+        .transpose();
+  }
+
+  // dJ/dp at the start of each axis; the end's is its negative. The costate of the
+  // position, 2 p⁽⁷⁾, is constant along the piece.
+  Eigen::Vector4d startValueGradient() const { return 10080.0 * c.row(7).transpose(); }
+
+  void writeTo(Segment& segment) const {
+    for (std::size_t a = 0; a < 4; ++a) {
+      for (std::size_t k = 0; k < 8; ++k) segment.axes[a].c[k] = c(static_cast<int>(k), static_cast<int>(a));
+    }
+  }
+};
 
 // Derivatives 0..3 of p at t in one Horner pass.
 Eigen::Vector4d derivatives0to3(const Polynomial& p, double t) {
@@ -36,106 +84,143 @@ Eigen::Vector4d derivatives0to3(const Polynomial& p, double t) {
   return d;
 }
 
-// Cholesky of a B x B SPD block, written out: Eigen's LLT solve takes its generic
-// dynamic-size path for such small blocks and was a third of the solve time. L is stored
-// with the reciprocal of its diagonal. False when the block is not positive definite.
+// LDLᵀ of a B x B SPD block, written out (Eigen's solvers take their generic dynamic-size
+// paths for such small blocks). The block recursion below is sequential from knot to
+// knot, so its speed is the latency of one step: LDLᵀ has one division per column and no
+// square root, where Cholesky had one of each. The factor holds L below its diagonal and
+// 1 / D on it. False when the block is not positive definite.
 template <int B>
-bool choleskySmall(const Eigen::Matrix<double, B, B>& a, Eigen::Matrix<double, B, B>& l) {
+bool ldltSmall(const Eigen::Matrix<double, B, B>& a, Eigen::Matrix<double, B, B>& f) {
+  double d[B];
   for (int j = 0; j < B; ++j) {
-    double d = a(j, j);
-    for (int k = 0; k < j; ++k) d -= l(j, k) * l(j, k);
-    if (!(d > 0.0)) return false;
-    const double inv = 1.0 / std::sqrt(d);
-    l(j, j) = inv;
+    double v = a(j, j);
+    for (int k = 0; k < j; ++k) v -= f(j, k) * f(j, k) * d[k];
+    if (!(v > 0.0)) return false;
+    d[j] = v;
+    const double inv = 1.0 / v;
+    f(j, j) = inv;
     for (int i = j + 1; i < B; ++i) {
-      double v = a(i, j);
-      for (int k = 0; k < j; ++k) v -= l(i, k) * l(j, k);
-      l(i, j) = v * inv;
+      double w = a(i, j);
+      for (int k = 0; k < j; ++k) w -= f(i, k) * f(j, k) * d[k];
+      f(i, j) = w * inv;
     }
   }
   return true;
 }
 
-// Solves (L Lᵀ) X = B for every column of B.
+// Solves (L D Lᵀ) X = B for every column of B.
 template <int B, int C>
-Eigen::Matrix<double, B, C> choleskySolveSmall(const Eigen::Matrix<double, B, B>& l, Eigen::Matrix<double, B, C> b) {
-  for (int i = 0; i < B; ++i) {
-    for (int k = 0; k < i; ++k) b.row(i) -= l(i, k) * b.row(k);
-    b.row(i) *= l(i, i);
+Eigen::Matrix<double, B, C> ldltSolveSmall(const Eigen::Matrix<double, B, B>& f, Eigen::Matrix<double, B, C> b) {
+  for (int i = 1; i < B; ++i) {
+    for (int k = 0; k < i; ++k) b.row(i) -= f(i, k) * b.row(k);
   }
-  for (int i = B - 1; i >= 0; --i) {
-    for (int k = i + 1; k < B; ++k) b.row(i) -= l(k, i) * b.row(k);
-    b.row(i) *= l(i, i);
+  for (int i = 0; i < B; ++i) b.row(i) *= f(i, i);
+  for (int i = B - 2; i >= 0; --i) {
+    for (int k = i + 1; k < B; ++k) b.row(i) -= f(k, i) * b.row(k);
   }
   return b;
 }
 
-// Block Cholesky (block Thomas on an SPD matrix) of the stationarity conditions
+// Block elimination (block Thomas on an SPD matrix, no pivoting needed) of the stationarity conditions
 // Σ_i ∂/∂z (x_iᵀ Q_i x_i) = 0 in the free knot derivatives z of one chain of pieces.
 // Fixed entries keep a unit diagonal and no coupling, so every knot is a full block and
 // every axis (a column of `fixed`) with the same free pattern shares one factorisation;
 // the fixed values move to the right-hand side. B = 3 when every knot fixes the value
-// (x, y, z always do), so the blocks hold orders 1..3 only; B = 4 otherwise.
+// (x, y, z always do), so the blocks hold orders 1..3 only; B = 4 otherwise. Only values
+// are ever fixed to non-zero numbers (row 0 of `fixed`; a fixed derivative is a rest), so
+// the right-hand sides take column 0 and 4 of Q alone. The states come out as KnotStates
+// (row = axis).
 template <int B>
-void solveChainBlocks(const std::vector<hermite::Matrix8>& q, const std::vector<Eigen::Vector4d>& free,
-                      const std::vector<Eigen::Matrix4d>& fixed, std::vector<Eigen::Matrix4d>& states,
+void solveChainBlocks(std::span<const double> durations_s, const std::vector<Eigen::Vector4d>& free,
+                      const std::vector<Eigen::Matrix4d>& fixed, std::vector<KnotState>& states,
                       ChainWorkspace<B>& ws) {
   using Block = Eigen::Matrix<double, B, B>;
   using Rhs = Eigen::Matrix<double, B, 4>;
   using Mask = Eigen::Matrix<double, B, 1>;
   constexpr int o = 4 - B;  // first order in the block
-  const std::size_t m = q.size();
+  const std::size_t m = durations_s.size();
   ws.pivots.resize(m + 1);
   ws.couplings.resize(m);
   ws.rhs.resize(m + 1);
   ws.scales.resize(m + 1);
   states.resize(m + 1);
-  // Symmetric diagonal scaling (unit diagonal): the entries of Q(T) go as T^(d_m + d_n - 7),
-  // so for long pieces (minutes, or a free yaw run spanning many) value and jerk differ by
-  // T^6 and an unscaled elimination loses every digit (yaw swung by tens of radians).
+  // Each piece's Q is built when the elimination reaches its first knot and kept for the
+  // next one: two live matrices instead of a table of them.
+  std::array<hermite::Matrix8, 2> q_pair;
+  bool previous_free = false;  // whether knot k - 1 had a free entry (else it decouples)
   for (std::size_t k = 0; k <= m; ++k) {
-    Mask d = Mask::Zero();
-    if (k > 0) d += q[k - 1].template block<B, B>(4 + o, 4 + o).diagonal();
-    if (k < m) d += q[k].template block<B, B>(o, o).diagonal();
-    for (int i = 0; i < B; ++i) ws.scales[k](i) = (free[k](o + i) != 0.0 && d(i) > 0.0) ? 1.0 / std::sqrt(d(i)) : 1.0;
-  }
-  for (std::size_t k = 0; k <= m; ++k) {
+    const hermite::Matrix8& q_before = q_pair[(k + 1) & 1];  // piece k - 1
+    hermite::Matrix8& q_after = q_pair[k & 1];                // piece k
+    if (k < m) q_after = hermite::costMatrix(durations_s[k]);
     const Mask f = free[k].template tail<B>();
+    const int free_count = static_cast<int>(f.sum());
+    // Symmetric diagonal scaling (unit diagonal): the entries of Q(T) go as T^(d_m + d_n - 7),
+    // so for long pieces (minutes, or a free yaw run spanning many) value and jerk differ by
+    // T^6 and an unscaled elimination loses every digit (yaw swung by tens of radians).
+    Mask d = Mask::Zero();
+    if (k > 0) d += q_before.template block<B, B>(4 + o, 4 + o).diagonal();
+    if (k < m) d += q_after.template block<B, B>(o, o).diagonal();
+    for (int i = 0; i < B; ++i) ws.scales[k](i) = (f(i) != 0.0 && d(i) > 0.0) ? 1.0 / std::sqrt(d(i)) : 1.0;
     const auto sk = ws.scales[k].asDiagonal();
+    // The coupling of knot k - 1 with this one, now that both scales are known.
+    if (k > 0) {
+      const Mask e = free[k - 1].template tail<B>();
+      const Block c = q_before.template block<B, B>(o, 4 + o);
+      if (free_count == 0 || !previous_free) {
+        ws.couplings[k - 1].setZero();
+      } else if (free_count == B && e.sum() == B) {
+        ws.couplings[k - 1] = ws.scales[k - 1].asDiagonal() * c * sk;
+      } else {
+        ws.couplings[k - 1] = ws.scales[k - 1].asDiagonal() * (e.asDiagonal() * c * f.asDiagonal()) * sk;
+      }
+    }
+    if (free_count == 0) {  // a rest (or fully given) knot: z = 0 here, and no coupling
+      ws.pivots[k].setIdentity();
+      ws.rhs[k].setZero();
+      previous_free = false;
+      continue;
+    }
     Block h = Block::Zero();
     Rhs r = Rhs::Zero();
     if (k > 0) {
-      h += q[k - 1].template block<B, B>(4 + o, 4 + o);
-      r.noalias() -= q[k - 1].template block<B, 4>(4 + o, 4) * fixed[k];
-      r.noalias() -= q[k - 1].template block<B, 4>(4 + o, 0) * fixed[k - 1];
+      h += q_before.template block<B, B>(4 + o, 4 + o);
+      r.noalias() -= q_before.template block<B, 1>(4 + o, 4) * fixed[k].row(0);
+      r.noalias() -= q_before.template block<B, 1>(4 + o, 0) * fixed[k - 1].row(0);
     }
     if (k < m) {
-      h += q[k].template block<B, B>(o, o);
-      r.noalias() -= q[k].template block<B, 4>(o, 0) * fixed[k];
-      r.noalias() -= q[k].template block<B, 4>(o, 4) * fixed[k + 1];
+      h += q_after.template block<B, B>(o, o);
+      r.noalias() -= q_after.template block<B, 1>(o, 0) * fixed[k].row(0);
+      r.noalias() -= q_after.template block<B, 1>(o, 4) * fixed[k + 1].row(0);
     }
-    r = sk * (f.asDiagonal() * r);
-    Block pivot = sk * (f.asDiagonal() * h * f.asDiagonal()) * sk;
-    pivot.diagonal() += Mask::Ones() - f;
-    if (k > 0) {
-      const Block w = choleskySolveSmall<B, B>(ws.pivots[k - 1], ws.couplings[k - 1]);
+    Block pivot;
+    if (free_count == B) {
+      r = sk * r;
+      pivot = sk * h * sk;
+    } else {
+      r = sk * (f.asDiagonal() * r);
+      pivot = sk * (f.asDiagonal() * h * f.asDiagonal()) * sk;
+      pivot.diagonal() += Mask::Ones() - f;
+    }
+    if (previous_free) {
+      const Block w = ws.pivots[k - 1] * ws.couplings[k - 1];
       pivot.noalias() -= ws.couplings[k - 1].transpose() * w;
       r.noalias() -= w.transpose() * ws.rhs[k - 1];
     }
-    if (!choleskySmall<B>(pivot, ws.pivots[k])) {
+    Block factor;
+    if (!ldltSmall<B>(pivot, factor)) {
       throw LogicError("min-snap: the pivot at chain knot " + std::to_string(k) + " is not positive definite");
     }
+    // The inverse itself, from the stable factor: the products with it below are
+    // independent operations, where substitutions were chains of dependent ones.
+    ws.pivots[k] = ldltSolveSmall<B, B>(factor, Block::Identity());
     ws.rhs[k] = r;
-    if (k < m) {
-      ws.couplings[k] = sk * (f.asDiagonal() * q[k].template block<B, B>(o, 4 + o) * free[k + 1].template tail<B>().asDiagonal()) *
-                        ws.scales[k + 1].asDiagonal();
-    }
+    previous_free = true;
   }
-  Rhs z = choleskySolveSmall<B, 4>(ws.pivots[m], ws.rhs[m]);
+  Rhs z = ws.pivots[m] * ws.rhs[m];
   for (std::size_t k = m + 1; k-- > 0;) {
-    if (k < m) z = choleskySolveSmall<B, 4>(ws.pivots[k], ws.rhs[k] - ws.couplings[k] * z);
-    states[k] = fixed[k];
-    states[k].template bottomRows<B>() += ws.scales[k].asDiagonal() * z;
+    if (k < m) z = ws.pivots[k] * (ws.rhs[k] - ws.couplings[k] * z);
+    states[k] = fixed[k].transpose();
+    states[k].template rightCols<B>() += (ws.scales[k].asDiagonal() * z).transpose();
   }
 }
 
@@ -200,6 +285,20 @@ MinSnapProblem::MinSnapProblem(std::vector<Knot> knots, MinSnapOptions options)
     if (free_[k].row(kYaw) != free_[k].row(0)) yaw_shares_pattern_ = false;
     if (free_[k].row(kYaw).sum() < 4.0) yaw_nodes_.push_back(k);
   }
+  // The chains' inputs (row = order, column = axis): x, y, z (and yaw when it shares their
+  // pattern) on every knot, else yaw on its own chain of constrained knots.
+  const Eigen::Vector4d xyz = yaw_shares_pattern_ ? Eigen::Vector4d::Ones() : Eigen::Vector4d(1, 1, 1, 0);
+  for (std::size_t k = 0; k <= last; ++k) {
+    xyz_free_.push_back(free_[k].row(0).transpose());
+    xyz_fixed_.push_back(fixed_[k].transpose() * xyz.asDiagonal());
+  }
+  if (yaw_shares_pattern_) return;
+  for (const std::size_t k : yaw_nodes_) {
+    yaw_free_.push_back(free_[k].row(kYaw).transpose());
+    Eigen::Matrix4d f = Eigen::Matrix4d::Zero();
+    f.col(kYaw) = fixed_[k].row(kYaw).transpose();
+    yaw_fixed_.push_back(f);
+  }
 }
 
 double MinSnapProblem::holdDuration_s() const {
@@ -221,31 +320,19 @@ void MinSnapProblem::checkDurations(std::span<const double> durations_s) const {
   }
 }
 
-void MinSnapProblem::solveChain(const std::vector<hermite::Matrix8>& q, const std::vector<Eigen::Vector4d>& free,
-                                const std::vector<Eigen::Matrix4d>& fixed, std::vector<Eigen::Matrix4d>& states) const {
+void MinSnapProblem::solveChain(std::span<const double> durations_s, const std::vector<Eigen::Vector4d>& free,
+                                const std::vector<Eigen::Matrix4d>& fixed, std::vector<KnotState>& states) const {
   bool values_fixed = true;
   for (const Eigen::Vector4d& f : free) values_fixed = values_fixed && f(0) == 0.0;
   if (values_fixed) {
-    solveChainBlocks<3>(q, free, fixed, states, workspace3_);
+    solveChainBlocks<3>(durations_s, free, fixed, states, workspace3_);
   } else {
-    solveChainBlocks<4>(q, free, fixed, states, workspace4_);
+    solveChainBlocks<4>(durations_s, free, fixed, states, workspace4_);
   }
 }
 
 void MinSnapProblem::solveStates(std::span<const double> durations_s) const {
-  const std::size_t m = pieceCount();
-  q_.resize(m);
-  for (std::size_t i = 0; i < m; ++i) q_[i] = hermite::costMatrix(durations_s[i]);
-  chain_free_.resize(m + 1);
-  chain_fixed_.resize(m + 1);
-  const Eigen::Vector4d xyz = yaw_shares_pattern_ ? Eigen::Vector4d::Ones() : Eigen::Vector4d(1, 1, 1, 0);
-  for (std::size_t k = 0; k <= m; ++k) {
-    chain_free_[k] = free_[k].row(0).transpose();
-    chain_fixed_[k] = fixed_[k].transpose() * xyz.asDiagonal();
-  }
-  solveChain(q_, chain_free_, chain_fixed_, chain_states_);
-  states_.resize(m + 1);
-  for (std::size_t k = 0; k <= m; ++k) states_[k] = chain_states_[k].transpose();
+  solveChain(durations_s, xyz_free_, xyz_fixed_, states_);
   if (yaw_shares_pattern_) return;
 
   // Yaw on the chain of its constrained knots: across a knot where yaw is entirely free
@@ -253,26 +340,18 @@ void MinSnapProblem::solveStates(std::span<const double> durations_s) const {
   // the run. Eliminating them one by one instead would cancel catastrophically: the Schur
   // complement of a free run decays like (run duration)^-7.
   const std::size_t nodes = yaw_nodes_.size();
-  yaw_q_.resize(nodes - 1);
-  chain_free_.resize(nodes);
-  chain_fixed_.resize(nodes);
-  for (std::size_t j = 0; j < nodes; ++j) {
-    const std::size_t k = yaw_nodes_[j];
-    chain_free_[j] = free_[k].row(kYaw).transpose();
-    chain_fixed_[j] = Eigen::Matrix4d::Zero();
-    chain_fixed_[j].col(kYaw) = fixed_[k].row(kYaw).transpose();
-    if (j + 1 < nodes) {
-      double span = 0.0;
-      for (std::size_t i = k; i < yaw_nodes_[j + 1]; ++i) span += durations_s[i];
-      yaw_q_[j] = hermite::costMatrix(span);
-    }
+  yaw_spans_.resize(nodes - 1);
+  for (std::size_t j = 0; j + 1 < nodes; ++j) {
+    double span = 0.0;
+    for (std::size_t i = yaw_nodes_[j]; i < yaw_nodes_[j + 1]; ++i) span += durations_s[i];
+    yaw_spans_[j] = span;
   }
-  solveChain(yaw_q_, chain_free_, chain_fixed_, chain_states_);
+  solveChain(yaw_spans_, yaw_free_, yaw_fixed_, yaw_states_);
   for (std::size_t j = 0; j + 1 < nodes; ++j) {
     const std::size_t a = yaw_nodes_[j], b = yaw_nodes_[j + 1];
     hermite::EndStates x;
-    x.head<4>() = chain_states_[j].col(kYaw);
-    x.tail<4>() = chain_states_[j + 1].col(kYaw);
+    x.head<4>() = yaw_states_[j].row(kYaw).transpose();
+    x.tail<4>() = yaw_states_[j + 1].row(kYaw).transpose();
     double span = 0.0;
     for (std::size_t i = a; i < b; ++i) span += durations_s[i];
     Polynomial run;
@@ -293,45 +372,43 @@ double MinSnapProblem::cost(std::span<const double> durations_s, std::span<doubl
     throw LogicError("min-snap cost: gradient has the wrong size");
   }
   solveStates(durations_s);
-  return costOfStates(durations_s, gradient, nullptr);
+  return costOfStates(durations_s, gradient, nullptr, nullptr);
 }
 
-double MinSnapProblem::costOfStates(std::span<const double> durations_s, std::span<double> gradient, MinSnapSolution* parts) const {
-  const std::array<double, 4> weight{1.0, 1.0, 1.0, options_.yaw_weight};
+double MinSnapProblem::costOfStates(std::span<const double> durations_s, std::span<double> gradient, MinSnapSolution* parts,
+                                    std::vector<Segment>* segments) const {
+  const Eigen::Vector4d weight(1.0, 1.0, 1.0, options_.yaw_weight);
   double total = 0.0;
   for (std::size_t i = 0; i < pieceCount(); ++i) {
-    Eigen::Matrix<double, 8, 4> x;  // column = axis
-    x.topRows<4>() = states_[i].transpose();
-    x.bottomRows<4>() = states_[i + 1].transpose();
-    const Eigen::Matrix<double, 8, 4> qx = q_[i].lazyProduct(x);
-    for (int a = 0; a < 4; ++a) total += weight[static_cast<std::size_t>(a)] * x.col(a).dot(qx.col(a));
-    if (!gradient.empty()) {
-      // Envelope theorem: the free derivatives are stationary, so dJ/dT_i = xᵀ Q'(T_i) x.
-      // Q'_mn = Q_mn (d_m + d_n - 7) / T (d: the order of entry m), so
-      // xᵀ Q' x = (2 Σ_m d_m x_m (Qx)_m - 7 xᵀ Q x) / T: from Qx, without forming Q'.
-      static constexpr std::array<double, 8> kOrder{0, 1, 2, 3, 0, 1, 2, 3};
-      gradient[i] = 0.0;
-      for (int a = 0; a < 4; ++a) {
-        double weighted = 0.0;
-        for (int m = 0; m < 8; ++m) weighted += kOrder[static_cast<std::size_t>(m)] * x(m, a) * qx(m, a);
-        gradient[i] += weight[static_cast<std::size_t>(a)] * (2.0 * weighted - 7.0 * x.col(a).dot(qx.col(a))) / durations_s[i];
-      }
-    }
+    const HermitePiece piece(states_[i], states_[i + 1], durations_s[i]);
+    const Eigen::Vector4d axis_cost = piece.axisCost();
+    total += weight.dot(axis_cost);
+    if (!gradient.empty()) gradient[i] = weight.dot(piece.durationGradient());
     if (parts == nullptr) continue;
-    for (int a = 0; a < 4; ++a) {
-      parts->axis_cost[static_cast<std::size_t>(a)] += x.col(a).dot(qx.col(a));
-      // ∂(xᵀQx)/∂x = 2Qx; entries 0 and 4 are this piece's start and end values.
-      const double w = 2.0 * weight[static_cast<std::size_t>(a)];
-      if (a < 3) {
-        parts->cost_gradient_positions[i](a) += w * qx(0, a);
-        parts->cost_gradient_positions[i + 1](a) += w * qx(4, a);
-      } else {
-        if (free_[i](kYaw, 0) == 0.0) parts->cost_gradient_yaws[i] += w * qx(0, a);
-        if (free_[i + 1](kYaw, 0) == 0.0) parts->cost_gradient_yaws[i + 1] += w * qx(4, a);
-      }
-    }
+    for (int a = 0; a < 4; ++a) parts->axis_cost[static_cast<std::size_t>(a)] += axis_cost(a);
+    const Eigen::Vector4d value_gradient = weight.cwiseProduct(piece.startValueGradient());
+    parts->cost_gradient_positions[i] += value_gradient.head<3>();
+    parts->cost_gradient_positions[i + 1] -= value_gradient.head<3>();
+    if (free_[i](kYaw, 0) == 0.0) parts->cost_gradient_yaws[i] += value_gradient(kYaw);
+    if (free_[i + 1](kYaw, 0) == 0.0) parts->cost_gradient_yaws[i + 1] -= value_gradient(kYaw);
+    if (segments == nullptr) continue;
+    // The trajectory from the same piece, hover pieces inserted at holds.
+    if (knots_[i].hold_s > 0.0) segments->push_back(hover(i, states_[i]));
+    parts->segment_of_piece.push_back(segments->size());
+    Segment moving;
+    moving.duration_s = durations_s[i];
+    piece.writeTo(moving);
+    segments->push_back(moving);
+    if (i + 1 == pieceCount() && knots_[i + 1].hold_s > 0.0) segments->push_back(hover(i + 1, states_[i + 1]));
   }
   return total;
+}
+
+Segment MinSnapProblem::hover(std::size_t knot, const KnotState& state) const {
+  Segment s;
+  s.duration_s = knots_[knot].hold_s;
+  for (int a = 0; a < 4; ++a) s.axes[static_cast<std::size_t>(a)] = Polynomial::constant(state(a, 0));
+  return s;
 }
 
 std::vector<KnotState> MinSnapProblem::knotStates(std::span<const double> durations_s) const {
@@ -348,10 +425,13 @@ MinSnapSolution MinSnapProblem::solve(std::span<const double> durations_s) const
   s.cost_gradient_positions.assign(m + 1, Eigen::Vector3d::Zero());
   s.cost_gradient_yaws.assign(m + 1, 0.0);
   solveStates(durations_s);
-  s.cost = costOfStates(durations_s, s.cost_gradient_durations, &s);
+  std::vector<Segment> segments;
+  segments.reserve(m + knots_.size());
+  s.segment_of_piece.reserve(m);
+  s.cost = costOfStates(durations_s, s.cost_gradient_durations, &s, &segments);
   s.knot_states = states_;
   s.durations_s.assign(durations_s.begin(), durations_s.end());
-  s.trajectory = buildTrajectory(durations_s, s.knot_states, &s.segment_of_piece);
+  s.trajectory = Trajectory(std::move(segments));
   return s;
 }
 
@@ -363,18 +443,11 @@ Trajectory MinSnapProblem::buildTrajectory(std::span<const double> durations_s, 
   segments.reserve(2 * knots_.size());
   if (segment_of_piece) segment_of_piece->clear();
   for (std::size_t k = 0; k < knots_.size(); ++k) {
-    if (knots_[k].hold_s > 0.0) {
-      Segment hover;
-      hover.duration_s = knots_[k].hold_s;
-      for (int a = 0; a < 4; ++a) hover.axes[static_cast<std::size_t>(a)] = Polynomial::constant(states[k](a, 0));
-      segments.push_back(hover);
-    }
+    if (knots_[k].hold_s > 0.0) segments.push_back(hover(k, states[k]));
     if (k + 1 == knots_.size()) break;
     Segment piece;
     piece.duration_s = durations_s[k];
-    for (int a = 0; a < 4; ++a) {
-      piece.axes[static_cast<std::size_t>(a)].c = hermite::coefficients(endStates(states[k], states[k + 1], a), durations_s[k]);
-    }
+    HermitePiece(states[k], states[k + 1], durations_s[k]).writeTo(piece);
     if (segment_of_piece) segment_of_piece->push_back(segments.size());
     segments.push_back(piece);
   }

@@ -5,7 +5,7 @@
 // the min-snap optimum: the Euler-Lagrange equation of ∫ (p'''')² is p^(8) = 0). The
 // piece is written through its end derivatives 0..3 (solvers/minsnap_hermite.hpp), so the
 // optimality conditions are a symmetric positive definite block-tridiagonal system with
-// one 4x4 block per knot, solved by block Cholesky in O(M) for M pieces, with no pivoting
+// one 4x4 block per knot, solved by block elimination in O(M) for M pieces, with no pivoting
 // needed and no dense KKT system. Its stationarity conditions are the natural conditions
 // of the variational problem, so the result is:
 //   - C6 at a knot with a fixed position and free derivatives (derivative 7 jumps);
@@ -27,7 +27,7 @@ namespace cfplan::solvers {
 /// Block-tridiagonal factors of one chain of knots, B x B blocks (a solver workspace).
 template <int B>
 struct ChainWorkspace {
-  std::vector<Eigen::Matrix<double, B, B>> pivots;     ///< Cholesky factors L, reciprocal diagonal
+  std::vector<Eigen::Matrix<double, B, B>> pivots;     ///< LDLᵀ factors: L below the diagonal, 1 / D on it
   std::vector<Eigen::Matrix<double, B, B>> couplings;  ///< masked off-diagonal blocks
   std::vector<Eigen::Matrix<double, B, 4>> rhs;        ///< eliminated right-hand sides, column = axis
   std::vector<Eigen::Matrix<double, B, 1>> scales;     ///< symmetric diagonal scaling per knot
@@ -126,10 +126,14 @@ class MinSnapProblem {
   void checkDurations(std::span<const double> durations_s) const;
   void solveStates(std::span<const double> durations_s) const;
   /// J (and dJ/dT_i into `gradient` when it is not empty) from the states just solved;
-  /// with `parts`, also each axis' cost and dJ/dp, dJ/dψ at the knots, from the same products.
-  double costOfStates(std::span<const double> durations_s, std::span<double> gradient, MinSnapSolution* parts) const;
-  void solveChain(const std::vector<hermite::Matrix8>& q, const std::vector<Eigen::Vector4d>& free,
-                  const std::vector<Eigen::Matrix4d>& fixed, std::vector<Eigen::Matrix4d>& states) const;
+  /// with `parts`, also each axis' cost and dJ/dp, dJ/dψ at the knots, and with `segments`
+  /// the trajectory's segments (hover pieces inserted), from the same pieces.
+  double costOfStates(std::span<const double> durations_s, std::span<double> gradient, MinSnapSolution* parts,
+                      std::vector<Segment>* segments) const;
+  /// The hover piece of a knot with a hold, at the knot's state.
+  Segment hover(std::size_t knot, const KnotState& state) const;
+  void solveChain(std::span<const double> durations_s, const std::vector<Eigen::Vector4d>& free,
+                  const std::vector<Eigen::Matrix4d>& fixed, std::vector<KnotState>& states) const;
 
   std::vector<Knot> knots_;
   MinSnapOptions options_;
@@ -137,15 +141,16 @@ class MinSnapProblem {
   std::vector<Eigen::Matrix4d> free_;
   bool yaw_shares_pattern_ = true;  // yaw's free pattern equals x/y/z's at every knot
   std::vector<std::size_t> yaw_nodes_;  // knots where yaw is not entirely free
+  // The chains' free masks and fixed values, row = order, column = axis (solveStates).
+  std::vector<Eigen::Vector4d> xyz_free_, yaw_free_;
+  std::vector<Eigen::Matrix4d> xyz_fixed_, yaw_fixed_;
 
   // Workspace of the block-tridiagonal solves.
   mutable ChainWorkspace<3> workspace3_;
   mutable ChainWorkspace<4> workspace4_;
-  mutable std::vector<hermite::Matrix8> q_;
   mutable std::vector<KnotState> states_;
-  mutable std::vector<hermite::Matrix8> yaw_q_;
-  mutable std::vector<Eigen::Vector4d> chain_free_;
-  mutable std::vector<Eigen::Matrix4d> chain_fixed_, chain_states_;  // row = order, column = axis
+  mutable std::vector<double> yaw_spans_;  // durations of the yaw chain's pieces
+  mutable std::vector<KnotState> yaw_states_;  // on the yaw chain's knots
 };
 
 /// One-shot convenience: MinSnapProblem(knots, options).solve(durations_s).

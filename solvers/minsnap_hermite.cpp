@@ -16,6 +16,8 @@ double falling(int k, int d) {
 struct Basis {
   Matrix8 from_scaled;  // ĉ = from_scaled * y, y_m = T^(d_m) x_m, q(s) = Σ ĉ_k s^k, s = t / T
   Matrix8 gram;         // Q̂ = from_scaledᵀ G from_scaled, G_kl = ∫_0^1 (s^k)''''(s^l)'''' ds
+  Eigen::Matrix<double, 4, 8> high;  // rows 4..7 of from_scaled
+  Eigen::Matrix4d snap_gram;         // G of orders 4..7 (the rest of G is zero)
 };
 
 Basis makeBasis() {
@@ -33,6 +35,8 @@ Basis makeBasis() {
   }
   Matrix8 q = b.from_scaled.transpose() * g * b.from_scaled;
   b.gram = 0.5 * (q + q.transpose());
+  b.high = b.from_scaled.bottomRows<4>();
+  b.snap_gram = g.bottomRightCorner<4, 4>();
   return b;
 }
 
@@ -80,6 +84,10 @@ std::array<double, 8> coefficients(const EndStates& x, double duration_s) {
   }
   return c;
 }
+
+const Eigen::Matrix<double, 4, 8>& highFromScaled() { return basis().high; }
+
+const Eigen::Matrix4d& snapGram() { return basis().snap_gram; }
 
 Row8 sampleWeights(double theta, int derivative) {
   // p^(d)(θT) = T^(-d) Σ_k ĉ_k k!/(k-d)! θ^(k-d) and ĉ = from_scaled * S(T) x.

@@ -29,6 +29,14 @@ Matrix8 costMatrixDerivative(double duration_s);
 /// Ascending coefficients in local time t in [0, T] of the piece with end states x.
 std::array<double, 8> coefficients(const EndStates& x, double duration_s);
 
+/// The piece in normalised time s = t / T through scaled end states y_m = T^(d_m) x_m:
+/// q(s) = Σ_k ĉ_k s^k. Orders 0..3 of ĉ are y_0, y_1, y_2 / 2, y_3 / 6; orders 4..7 are
+/// highFromScaled() * y. The real coefficients are c_k = ĉ_k T^(-k).
+const Eigen::Matrix<double, 4, 8>& highFromScaled();
+/// ∫_0^1 (q'''')² ds = ĉ_hiᵀ snapGram() ĉ_hi, with ĉ_hi the orders 4..7 of ĉ. So the cost
+/// of the piece is T^-7 ĉ_hiᵀ snapGram() ĉ_hi, and Q̂ = highFromScaled()ᵀ snapGram() highFromScaled().
+const Eigen::Matrix4d& snapGram();
+
 /// Weights γ with p^(d)(θT) = Σ_m γ_m T^(d_m - d) x_m, for θ in [0, 1] and d in 0..7.
 /// They do not depend on T, so a sampler can precompute them once per θ.
 Row8 sampleWeights(double theta, int derivative);

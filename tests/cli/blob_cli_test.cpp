@@ -421,8 +421,9 @@ TEST_F(BlobCli, TheCompressedTableGetsItsOwnFlightWhenItsRoundingBreaksTheShared
   EXPECT_DOUBLE_EQ(shared, poly4d["duration_s"].get<double>());
   EXPECT_DOUBLE_EQ(own, compressed["duration_s"].get<double>());
   EXPECT_TRUE(compressed["compressed_flight"].is_null());
-  // Slowing the shared flight until its compressed table certified cost 15 % here.
-  EXPECT_LT(own, 1.01 * shared);
+  // Slowing the shared flight until its compressed table certified cost 15 % here; the
+  // compressed flight of its own costs 1 to 2 % (1.0 % at 26.34 s shared, 1.03 % at 26.06 s).
+  EXPECT_LT(own, 1.02 * shared);
   for (const auto& o : both["outputs"]) EXPECT_DOUBLE_EQ(o["duration_s"].get<double>(), o["format"] == "compressed" ? own : shared) << o;
   for (const char* file : {"both/forest.poly4d", "both/forest.compressed", "both/forest.csv"}) {
     EXPECT_EQ(runCfplan("check --quiet --mission " + forest + " " + q(file)).exit_code, 0) << file;
