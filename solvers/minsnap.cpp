@@ -1,6 +1,8 @@
 #include "solvers/minsnap.hpp"
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <string>
 
@@ -84,6 +86,16 @@ Eigen::Vector4d derivatives0to3(const Polynomial& p, double t) {
   return d;
 }
 
+// 2^-floor(e / 2) for h = 1.f 2^e, so that h times its square is in [1, 4); 1 unless h is
+// positive, finite and normal.
+double inverseSqrtPowerOfTwo(double h) {
+  const auto bits = std::bit_cast<std::uint64_t>(h);
+  const int biased = static_cast<int>(bits >> 52);  // sign bit included: 0 for h > 0
+  if (biased == 0 || biased >= 0x7ff) return 1.0;
+  const int half = (biased - 1023) >> 1;  // floor(e / 2)
+  return std::bit_cast<double>(static_cast<std::uint64_t>(1023 - half) << 52);
+}
+
 // LDLᵀ of a B x B SPD block, written out (Eigen's solvers take their generic dynamic-size
 // paths for such small blocks). The block recursion below is sequential from knot to
 // knot, so its speed is the latency of one step: LDLᵀ has one division per column and no
@@ -145,22 +157,24 @@ void solveChainBlocks(std::span<const double> durations_s, const std::vector<Eig
   ws.scales.resize(m + 1);
   states.resize(m + 1);
   // Each piece's Q is built when the elimination reaches its first knot and kept for the
-  // next one: two live matrices instead of a table of them.
+  // next one: two live matrices instead of a table of them, and only their rows of the
+  // block's orders.
   std::array<hermite::Matrix8, 2> q_pair;
   bool previous_free = false;  // whether knot k - 1 had a free entry (else it decouples)
   for (std::size_t k = 0; k <= m; ++k) {
     const hermite::Matrix8& q_before = q_pair[(k + 1) & 1];  // piece k - 1
     hermite::Matrix8& q_after = q_pair[k & 1];                // piece k
-    if (k < m) q_after = hermite::costMatrix(durations_s[k]);
+    if (k < m) hermite::costMatrixRows<o>(durations_s[k], q_after);
     const Mask f = free[k].template tail<B>();
     const int free_count = static_cast<int>(f.sum());
-    // Symmetric diagonal scaling (unit diagonal): the entries of Q(T) go as T^(d_m + d_n - 7),
-    // so for long pieces (minutes, or a free yaw run spanning many) value and jerk differ by
-    // T^6 and an unscaled elimination loses every digit (yaw swung by tens of radians).
-    Mask d = Mask::Zero();
-    if (k > 0) d += q_before.template block<B, B>(4 + o, 4 + o).diagonal();
-    if (k < m) d += q_after.template block<B, B>(o, o).diagonal();
-    for (int i = 0; i < B; ++i) ws.scales[k](i) = (f(i) != 0.0 && d(i) > 0.0) ? 1.0 / std::sqrt(d(i)) : 1.0;
+    Block h = Block::Zero();
+    if (k > 0) h += q_before.template block<B, B>(4 + o, 4 + o);
+    if (k < m) h += q_after.template block<B, B>(o, o);
+    // Symmetric diagonal scaling (diagonal in [1, 4)): the entries of Q(T) go as
+    // T^(d_m + d_n - 7), so for long pieces (minutes, or a free yaw run spanning many)
+    // value and jerk differ by T^6 and an unscaled elimination loses every digit (yaw
+    // swung by tens of radians). Powers of two scale without rounding.
+    for (int i = 0; i < B; ++i) ws.scales[k](i) = f(i) != 0.0 ? inverseSqrtPowerOfTwo(h(i, i)) : 1.0;
     const auto sk = ws.scales[k].asDiagonal();
     // The coupling of knot k - 1 with this one, now that both scales are known.
     if (k > 0) {
@@ -180,15 +194,12 @@ void solveChainBlocks(std::span<const double> durations_s, const std::vector<Eig
       previous_free = false;
       continue;
     }
-    Block h = Block::Zero();
     Rhs r = Rhs::Zero();
     if (k > 0) {
-      h += q_before.template block<B, B>(4 + o, 4 + o);
       r.noalias() -= q_before.template block<B, 1>(4 + o, 4) * fixed[k].row(0);
       r.noalias() -= q_before.template block<B, 1>(4 + o, 0) * fixed[k - 1].row(0);
     }
     if (k < m) {
-      h += q_after.template block<B, B>(o, o);
       r.noalias() -= q_after.template block<B, 1>(o, 0) * fixed[k].row(0);
       r.noalias() -= q_after.template block<B, 1>(o, 4) * fixed[k + 1].row(0);
     }

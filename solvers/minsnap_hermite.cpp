@@ -57,6 +57,25 @@ Matrix8 costMatrix(double duration_s) {
   return basis().gram.cwiseProduct(s * s.transpose()) * inv7;
 }
 
+template <int first>
+void costMatrixRows(double duration_s, Matrix8& q) {
+  // Q_mn = Q̂_mn T^(d_m + d_n - 7), from a table of the seven powers.
+  double power[7];
+  const double inv = 1.0 / duration_s;
+  power[6] = inv;
+  for (int e = 5; e >= 0; --e) power[e] = power[e + 1] * inv;
+  const Matrix8& gram = basis().gram;
+  for (int n = 0; n < 8; ++n) {
+    for (int d = first; d < 4; ++d) {
+      q(d, n) = gram(d, n) * power[d + orderOf(n)];
+      q(4 + d, n) = gram(4 + d, n) * power[d + orderOf(n)];
+    }
+  }
+}
+
+template void costMatrixRows<0>(double, Matrix8&);
+template void costMatrixRows<1>(double, Matrix8&);
+
 // dQ/dT: entry (m, n) times (d_m + d_n - 7) / T.
 Matrix8 costMatrixDerivative(double duration_s) {
   static const Matrix8 exponents = [] {

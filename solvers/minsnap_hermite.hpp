@@ -23,6 +23,13 @@ constexpr int orderOf(int m) { return m & 3; }
 /// Snap cost matrix of a piece of duration T: xᵀ Q(T) x = ∫_0^T (p'''')² dt.
 /// Q(T)_mn = Q̂_mn T^(d_m + d_n - 7), with Q̂ the Gram matrix of the normalised basis.
 Matrix8 costMatrix(double duration_s);
+/// Rows first..3 and 4 + first..7 of costMatrix(T), written into q (the rest is left as
+/// it was): what the min-snap chain reads when orders below `first` are fixed.
+template <int first>
+void costMatrixRows(double duration_s, Matrix8& q);
+extern template void costMatrixRows<0>(double, Matrix8&);
+extern template void costMatrixRows<1>(double, Matrix8&);
+
 /// dQ/dT, entrywise (d_m + d_n - 7) Q̂_mn T^(d_m + d_n - 8).
 Matrix8 costMatrixDerivative(double duration_s);
 
