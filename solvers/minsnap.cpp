@@ -20,18 +20,25 @@ std::string knotName(std::size_t k) { return "knot " + std::to_string(k); }
 // 4..7 of its normalised coefficients ĉ_hi = highFromScaled() S x, with S = diag(T^d_m),
 // and its real coefficients c (row = power, column = axis).
 struct HermitePiece {
-  Eigen::Matrix4d high;
-  Eigen::Matrix<double, 8, 4> c;
+  // Row-major, so that every row is one order of all four axes and the products below
+  // run along rows (two vector operations per row).
+  using Rows4 = Eigen::Matrix<double, 4, 4, Eigen::RowMajor>;
+  Rows4 high;
+  Eigen::Matrix<double, 8, 4, Eigen::RowMajor> c;
   double inverse7;  // T^-7
 
   HermitePiece(const KnotState& start, const KnotState& end, double t) {
     const double t2 = t * t, powers[4] = {1.0, t, t2, t2 * t};
-    Eigen::Matrix<double, 8, 4> y;
+    Eigen::Matrix<double, 8, 4, Eigen::RowMajor> y;
     for (int d = 0; d < 4; ++d) {
       y.row(d) = start.col(d).transpose() * powers[d];
       y.row(4 + d) = end.col(d).transpose() * powers[d];
     }
-    high.noalias() = hermite::highFromScaled() * y;
+    const Eigen::Matrix<double, 4, 8>& f = hermite::highFromScaled();
+    for (int j = 0; j < 4; ++j) {
+      high.row(j) = f(j, 0) * y.row(0);
+      for (int m = 1; m < 8; ++m) high.row(j) += f(j, m) * y.row(m);
+    }
     // c_k = ĉ_k T^-k: the low orders are the start's derivatives over k!.
     c.row(0) = start.col(0).transpose();
     c.row(1) = start.col(1).transpose();
@@ -47,7 +54,14 @@ struct HermitePiece {
 
   // ∫_0^T (p⁽⁴⁾)² dt of each axis: T^-7 ĉ_hiᵀ G ĉ_hi.
   Eigen::Vector4d axisCost() const {
-    return high.cwiseProduct(hermite::snapGram() * high).colwise().sum().transpose() * inverse7;
+    const Eigen::Matrix4d& g = hermite::snapGram();
+    Eigen::RowVector4d sum = Eigen::RowVector4d::Zero();
+    for (int j = 0; j < 4; ++j) {
+      Eigen::RowVector4d g_high = g(j, 0) * high.row(0);
+      for (int l = 1; l < 4; ++l) g_high += g(j, l) * high.row(l);
+      sum += high.row(j).cwiseProduct(g_high);
+    }
+    return sum.transpose() * inverse7;
   }
 
   // dJ/dT of each axis with the end states held. J is the optimal cost of the fixed-end
