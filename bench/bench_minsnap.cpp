@@ -1,7 +1,10 @@
-// Min-snap benchmarks (issue 5): fixed-time solve and weighted time allocation for
+// Min-snap benchmarks (issues 5 and 27): fixed-time solve and weighted time allocation for
 // N = 10, 100, 1000 random waypoints in a 10 m cube, and the fastest mode on a small
 // demo-like mission. Anchors (trajectory-methods.md section 3, same class of machine):
 //   fixed-time MINCO 0.003 / 0.035 / 0.36 ms; MINCO + L-BFGS, J = E + 500 T: 0.13 / 1.7 / 24 ms.
+// BM_MincoReference runs MINCO's fixed-time solve and trajectory side by side
+// (bench/support/minco_reference.hpp): BM_MinSnapFullSolution, everything solveMinSnap
+// returns, is the figure to hold against it.
 // The counters report the cost, and for N <= 100 its relative difference from a dense
 // null-space QR solve of the same problem.
 #include <benchmark/benchmark.h>

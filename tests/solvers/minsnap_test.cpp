@@ -370,6 +370,43 @@ TEST(MinSnap, StaysAccurateAcrossAThousandPiecesOfMixedDurations) {
   EXPECT_TRUE(std::isfinite(s.cost));
 }
 
+// What the solver's fast paths rest on, on random Hermite pieces (any end states, since
+// every degree-7 piece is an extremal of ∫ (p⁽⁴⁾)²): the rows of Q the chain reads, the
+// cost from the normalised coefficients, and dJ/dT with the end states held as the
+// piece's Hamiltonian, -p⁽⁴⁾² + 2 p⁽³⁾ p⁽⁵⁾ - 2 p⁽²⁾ p⁽⁶⁾ + 2 p⁽¹⁾ p⁽⁷⁾ at t = 0.
+TEST(MinSnapHermite, FastFormsEqualTheCostMatrixAndItsDerivative) {
+  std::mt19937 rng(27);
+  std::uniform_real_distribution<double> value(-3.0, 3.0), duration(0.05, 40.0);
+  for (int repeat = 0; repeat < 50; ++repeat) {
+    const double t = duration(rng);
+    hermite::EndStates x;
+    for (int m = 0; m < 8; ++m) x(m) = value(rng);
+    const hermite::Matrix8 q = hermite::costMatrix(t);
+    hermite::Matrix8 rows1 = hermite::Matrix8::Zero(), rows0 = hermite::Matrix8::Zero();
+    hermite::costMatrixRows<1>(t, rows1);
+    hermite::costMatrixRows<0>(t, rows0);
+    for (int m = 0; m < 8; ++m) {
+      for (int n = 0; n < 8; ++n) {
+        EXPECT_NEAR(rows0(m, n), q(m, n), 1e-14 * std::abs(q(m, n)));
+        EXPECT_EQ(rows1(m, n), hermite::orderOf(m) == 0 ? 0.0 : rows0(m, n));
+      }
+    }
+    const double cost = x.dot(q * x);
+    Eigen::Matrix<double, 8, 1> y;
+    for (int m = 0; m < 8; ++m) y(m) = x(m) * std::pow(t, hermite::orderOf(m));
+    const Eigen::Vector4d high = hermite::highFromScaled() * y;
+    EXPECT_NEAR(high.dot(hermite::snapGram() * high) / std::pow(t, 7), cost, 1e-9 * std::max(1.0, cost));
+    const std::array<double, 8> c = hermite::coefficients(x, t);
+    const double hamiltonian = -576.0 * c[4] * c[4] + 1440.0 * c[3] * c[5] - 2880.0 * c[2] * c[6] + 10080.0 * c[1] * c[7];
+    const double derivative = x.dot(hermite::costMatrixDerivative(t) * x);
+    EXPECT_NEAR(hamiltonian, derivative, 1e-8 * std::max(1.0, std::abs(derivative))) << "T " << t;
+    // The position's costate, 2 p⁽⁷⁾: dJ/dp at the start, minus dJ/dp at the end.
+    const Eigen::Matrix<double, 8, 1> gradient = 2.0 * q * x;
+    EXPECT_NEAR(10080.0 * c[7], gradient(0), 1e-8 * std::max(1.0, std::abs(gradient(0))));
+    EXPECT_NEAR(-10080.0 * c[7], gradient(4), 1e-8 * std::max(1.0, std::abs(gradient(4))));
+  }
+}
+
 TEST(MinSnap, RejectsTooFewKnotsAndNonPositiveDurations) {
   EXPECT_THROW(MinSnapProblem(knotsThrough({{0, 0, 0}})), InputError);
   const std::vector<Knot> knots = knotsThrough({{0, 0, 0}, {1, 0, 0}});
