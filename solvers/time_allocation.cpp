@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "core/error.hpp"
+#include "solvers/lbfgs.hpp"
 
 namespace cfplan::solvers {
 
@@ -31,7 +33,7 @@ std::vector<double> heuristicDurations(const std::vector<Knot>& knots, double sp
 std::string TimeAllocationSummary::brief() const {
   char buffer[256];
   std::snprintf(buffer, sizeof buffer, "%s (%s): objective %.6g -> %.6g, duration %.4g s, snap %.6g, %d evaluations",
-                terminationName(termination), backend == NlpBackend::kIpopt ? "Ipopt" : "NLopt", initial_objective,
+                terminationName(termination), !backend ? "L-BFGS" : *backend == NlpBackend::kIpopt ? "Ipopt" : "NLopt", initial_objective,
                 final_objective, total_duration_s, snap_cost, evaluations);
   return buffer;
 }
@@ -45,35 +47,29 @@ TimeAllocationResult allocateTimeWeighted(const MinSnapProblem& problem, std::sp
   if (initial_durations_s.size() != m) throw InputError("weighted time allocation: one initial duration per piece");
   const double w = options.time_weight;
   const double holds = problem.holdDuration_s();
+  // ln T within 1e-4 s .. 1e6 s: outside, the value is +inf and the line search steps back
+  // (a wild step would otherwise overflow T).
+  const double tau_min = std::log(1e-4), tau_max = std::log(1e6);
   std::vector<double> durations(m), gradient(m);
-  auto objective = [&](const double* tau, double* grad) {
-    for (std::size_t i = 0; i < m; ++i) durations[i] = std::exp(tau[i]);
-    const double snap = problem.cost(durations, grad ? std::span<double>(gradient) : std::span<double>());
+  auto objective = [&](std::span<const double> tau, std::span<double> grad) {
+    for (std::size_t i = 0; i < m; ++i) {
+      if (!(tau[i] >= tau_min && tau[i] <= tau_max)) return std::numeric_limits<double>::infinity();
+      durations[i] = std::exp(tau[i]);
+    }
+    const double snap = problem.cost(durations, grad.empty() ? std::span<double>() : std::span<double>(gradient));
     double total = holds;
     for (double t : durations) total += t;
-    if (grad) {
-      for (std::size_t i = 0; i < m; ++i) grad[i] = durations[i] * (gradient[i] + w);
-    }
+    for (std::size_t i = 0; i < grad.size(); ++i) grad[i] = durations[i] * (gradient[i] + w);
     return snap + w * total;
   };
 
-  NlpProblem nlp;
-  nlp.variables = static_cast<int>(m);
+  std::vector<double> tau0;
   for (double t : initial_durations_s) {
     if (!(t > 0.0) || !std::isfinite(t)) throw InputError("weighted time allocation: initial durations must be > 0");
-    nlp.x_initial.push_back(std::log(t));
+    tau0.push_back(std::clamp(std::log(t), tau_min, tau_max));
   }
-  // Loose bounds in ln T (1e-4 s .. 1e6 s) only keep a wild line-search step finite.
-  nlp.x_lower.assign(m, std::log(1e-4));
-  nlp.x_upper.assign(m, std::log(1e6));
-  nlp.objective = objective;
-  NlpOptions nlp_options;
-  nlp_options.max_iterations = options.max_evaluations;
-  nlp_options.tolerance = options.relative_tolerance;
-  nlp_options.time_limit_s = options.time_limit_s;
-
   TimeAllocationResult result;
-  result.summary.initial_objective = objective(nlp.x_initial.data(), nullptr);
+  result.summary.initial_objective = objective(tau0, {});
   // Scaling every duration by s scales the snap integral E by s^-7 (the same curve, played
   // s times slower), so E s^-7 + w (s T + holds) is least at s = (7 E / (w T))^(1/8): one
   // step along the start's ray for free, which saves the search a few iterations.
@@ -83,20 +79,22 @@ TimeAllocationResult allocateTimeWeighted(const MinSnapProblem& problem, std::sp
   if (snap0 > 0.0 && moving > 0.0) {
     const double scale = std::pow(7.0 * snap0 / (w * moving), 1.0 / 8.0);
     if (std::isfinite(scale) && scale > 0.0) {
-      for (double& tau : nlp.x_initial) tau = std::clamp(tau + std::log(scale), nlp.x_lower[0], nlp.x_upper[0]);
+      for (double& tau : tau0) tau = std::clamp(tau + std::log(scale), tau_min, tau_max);
     }
   }
-  const NlpResult r = solveWithNlopt(nlp, nlp_options);
-  std::vector<double> best = r.x.size() == m ? r.x : nlp.x_initial;
+  LbfgsOptions lbfgs;
+  lbfgs.max_evaluations = options.max_evaluations;
+  lbfgs.relative_tolerance = options.relative_tolerance;
+  lbfgs.time_limit_s = options.time_limit_s;
+  const LbfgsResult r = minimizeLbfgs(objective, tau0, lbfgs);
   result.durations_s.resize(m);
-  for (std::size_t i = 0; i < m; ++i) result.durations_s[i] = std::exp(best[i]);
+  for (std::size_t i = 0; i < m; ++i) result.durations_s[i] = std::exp(r.x[i]);
   MinSnapSolution s = problem.solve(result.durations_s);
   result.knot_states = std::move(s.knot_states);
   result.trajectory = std::move(s.trajectory);
-  result.summary.termination = r.termination;
-  result.summary.message = r.message;
-  result.summary.backend = NlpBackend::kNlopt;
-  result.summary.evaluations = r.iterations;
+  result.summary.termination = r.converged ? NlpTermination::kConverged : NlpTermination::kBudgetExhausted;
+  result.summary.message = "L-BFGS: " + r.message;
+  result.summary.evaluations = r.evaluations;
   result.summary.snap_cost = s.cost;
   result.summary.total_duration_s = result.trajectory.duration_s();
   result.summary.final_objective = s.cost + w * result.summary.total_duration_s;

@@ -4,6 +4,7 @@
 // stretching until a feasibility oracle (the certified checker) accepts the result.
 #include <functional>
 #include <limits>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -26,8 +27,10 @@ std::vector<double> heuristicDurations(const std::vector<Knot>& knots, double sp
 struct TimeAllocationSummary {
   NlpTermination termination = NlpTermination::kFailed;
   std::string message;
-  NlpBackend backend = NlpBackend::kNlopt;
-  int evaluations = 0;               ///< objective evaluations (NLopt) or iterations (Ipopt)
+  /// The fastest modes' NLP backend; none for the weighted mode, which runs cfplan's own
+  /// L-BFGS (solvers/lbfgs.hpp).
+  std::optional<NlpBackend> backend;
+  int evaluations = 0;               ///< objective evaluations (NLopt, L-BFGS) or iterations (Ipopt)
   double initial_objective = 0.0;
   double final_objective = 0.0;
   double snap_cost = 0.0;            ///< J_snap of the result (MinSnapOptions weights)
@@ -55,7 +58,7 @@ struct WeightedTimeOptions {
   double time_limit_s = 10.0;
 };
 
-/// Minimises J_snap(T) + time_weight * ΣT over the durations with NLopt's L-BFGS, in the
+/// Minimises J_snap(T) + time_weight * ΣT over the durations by L-BFGS, in the
 /// variables τ = ln T so that durations stay positive without bounds; the gradient is
 /// dJ/dτ_i = T_i (dJ_snap/dT_i + time_weight), O(M) per evaluation (envelope theorem).
 TimeAllocationResult allocateTimeWeighted(const MinSnapProblem& problem, std::span<const double> initial_durations_s,
