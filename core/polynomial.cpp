@@ -76,10 +76,11 @@ int Polynomial::degree(double tolerance) const {
 }
 
 bool Polynomial::isFinite() const {
-  for (double v : c) {
-    if (!std::isfinite(v)) return false;
-  }
-  return true;
+  // v * 0 is 0 for a finite v and NaN for an infinite or NaN one, and NaN survives the sum:
+  // one branch instead of eight (every trajectory built or read checks its coefficients).
+  double sum = 0.0;
+  for (double v : c) sum += v * 0.0;
+  return sum == 0.0;
 }
 
 }  // namespace cfplan

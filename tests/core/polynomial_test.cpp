@@ -1,6 +1,7 @@
 #include "core/polynomial.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include <gtest/gtest.h>
 
@@ -51,6 +52,16 @@ TEST(Polynomial, DetectsNonFiniteCoefficients) {
   EXPECT_TRUE(p.isFinite());
   p.c[5] = std::nan("");
   EXPECT_FALSE(p.isFinite());
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const double bad : {inf, -inf}) {
+    for (std::size_t k = 0; k < p.c.size(); ++k) {
+      Polynomial q;
+      q.c = {1e308, -1e308, 1e-308, 5e-324, 0.0, -0.0, 1.0, -1.0};  // finite extremes
+      EXPECT_TRUE(q.isFinite());
+      q.c[k] = bad;
+      EXPECT_FALSE(q.isFinite()) << k;
+    }
+  }
 }
 
 }  // namespace
