@@ -9,15 +9,17 @@
 namespace cfplan::solvers {
 namespace {
 
+// Rosenbrock's valley, least (0) at (1, 1).
+double rosenbrock(std::span<const double> x, std::span<double> g) {
+  const double a = 1.0 - x[0], b = x[1] - x[0] * x[0];
+  if (!g.empty()) {
+    g[0] = -2.0 * a - 400.0 * x[0] * b;
+    g[1] = 200.0 * b;
+  }
+  return a * a + 100.0 * b * b;
+}
+
 TEST(Lbfgs, FindsTheMinimumOfRosenbrocksValley) {
-  auto rosenbrock = [](std::span<const double> x, std::span<double> g) {
-    const double a = 1.0 - x[0], b = x[1] - x[0] * x[0];
-    if (!g.empty()) {
-      g[0] = -2.0 * a - 400.0 * x[0] * b;
-      g[1] = 200.0 * b;
-    }
-    return a * a + 100.0 * b * b;
-  };
   LbfgsOptions options;
   options.relative_tolerance = 1e-14;
   const LbfgsResult r = minimizeLbfgs(rosenbrock, {-1.2, 1.0}, options);
@@ -67,14 +69,6 @@ TEST(Lbfgs, StaysInsideADomainWhoseOutsideIsInfinite) {
 }
 
 TEST(Lbfgs, StopsAtTheEvaluationBudgetWithTheBestPoint) {
-  auto rosenbrock = [](std::span<const double> x, std::span<double> g) {
-    const double a = 1.0 - x[0], b = x[1] - x[0] * x[0];
-    if (!g.empty()) {
-      g[0] = -2.0 * a - 400.0 * x[0] * b;
-      g[1] = 200.0 * b;
-    }
-    return a * a + 100.0 * b * b;
-  };
   LbfgsOptions options;
   options.max_evaluations = 5;
   const LbfgsResult r = minimizeLbfgs(rosenbrock, {-1.2, 1.0}, options);
