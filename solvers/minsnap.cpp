@@ -147,8 +147,8 @@ Eigen::Matrix<double, B, C> ldltSolveSmall(const Eigen::Matrix<double, B, B>& f,
   return b;
 }
 
-// Block elimination (block Thomas on an SPD matrix, no pivoting needed) of the stationarity conditions
-// Σ_i ∂/∂z (x_iᵀ Q_i x_i) = 0 in the free knot derivatives z of one chain of pieces.
+// Block elimination (block Thomas on an SPD matrix, so no pivoting) of the stationarity
+// conditions Σ_i ∂/∂z (x_iᵀ Q_i x_i) = 0 in the free knot derivatives z of one chain of pieces.
 // Fixed entries keep a unit diagonal and no coupling, so every knot is a full block and
 // every axis (a column of `fixed`) with the same free pattern shares one factorisation;
 // the fixed values move to the right-hand side. B = 3 when every knot fixes the value

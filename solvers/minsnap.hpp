@@ -27,8 +27,8 @@ namespace cfplan::solvers {
 /// Block-tridiagonal factors of one chain of knots, B x B blocks (a solver workspace).
 template <int B>
 struct ChainWorkspace {
-  std::vector<Eigen::Matrix<double, B, B>> pivots;     ///< LDLᵀ factors: L below the diagonal, 1 / D on it
-  std::vector<Eigen::Matrix<double, B, B>> couplings;  ///< masked off-diagonal blocks
+  std::vector<Eigen::Matrix<double, B, B>> pivots;     ///< inverses of the eliminated diagonal blocks
+  std::vector<Eigen::Matrix<double, B, B>> couplings;  ///< scaled, masked off-diagonal blocks (knots k, k + 1)
   std::vector<Eigen::Matrix<double, B, 4>> rhs;        ///< eliminated right-hand sides, column = axis
   std::vector<Eigen::Matrix<double, B, 1>> scales;     ///< symmetric diagonal scaling per knot
 };
