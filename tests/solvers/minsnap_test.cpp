@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <numeric>
@@ -368,6 +369,30 @@ TEST(MinSnap, StaysAccurateAcrossAThousandPiecesOfMixedDurations) {
     }
   }
   EXPECT_TRUE(std::isfinite(s.cost));
+}
+
+// solve() builds its trajectory in the same pass as the cost: it must be the one
+// buildTrajectory makes of the solution's knot states, hover pieces included (holds at the
+// first, a middle and the last knot), with each moving piece where segment_of_piece says.
+TEST(MinSnap, TheSolutionsTrajectoryIsTheOneItsKnotStatesBuild) {
+  std::mt19937 rng(31);
+  for (int repeat = 0; repeat < 5; ++repeat) {
+    RandomCase rc = randomCase(rng, 6);
+    rc.knots.front().hold_s = 0.4;
+    rc.knots[3].hold_s = 0.9;
+    rc.knots.back().hold_s = 1.1;
+    const MinSnapProblem problem(rc.knots);
+    const MinSnapSolution s = problem.solve(rc.durations);
+    std::vector<std::size_t> segment_of_piece;
+    const Trajectory built = problem.buildTrajectory(rc.durations, s.knot_states, &segment_of_piece);
+    ASSERT_EQ(s.trajectory.segments().size(), built.segments().size());
+    const auto holds = static_cast<std::size_t>(std::count_if(rc.knots.begin(), rc.knots.end(), [](const Knot& k) { return k.hold_s > 0.0; }));
+    EXPECT_EQ(s.trajectory.segments().size(), rc.durations.size() + holds);
+    EXPECT_EQ(s.segment_of_piece, segment_of_piece);
+    for (std::size_t i = 0; i < built.segments().size(); ++i) EXPECT_EQ(s.trajectory.segments()[i], built.segments()[i]) << i;
+    EXPECT_NEAR(s.trajectory.duration_s(), std::accumulate(rc.durations.begin(), rc.durations.end(), 0.0) + problem.holdDuration_s(), 1e-12);
+    EXPECT_GE(problem.holdDuration_s(), 2.4);
+  }
 }
 
 // What the solver's fast paths rest on, on random Hermite pieces (any end states, since
