@@ -54,6 +54,10 @@ LbfgsResult minimizeLbfgs(const LbfgsObjective& objective, std::vector<double> x
       for (std::size_t i = 0; i < n; ++i) d[i] += (alpha[k] - beta) * s[k][i];
     }
     double slope = dot(g, d);
+    if (!std::isfinite(slope)) {
+      result.message = "the gradient is not finite";
+      break;
+    }
     if (!(slope < 0.0)) {  // not a descent direction (rounding): restart from steepest descent
       stored = 0;
       for (std::size_t i = 0; i < n; ++i) d[i] = -g[i];

@@ -68,6 +68,17 @@ TEST(Lbfgs, StaysInsideADomainWhoseOutsideIsInfinite) {
   EXPECT_NEAR(r.x[0], 1.0, 1e-3);
 }
 
+TEST(Lbfgs, ANonFiniteGradientIsNotConvergence) {
+  auto f = [](std::span<const double> x, std::span<double> g) {
+    if (!g.empty()) g[0] = std::numeric_limits<double>::quiet_NaN();
+    return x[0] * x[0];
+  };
+  const LbfgsResult r = minimizeLbfgs(f, {3.0});
+  EXPECT_FALSE(r.converged);
+  EXPECT_EQ(r.message, "the gradient is not finite");
+  EXPECT_EQ(r.x[0], 3.0);
+}
+
 TEST(Lbfgs, StopsAtTheEvaluationBudgetWithTheBestPoint) {
   LbfgsOptions options;
   options.max_evaluations = 5;
