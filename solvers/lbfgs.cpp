@@ -31,12 +31,13 @@ LbfgsResult minimizeLbfgs(const LbfgsObjective& objective, std::vector<double> x
     result.x = x;
     result.value = f;
     result.message = "the objective is not finite at the start";
-    return result;
+    return result;  // stop stays kFailed
   }
   double gamma = 1.0;  // initial inverse-Hessian scale, sᵀy / yᵀy of the newest pair
   const auto start = std::chrono::steady_clock::now();
   while (result.evaluations < options.max_evaluations) {
     if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > options.time_limit_s) {
+      result.stop = LbfgsStop::kBudget;
       result.message = "time limit reached";
       break;
     }
@@ -63,7 +64,7 @@ LbfgsResult minimizeLbfgs(const LbfgsObjective& objective, std::vector<double> x
       for (std::size_t i = 0; i < n; ++i) d[i] = -g[i];
       slope = dot(g, d);
       if (!(slope < 0.0)) {
-        result.converged = true;
+        result.stop = LbfgsStop::kConverged;
         result.message = "zero gradient";
         break;
       }
@@ -89,6 +90,7 @@ LbfgsResult minimizeLbfgs(const LbfgsObjective& objective, std::vector<double> x
       t = std::isfinite(high) ? 0.5 * (low + high) : 2.0 * low;
     }
     if (!accepted) {
+      if (result.evaluations >= options.max_evaluations) break;  // the budget, mid-search
       result.message = "the line search found no step";
       break;
     }
@@ -113,12 +115,15 @@ LbfgsResult minimizeLbfgs(const LbfgsObjective& objective, std::vector<double> x
     g.swap(g_new);
     f = f_new;
     if (decrease <= options.relative_tolerance * std::abs(f) || largest_move <= options.relative_tolerance) {
-      result.converged = true;
+      result.stop = LbfgsStop::kConverged;
       result.message = "relative change below the tolerance";
       break;
     }
   }
-  if (result.message.empty()) result.message = "evaluation budget exhausted";
+  if (result.message.empty()) {
+    result.stop = LbfgsStop::kBudget;
+    result.message = "evaluation budget exhausted";
+  }
   result.x = std::move(x);
   result.value = f;
   return result;

@@ -23,11 +23,18 @@ struct LbfgsOptions {
   double curvature = 0.9;             ///< weak Wolfe constant c2
 };
 
+enum class LbfgsStop {
+  kConverged,  ///< the relative change fell below the tolerance, or the gradient is zero
+  kBudget,     ///< the evaluation budget or the time limit ran out
+  kFailed,     ///< no step lowered f enough, or f or its gradient is not finite
+};
+
 struct LbfgsResult {
   std::vector<double> x;  ///< the best point found
   double value = 0.0;
   int evaluations = 0;
-  bool converged = false;
+  LbfgsStop stop = LbfgsStop::kFailed;
+  bool converged() const { return stop == LbfgsStop::kConverged; }
   std::string message;
 };
 

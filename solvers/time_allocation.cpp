@@ -92,7 +92,9 @@ TimeAllocationResult allocateTimeWeighted(const MinSnapProblem& problem, std::sp
   MinSnapSolution s = problem.solve(result.durations_s);
   result.knot_states = std::move(s.knot_states);
   result.trajectory = std::move(s.trajectory);
-  result.summary.termination = r.converged ? NlpTermination::kConverged : NlpTermination::kBudgetExhausted;
+  result.summary.termination = r.stop == LbfgsStop::kConverged ? NlpTermination::kConverged
+                               : r.stop == LbfgsStop::kBudget  ? NlpTermination::kBudgetExhausted
+                                                               : NlpTermination::kFailed;
   result.summary.message = "L-BFGS: " + r.message;
   result.summary.evaluations = r.evaluations;
   result.summary.snap_cost = s.cost;

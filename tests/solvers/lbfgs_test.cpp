@@ -23,7 +23,7 @@ TEST(Lbfgs, FindsTheMinimumOfRosenbrocksValley) {
   LbfgsOptions options;
   options.relative_tolerance = 1e-14;
   const LbfgsResult r = minimizeLbfgs(rosenbrock, {-1.2, 1.0}, options);
-  EXPECT_TRUE(r.converged) << r.message;
+  EXPECT_TRUE(r.converged()) << r.message;
   EXPECT_NEAR(r.x[0], 1.0, 1e-5);
   EXPECT_NEAR(r.x[1], 1.0, 1e-5);
   EXPECT_LT(r.value, 1e-10);
@@ -64,7 +64,7 @@ TEST(Lbfgs, StaysInsideADomainWhoseOutsideIsInfinite) {
     return x[0] - std::log(x[0]);
   };
   const LbfgsResult r = minimizeLbfgs(f, {20.0});
-  EXPECT_TRUE(r.converged) << r.message;
+  EXPECT_TRUE(r.converged()) << r.message;
   EXPECT_NEAR(r.x[0], 1.0, 1e-3);
 }
 
@@ -74,16 +74,29 @@ TEST(Lbfgs, ANonFiniteGradientIsNotConvergence) {
     return x[0] * x[0];
   };
   const LbfgsResult r = minimizeLbfgs(f, {3.0});
-  EXPECT_FALSE(r.converged);
+  EXPECT_EQ(r.stop, LbfgsStop::kFailed);
   EXPECT_EQ(r.message, "the gradient is not finite");
   EXPECT_EQ(r.x[0], 3.0);
+}
+
+// A gradient of the wrong sign: no step along its descent direction lowers f.
+TEST(Lbfgs, AWrongGradientFailsTheLineSearchAndKeepsTheStart) {
+  auto f = [](std::span<const double> x, std::span<double> g) {
+    if (!g.empty()) g[0] = -2.0 * x[0];
+    return x[0] * x[0];
+  };
+  const LbfgsResult r = minimizeLbfgs(f, {3.0});
+  EXPECT_EQ(r.stop, LbfgsStop::kFailed);
+  EXPECT_EQ(r.message, "the line search found no step");
+  EXPECT_EQ(r.x[0], 3.0);
+  EXPECT_EQ(r.value, 9.0);
 }
 
 TEST(Lbfgs, StopsAtTheEvaluationBudgetWithTheBestPoint) {
   LbfgsOptions options;
   options.max_evaluations = 5;
   const LbfgsResult r = minimizeLbfgs(rosenbrock, {-1.2, 1.0}, options);
-  EXPECT_FALSE(r.converged);
+  EXPECT_EQ(r.stop, LbfgsStop::kBudget) << r.message;
   EXPECT_LE(r.evaluations, 5);
   EXPECT_LT(r.value, 24.2);  // f(-1.2, 1) = 24.2
   std::vector<double> g(2);
