@@ -377,10 +377,8 @@ void MinSnapProblem::solveStates(std::span<const double> durations_s) const {
     hermite::EndStates x;
     x.head<4>() = yaw_states_[j].row(kYaw).transpose();
     x.tail<4>() = yaw_states_[j + 1].row(kYaw).transpose();
-    double span = 0.0;
-    for (std::size_t i = a; i < b; ++i) span += durations_s[i];
     Polynomial run;
-    run.c = hermite::coefficients(x, span);
+    run.c = hermite::coefficients(x, yaw_spans_[j]);
     states_[a].row(kYaw) = x.head<4>().transpose();
     double t = 0.0;
     for (std::size_t k = a + 1; k < b; ++k) {
