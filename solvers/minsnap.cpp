@@ -85,6 +85,23 @@ struct HermitePiece {
   }
 };
 
+// The trajectory's layout of moving piece k: knot k's hover piece first when it holds,
+// then the piece, and after the last piece the last knot's hover.
+void appendPiece(const std::vector<Knot>& knots, std::size_t k, const std::vector<KnotState>& states, double duration_s,
+                 const HermitePiece& piece, std::vector<Segment>& segments, std::vector<std::size_t>* segment_of_piece) {
+  auto hover = [&](std::size_t knot) {
+    Segment& h = segments.emplace_back();
+    h.duration_s = knots[knot].hold_s;
+    for (std::size_t a = 0; a < 4; ++a) h.axes[a] = Polynomial::constant(states[knot](static_cast<int>(a), 0));
+  };
+  if (knots[k].hold_s > 0.0) hover(k);
+  if (segment_of_piece) segment_of_piece->push_back(segments.size());
+  Segment& moving = segments.emplace_back();
+  moving.duration_s = duration_s;
+  piece.writeTo(moving);
+  if (k + 2 == knots.size() && knots[k + 1].hold_s > 0.0) hover(k + 1);
+}
+
 // Derivatives 0..3 of p at t in one Horner pass.
 Eigen::Vector4d derivatives0to3(const Polynomial& p, double t) {
   Eigen::Vector4d d = Eigen::Vector4d::Zero();
@@ -414,24 +431,10 @@ double MinSnapProblem::costOfStates(std::span<const double> durations_s, std::sp
     parts->cost_gradient_positions[i + 1] -= value_gradient.head<3>();
     if (free_[i](kYaw, 0) == 0.0) parts->cost_gradient_yaws[i] += value_gradient(kYaw);
     if (free_[i + 1](kYaw, 0) == 0.0) parts->cost_gradient_yaws[i + 1] -= value_gradient(kYaw);
-    if (segments == nullptr) continue;
-    // The trajectory from the same piece, hover pieces inserted at holds.
-    if (knots_[i].hold_s > 0.0) segments->push_back(hover(i, states_[i]));
-    parts->segment_of_piece.push_back(segments->size());
-    Segment moving;
-    moving.duration_s = durations_s[i];
-    piece.writeTo(moving);
-    segments->push_back(moving);
-    if (i + 1 == pieceCount() && knots_[i + 1].hold_s > 0.0) segments->push_back(hover(i + 1, states_[i + 1]));
+    // The trajectory from the same piece.
+    if (segments) appendPiece(knots_, i, states_, durations_s[i], piece, *segments, &parts->segment_of_piece);
   }
   return total;
-}
-
-Segment MinSnapProblem::hover(std::size_t knot, const KnotState& state) const {
-  Segment s;
-  s.duration_s = knots_[knot].hold_s;
-  for (int a = 0; a < 4; ++a) s.axes[static_cast<std::size_t>(a)] = Polynomial::constant(state(a, 0));
-  return s;
 }
 
 std::vector<KnotState> MinSnapProblem::knotStates(std::span<const double> durations_s) const {
@@ -465,14 +468,8 @@ Trajectory MinSnapProblem::buildTrajectory(std::span<const double> durations_s, 
   std::vector<Segment> segments;
   segments.reserve(2 * knots_.size());
   if (segment_of_piece) segment_of_piece->clear();
-  for (std::size_t k = 0; k < knots_.size(); ++k) {
-    if (knots_[k].hold_s > 0.0) segments.push_back(hover(k, states[k]));
-    if (k + 1 == knots_.size()) break;
-    Segment piece;
-    piece.duration_s = durations_s[k];
-    HermitePiece(states[k], states[k + 1], durations_s[k]).writeTo(piece);
-    if (segment_of_piece) segment_of_piece->push_back(segments.size());
-    segments.push_back(piece);
+  for (std::size_t k = 0; k + 1 < knots_.size(); ++k) {
+    appendPiece(knots_, k, states, durations_s[k], HermitePiece(states[k], states[k + 1], durations_s[k]), segments, segment_of_piece);
   }
   return Trajectory(std::move(segments));
 }

@@ -130,8 +130,6 @@ class MinSnapProblem {
   /// the trajectory's segments (hover pieces inserted), from the same pieces.
   double costOfStates(std::span<const double> durations_s, std::span<double> gradient, MinSnapSolution* parts,
                       std::vector<Segment>* segments) const;
-  /// The hover piece of a knot with a hold, at the knot's state.
-  Segment hover(std::size_t knot, const KnotState& state) const;
   void solveChain(std::span<const double> durations_s, const std::vector<Eigen::Vector4d>& free,
                   const std::vector<Eigen::Matrix4d>& fixed, std::vector<KnotState>& states) const;
 
