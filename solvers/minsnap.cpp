@@ -128,10 +128,9 @@ double inverseSqrtPowerOfTwo(double h) {
 }
 
 // LDLᵀ of a B x B SPD block, written out (Eigen's solvers take their generic dynamic-size
-// paths for such small blocks). The block recursion below is sequential from knot to
-// knot, so its speed is the latency of one step: LDLᵀ has one division per column and no
-// square root, where Cholesky had one of each. The factor holds L below its diagonal and
-// 1 / D on it. False when the block is not positive definite.
+// paths for such small blocks). It has one division per column and no square root, where
+// Cholesky had one of each. The factor holds L below its diagonal and 1 / D on it. False
+// when the block is not positive definite.
 template <int B>
 bool ldltSmall(const Eigen::Matrix<double, B, B>& a, Eigen::Matrix<double, B, B>& f) {
   double d[B];
