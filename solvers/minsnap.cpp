@@ -1,5 +1,6 @@
 #include "solvers/minsnap.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -86,8 +87,10 @@ struct HermitePiece {
 };
 
 // The trajectory's layout of moving piece k: knot k's hover piece first when it holds,
-// then the piece, and after the last piece the last knot's hover.
-void appendPiece(const std::vector<Knot>& knots, std::size_t k, const std::vector<KnotState>& states, double duration_s,
+// then the piece, and after the last piece the last knot's hover. Inlined, and the piece
+// built in a local before it joins `segments`: as a call writing through a reference into
+// the vector, it made a 10-piece solve 30 % slower (bench_minsnap).
+[[gnu::always_inline]] inline void appendPiece(const std::vector<Knot>& knots, std::size_t k, const std::vector<KnotState>& states, double duration_s,
                  const HermitePiece& piece, std::vector<Segment>& segments, std::vector<std::size_t>* segment_of_piece) {
   auto hover = [&](std::size_t knot) {
     Segment& h = segments.emplace_back();
@@ -96,9 +99,10 @@ void appendPiece(const std::vector<Knot>& knots, std::size_t k, const std::vecto
   };
   if (knots[k].hold_s > 0.0) hover(k);
   if (segment_of_piece) segment_of_piece->push_back(segments.size());
-  Segment& moving = segments.emplace_back();
+  Segment moving;
   moving.duration_s = duration_s;
   piece.writeTo(moving);
+  segments.push_back(moving);
   if (k + 2 == knots.size() && knots[k + 1].hold_s > 0.0) hover(k + 1);
 }
 
@@ -334,6 +338,9 @@ MinSnapProblem::MinSnapProblem(std::vector<Knot> knots, MinSnapOptions options)
     xyz_fixed_.push_back(fixed_[k].transpose() * xyz.asDiagonal());
   }
   if (yaw_shares_pattern_) return;
+  // Only the first knot fixes a yaw value, and fixed derivatives are rests: the constant
+  // yaw meets every constraint at zero cost, so it is the optimum (no chain to solve).
+  yaw_held_ = std::none_of(free_.begin() + 1, free_.end(), [](const Eigen::Matrix4d& f) { return f(kYaw, 0) == 0.0; });
   for (const std::size_t k : yaw_nodes_) {
     yaw_free_.push_back(free_[k].row(kYaw).transpose());
     Eigen::Matrix4d f = Eigen::Matrix4d::Zero();
@@ -375,6 +382,10 @@ void MinSnapProblem::solveChain(std::span<const double> durations_s, const std::
 void MinSnapProblem::solveStates(std::span<const double> durations_s) const {
   solveChain(durations_s, xyz_free_, xyz_fixed_, states_);
   if (yaw_shares_pattern_) return;
+  if (yaw_held_) {
+    for (KnotState& state : states_) state.row(kYaw) << fixed_.front()(kYaw, 0), 0.0, 0.0, 0.0;
+    return;
+  }
 
   // Yaw on the chain of its constrained knots: across a knot where yaw is entirely free
   // the optimum is one polynomial (C7), so each run of such knots is one piece spanning

@@ -139,6 +139,7 @@ class MinSnapProblem {
   std::vector<Eigen::Matrix4d> free_;
   bool yaw_shares_pattern_ = true;  // yaw's free pattern equals x/y/z's at every knot
   std::vector<std::size_t> yaw_nodes_;  // knots where yaw is not entirely free
+  bool yaw_held_ = false;  // yaw given at the first knot only: it holds that value throughout
   // The chains' free masks and fixed values, row = order, column = axis (solveStates).
   std::vector<Eigen::Vector4d> xyz_free_, yaw_free_;
   std::vector<Eigen::Matrix4d> xyz_fixed_, yaw_fixed_;

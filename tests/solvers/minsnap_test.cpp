@@ -259,6 +259,33 @@ TEST(MinSnap, KeepsTheHeldYawWhenTheHoldLeavesYawFree) {
   EXPECT_NEAR(held, 0.5, 1e-9);
 }
 
+// Yaw given at the first knot only (a mission without headings): the solve skips yaw's
+// chain and holds the first yaw. The dense reference, which knows nothing of that, must
+// find the same optimum: zero snap, so the constant is the minimiser.
+TEST(MinSnap, HoldsTheFirstYawWhenNoOtherKnotGivesOne) {
+  std::mt19937 rng(11);
+  for (int pieces = 1; pieces <= 6; ++pieces) {
+    RandomCase rc = randomCase(rng, pieces);
+    for (std::size_t k = 1; k < rc.knots.size(); ++k) rc.knots[k].yaw_rad.reset();
+    rc.knots[0].yaw_rad = 0.7;
+    const MinSnapSolution s = solveMinSnap(rc.knots, rc.durations);
+    for (std::size_t i = 0; i < s.trajectory.size(); ++i) {
+      const Polynomial& yaw = s.trajectory.segment(i).axes[3];
+      EXPECT_EQ(yaw.c[0], 0.7) << rc.pattern() << " segment " << i;
+      for (std::size_t c = 1; c < yaw.c.size(); ++c) EXPECT_EQ(yaw.c[c], 0.0) << rc.pattern() << " segment " << i;
+    }
+    EXPECT_EQ(s.axis_cost[3], 0.0);
+    EXPECT_EQ(s.cost_gradient_yaws[0], 0.0);
+    std::vector<Eigen::Vector4d> fixed, is_fixed;
+    for (std::size_t k = 0; k < rc.knots.size(); ++k) {
+      const bool stop = k == 0 || k + 1 == rc.knots.size() || rc.knots[k].stops();
+      fixed.emplace_back(k == 0 ? 0.7 : 0.0, 0.0, 0.0, 0.0);
+      is_fixed.emplace_back(k == 0 ? 1.0 : 0.0, stop, stop, stop);
+    }
+    EXPECT_LT(denseReference(rc.durations, fixed, is_fixed).cost, 1e-12) << rc.pattern();
+  }
+}
+
 TEST(MinSnap, UnwrapsYawSoA179To181DegreeTurnTakesTwoDegrees) {
   const double deg = std::numbers::pi / 180.0;
   std::vector<Knot> knots = knotsThrough({{0, 0, 1}, {1, 0, 1}, {2, 0, 1}, {3, 0, 1}});
