@@ -241,6 +241,9 @@ int main(int argc, char** argv) {
               " the point-mass bound: each run between required rests flown straight with a trapezoid under v and a)\n");
   const auto dir = std::filesystem::temp_directory_path() / "cfplan-bench-warehouse";
   for (int n : warehouses) run(warehouseMission(dir, n));
+  // The largest once more as a CSV flight: no blob hand-overs, so no rest between the ends
+  // (one run of every piece, which the run-by-run stretch must not slow as a whole).
+  if (!warehouses.empty()) run(warehouseMission(dir, warehouses.back()), true);
   std::filesystem::remove_all(dir);
   if (!bundled) return 0;
   for (const char* name : {"figure8", "photo_tour", "narrow_gap", "forest", "demo"}) {

@@ -1,5 +1,7 @@
 // Run-by-run stretching and the windowed fastest NLP (declared in time_allocation.hpp).
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <numeric>
 
 #include "core/error.hpp"
@@ -49,6 +51,98 @@ bool sameRests(const StretchResult& fallback, const std::vector<KnotState>& stat
   return fallback.knot_states[run.first] == states[run.first] && fallback.knot_states[run.end] == states[run.end];
 }
 
+// A run longer than this many pieces is stretched in parts of at most this many, each
+// with a scale of its own: without rests (a CSV flight, no holds) one run is the whole
+// flight, and one hard corner slowed all of it (a 1000-waypoint warehouse by 1.4).
+constexpr std::size_t kStretchPartPieces = 8;
+
+// The scale search of one part: lo the largest scale seen infeasible, hi the smallest seen
+// feasible (0 = none yet), `scale` the one tried next.
+struct PartSearch {
+  double lo = 0.0, hi = 0.0, scale = 1.0, ratio = 0.0;
+  bool settled = false;
+  // The scales its trajectory was last checked at: its own and its end knots'.
+  std::array<double, 3> checked_at{0.0, 0.0, 0.0};
+};
+
+// The run `sub` played with a scale per part, each the smallest its part certifies at (the
+// same search as stretchUntilFeasible's, every part's in step): a part's pieces and inner
+// knots take its scale, a knot between two parts the larger of theirs. The slower part is
+// then a plain time stretch; the faster one's path changes near that knot, so each part is
+// certified as it is built, and a part its neighbour's change breaks searches again.
+// Not feasible when a part needs more than options.max_scale or the rounds run out.
+StretchResult stretchRunInParts(const MinSnapProblem& sub, const std::vector<double>& durations_s,
+                                const std::vector<KnotState>& knot_states, const FeasibilityOracle& oracle,
+                                const StretchOptions& options) {
+  std::vector<PieceRange> parts;
+  const std::size_t pieces = durations_s.size();
+  const std::size_t count = (pieces + kStretchPartPieces - 1) / kStretchPartPieces;
+  for (std::size_t p = 0; p < count; ++p) parts.push_back({p * pieces / count, (p + 1) * pieces / count});
+  std::vector<PartSearch> search(parts.size());
+  std::vector<double> knot_scale(knot_states.size(), 1.0), durations(pieces);
+  std::vector<KnotState> states(knot_states.size());
+  std::vector<std::size_t> segment_of_piece;
+  StretchResult out;
+  const int max_rounds = std::max(options.max_evaluations, 1);
+  for (int round = 0; round < max_rounds; ++round) {
+    for (std::size_t p = 0; p < parts.size(); ++p) {
+      for (std::size_t i = parts[p].first; i < parts[p].end; ++i) durations[i] = durations_s[i] * search[p].scale;
+      for (std::size_t k = parts[p].first; k <= parts[p].end; ++k) {
+        const bool shared_before = k == parts[p].first && p > 0;
+        knot_scale[k] = shared_before ? std::max(knot_scale[k], search[p].scale) : search[p].scale;
+      }
+    }
+    for (std::size_t k = 0; k < states.size(); ++k) {
+      for (int d = 0; d < 4; ++d) states[k].col(d) = knot_states[k].col(d) / std::pow(knot_scale[k], d);
+    }
+    const Trajectory t = sub.buildTrajectory(durations, states, &segment_of_piece);
+    ++out.evaluations;
+    bool all_feasible = true, all_settled = true;
+    for (std::size_t p = 0; p < parts.size(); ++p) {
+      PartSearch& ps = search[p];
+      const std::array<double, 3> at{ps.scale, knot_scale[parts[p].first], knot_scale[parts[p].end]};
+      if (at != ps.checked_at) {  // else the same pieces as last round: the same ratio
+        const std::size_t first = segment_of_piece[parts[p].first], last = segment_of_piece[parts[p].end - 1];
+        ps.ratio = oracle(Trajectory(std::vector<Segment>(t.segments().begin() + static_cast<std::ptrdiff_t>(first),
+                                                          t.segments().begin() + static_cast<std::ptrdiff_t>(last) + 1)));
+        ps.checked_at = at;
+      }
+      const bool feasible = ps.ratio <= 1.0;
+      all_feasible = all_feasible && feasible;
+      if (ps.settled && feasible) continue;
+      ps.settled = false;
+      if (feasible) {
+        ps.hi = ps.scale;
+      } else {
+        ps.lo = ps.scale;
+        if (ps.hi <= ps.scale) ps.hi = 0.0;  // what was feasible is no longer
+      }
+      if (ps.hi == 0.0) {
+        ps.scale = ps.lo * std::clamp(ps.ratio, 1.1, 4.0);
+        if (ps.scale > options.max_scale) return out;
+      } else if (ps.lo == 0.0 && options.allow_shrink && ps.scale > 1.0 / options.max_scale) {
+        ps.scale = ps.hi * std::clamp(ps.ratio, 0.25, 0.9);
+      } else if (ps.lo > 0.0 && ps.hi / ps.lo - 1.0 > options.scale_tolerance) {
+        ps.scale = std::sqrt(ps.lo * ps.hi);
+      } else {
+        ps.scale = ps.hi;
+        ps.settled = true;
+      }
+      all_settled = all_settled && ps.settled;
+    }
+    if (all_feasible && all_settled) {
+      out.feasible = true;
+      out.durations_s = durations;
+      out.knot_states = states;
+      out.trajectory = t;
+      for (const PartSearch& ps : search) out.worst_ratio = std::max(out.worst_ratio, ps.ratio);
+      out.scale = total(durations) / total(durations_s);
+      return out;
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<PieceRange> restDelimitedRuns(const MinSnapProblem& problem) {
@@ -86,8 +180,14 @@ StretchResult stretchEachRunUntilFeasible(const MinSnapProblem& problem, std::sp
   result.knot_states = knot_states;
   for (const PieceRange& run : restDelimitedRuns(problem)) {
     const MinSnapProblem sub = windowProblem(problem, run);
-    StretchResult s = stretchUntilFeasible(sub, slice(input, run.first, run.end),
-                                           slice(knot_states, run.first, run.end + 1), oracle, options);
+    const std::vector<double> run_durations = slice(input, run.first, run.end);
+    const std::vector<KnotState> run_states = slice(knot_states, run.first, run.end + 1);
+    // In parts, and as a whole: the whole may shrink further where no part can alone.
+    StretchResult s = stretchUntilFeasible(sub, run_durations, run_states, oracle, options);
+    if (run.size() > kStretchPartPieces) {
+      StretchResult parts = stretchRunInParts(sub, run_durations, run_states, oracle, options);
+      if (parts.feasible && (!s.feasible || total(parts.durations_s) < total(s.durations_s))) s = std::move(parts);
+    }
     if (!s.feasible && fallback && fallback->feasible && sameRests(*fallback, knot_states, run)) {
       s.feasible = true;
       s.worst_ratio = 1.0;

@@ -232,7 +232,13 @@ TEST(FirmwareTables, DecodedPoly4dIsTheCurveToFloat32) {
   for (double t = 0.0; t < plan.trajectory().duration_s(); t += 0.05) {
     EXPECT_LT((flown.state(t).position_W - plan.trajectory().state(t).position_W).norm(), 1e-4) << t;
   }
-  EXPECT_LE(firmwareOracle(m)(plan.trajectory()), 1.0);
+  // What each table flies certifies as decoded: the shared flight as poly4d, and the
+  // compressed table's flight (its own, slower one where its rounding needs it).
+  for (const OutputFormat f : {OutputFormat::kPoly4d, OutputFormat::kCompressed}) {
+    Mission one = m;
+    one.output.formats = {f};
+    EXPECT_LE(firmwareOracle(one)(plan.trajectoryFor(f)), 1.0) << formatName(f);
+  }
 }
 
 TEST(Pipeline, SameMissionAndSeedGiveTheSameTrajectory) {

@@ -72,6 +72,34 @@ TEST(StretchEachRun, SlowsOnlyTheRunThatNeedsItAndKeepsTheRestsAtRest) {
   EXPECT_LT(by_run.trajectory.maxContinuityError(3), 1e-9);
 }
 
+// One run of 40 pieces (no rest inside, as a CSV flight without holds), too fast only at
+// pieces 20..23: it is stretched in parts, so the far pieces are not slowed with them.
+TEST(StretchEachRun, SlowsALongRunOnlyWhereItNeedsIt) {
+  const MinSnapProblem problem(zigzag(41, 0, 5));
+  ASSERT_EQ(restDelimitedRuns(problem).size(), 1u);
+  std::vector<double> durations(problem.pieceCount(), 3.0);  // feasible but for the next four
+  for (std::size_t i = 20; i < 24; ++i) durations[i] = 0.5;
+  const std::vector<KnotState> states = problem.knotStates(durations);
+  const FeasibilityOracle oracle = sampledOracle(testing::demoLimits().limits, 60);
+  ASSERT_GT(oracle(problem.buildTrajectory(durations, states)), 1.5);
+  const StretchResult local = stretchEachRunUntilFeasible(problem, durations, states, oracle);
+  const StretchResult uniform = stretchUntilFeasible(problem, durations, states, oracle);
+  ASSERT_TRUE(local.feasible);
+  ASSERT_TRUE(uniform.feasible);
+  EXPECT_LE(oracle(local.trajectory), 1.0);
+  EXPECT_LT(local.trajectory.duration_s(), 0.8 * uniform.trajectory.duration_s());
+  // The hard pieces are slowed, the first and last parts are not (by more than rounding).
+  for (std::size_t i = 20; i < 24; ++i) EXPECT_GT(local.durations_s[i], 1.5 * durations[i]) << i;
+  for (std::size_t i = 0; i < 8; ++i) EXPECT_LE(local.durations_s[i], 1.001 * durations[i]) << i;
+  for (std::size_t i = 32; i < 40; ++i) EXPECT_LE(local.durations_s[i], 1.001 * durations[i]) << i;
+  // The same knots, joined as smoothly as inside a piece, at rest at both ends.
+  EXPECT_LT(local.trajectory.maxContinuityError(3), 1e-9);
+  for (std::size_t k = 0; k < problem.knotCount(); ++k) {
+    EXPECT_LT((local.knot_states[k].block<3, 1>(0, 0) - problem.knots()[k].position_W).norm(), 1e-12) << k;
+  }
+  EXPECT_LT((local.knot_states.back().block<4, 3>(0, 1)).norm(), 1e-12);
+}
+
 TEST(FastestWindowed, ShortensAFeasibleStartAndKeepsItContinuousAtEveryWindowJoin) {
   const MinSnapProblem problem(zigzag(61, 25, 4));  // runs of 25, 25 and 10 pieces
   FastestOptions fastest = testing::demoLimits();
