@@ -51,10 +51,10 @@ bool sameRests(const StretchResult& fallback, const std::vector<KnotState>& stat
   return fallback.knot_states[run.first] == states[run.first] && fallback.knot_states[run.end] == states[run.end];
 }
 
-// A run longer than this many pieces is stretched in parts of at most this many, each
+// A run longer than this many pieces is also stretched in parts of at most this many, each
 // with a scale of its own: without rests (a CSV flight, no holds) one run is the whole
 // flight, and one hard corner slowed all of it (a 1000-waypoint warehouse by 1.4).
-constexpr std::size_t kStretchPartPieces = 8;
+constexpr std::size_t kStretchPartPieces = 4;
 
 // The scale search of one part: lo the largest scale seen infeasible, hi the smallest seen
 // feasible (0 = none yet), `scale` the one tried next.
@@ -83,8 +83,12 @@ StretchResult stretchRunInParts(const MinSnapProblem& sub, const std::vector<dou
   std::vector<KnotState> states(knot_states.size());
   std::vector<std::size_t> segment_of_piece;
   StretchResult out;
-  const int max_rounds = std::max(options.max_evaluations, 1);
-  for (int round = 0; round < max_rounds; ++round) {
+  // The searches, then (if they have not all settled) rounds that only grow the parts still
+  // infeasible: parts are coupled through their shared knots, and searches in step can
+  // keep unsettling each other.
+  const int search_rounds = std::max(options.max_evaluations, 1);
+  for (int round = 0; round < 2 * search_rounds; ++round) {
+    const bool growing_only = round >= search_rounds;
     for (std::size_t p = 0; p < parts.size(); ++p) {
       for (std::size_t i = parts[p].first; i < parts[p].end; ++i) durations[i] = durations_s[i] * search[p].scale;
       for (std::size_t k = parts[p].first; k <= parts[p].end; ++k) {
@@ -109,6 +113,11 @@ StretchResult stretchRunInParts(const MinSnapProblem& sub, const std::vector<dou
       }
       const bool feasible = ps.ratio <= 1.0;
       all_feasible = all_feasible && feasible;
+      if (growing_only) {
+        if (!feasible) ps.scale *= std::clamp(ps.ratio, 1.001, 4.0);
+        if (ps.scale > options.max_scale) return out;
+        continue;
+      }
       if (ps.settled && feasible) continue;
       ps.settled = false;
       if (feasible) {
@@ -118,7 +127,7 @@ StretchResult stretchRunInParts(const MinSnapProblem& sub, const std::vector<dou
         if (ps.hi <= ps.scale) ps.hi = 0.0;  // what was feasible is no longer
       }
       if (ps.hi == 0.0) {
-        ps.scale = ps.lo * std::clamp(ps.ratio, 1.1, 4.0);
+        ps.scale = ps.lo * std::clamp(ps.ratio, 1.001, 4.0);
         if (ps.scale > options.max_scale) return out;
       } else if (ps.lo == 0.0 && options.allow_shrink && ps.scale > 1.0 / options.max_scale) {
         ps.scale = ps.hi * std::clamp(ps.ratio, 0.25, 0.9);
@@ -130,7 +139,7 @@ StretchResult stretchRunInParts(const MinSnapProblem& sub, const std::vector<dou
       }
       all_settled = all_settled && ps.settled;
     }
-    if (all_feasible && all_settled) {
+    if (all_feasible && (all_settled || growing_only)) {
       out.feasible = true;
       out.durations_s = durations;
       out.knot_states = states;

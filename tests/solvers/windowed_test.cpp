@@ -1,6 +1,7 @@
 // Long flights: cutting at rests, run-by-run stretching and the windowed fastest NLP.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <numeric>
 #include <random>
 
@@ -65,10 +66,23 @@ TEST(StretchEachRun, SlowsOnlyTheRunThatNeedsItAndKeepsTheRestsAtRest) {
   ASSERT_TRUE(uniform.feasible);
   EXPECT_LE(oracle(by_run.trajectory), 1.0);
   EXPECT_LT(by_run.trajectory.duration_s(), uniform.trajectory.duration_s());
-  // Each run has its own scale: the pieces within a run keep their ratios.
-  for (std::size_t i = 1; i < 6; ++i) EXPECT_NEAR(by_run.durations_s[i] / by_run.durations_s[0], 1.0, 1e-12);
-  for (std::size_t i = 7; i < 12; ++i) EXPECT_NEAR(by_run.durations_s[i] / by_run.durations_s[6], 1.0, 1e-12);
-  EXPECT_NE(by_run.durations_s[0], by_run.durations_s[6]);
+  // Each run on its own: the first run comes out as it does when the second is not too
+  // fast, and the second is slowed by more.
+  std::vector<double> easy = durations;
+  std::fill(easy.begin() + 6, easy.end(), 1.0);
+  const StretchResult reference = stretchEachRunUntilFeasible(problem, easy, problem.knotStates(easy), oracle);
+  for (std::size_t i = 0; i < 6; ++i) EXPECT_EQ(by_run.durations_s[i], reference.durations_s[i]) << i;
+  auto slowdown = [&](std::size_t first, std::size_t end) {
+    double in = 0.0, out = 0.0;
+    for (std::size_t i = first; i < end; ++i) {
+      in += durations[i];
+      out += by_run.durations_s[i];
+    }
+    return out / in;
+  };
+  EXPECT_GT(slowdown(6, 12), 1.5 * slowdown(0, 6));
+  // The rest between them stays a rest.
+  EXPECT_LT((by_run.knot_states[6].block<4, 3>(0, 1)).norm(), 1e-12);
   EXPECT_LT(by_run.trajectory.maxContinuityError(3), 1e-9);
 }
 
