@@ -109,6 +109,17 @@ std::vector<Candidate> trajectoryCandidates(const Mission& mission, const solver
     say("certifying " + name);
     solvers::StretchResult s = windowed ? solvers::stretchEachRunUntilFeasible(snap, durations, states, oracle, {}, fallback)
                                         : solvers::stretchUntilFeasible(snap, durations, states, oracle);
+    if (windowed) {
+      // Long runs in parts of their own scales too (a flight without rests is one run). The
+      // path then changes near the parts' joins: a candidate of its own, whose clearance is
+      // certified like the others', with the plain stretch behind it.
+      solvers::StretchOptions in_parts;
+      in_parts.in_parts = true;
+      solvers::StretchResult p = solvers::stretchEachRunUntilFeasible(snap, durations, states, oracle, in_parts, fallback);
+      if (p.feasible && (!s.feasible || p.trajectory.duration_s() < s.trajectory.duration_s())) {
+        candidates.push_back({name + kStretchedInParts, std::move(p)});
+      }
+    }
     if (s.feasible) candidates.push_back({name, std::move(s)});
   };
   if (ts.objective == TrajectoryObjective::kFastest) {

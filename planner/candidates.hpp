@@ -34,5 +34,7 @@ std::vector<Candidate> trajectoryCandidates(const Mission& mission, const solver
 /// Candidate names the repair stage treats specially.
 inline constexpr const char* kRefinedMinSnap = "min-snap with segment-wise time refinement";
 inline constexpr const char* kStopAtEveryKnot = "stop at every knot";
+/// Appended to a candidate's name when its long runs were stretched part by part.
+inline constexpr const char* kStretchedInParts = ", stretched in parts";
 
 }  // namespace cfplan::planner

@@ -76,7 +76,11 @@ bool polishRuns(const Mission& mission, const solvers::MinSnapProblem& snap, con
   // own sampling margin: the runs aim at the certified one, or none would be faster.
   wo.fastest.limit_margin = 1.0 - ts.limit_margin;
   const solvers::TimeAllocationResult polished = solvers::allocateTimeFastestWindowed(snap, chosen.durations_s, chosen.knot_states, wo);
-  solvers::StretchResult s = solvers::stretchEachRunUntilFeasible(snap, polished.durations_s, polished.knot_states, oracle, {}, &chosen);
+  // Long runs part by part too: a run whose path then comes too close is taken from the
+  // chosen flight below.
+  solvers::StretchOptions in_parts;
+  in_parts.in_parts = true;
+  solvers::StretchResult s = solvers::stretchEachRunUntilFeasible(snap, polished.durations_s, polished.knot_states, oracle, in_parts, &chosen);
   if (!s.feasible) return false;
   if (world.world) {
     // A run that came too close keeps the chosen flight's (the rests join them exactly).
@@ -201,7 +205,8 @@ bool compressedTableFails(const Trajectory& t, const Mission& compressed) {
 // compared with the margin (8 rounds at most here, then exit 3), without making the NLP
 // non-convex in the positions; the time allocation stays a problem in durations and
 // derivatives only, and uniform stretching (which the certification uses) never changes
-// the path, so clearance is checked once per candidate. The cost is more knots than a
+// the path, so clearance is checked once per candidate (a candidate stretched in parts
+// changes it near the parts' joins, and is a candidate of its own). The cost is more knots than a
 // corridor method needs on cluttered maps.
 OptimisedTrajectory optimiseTrajectory(const Mission& mission, KnotPlan knots, const MissionWorld& world,
                                        const ProgressFn& progress, TableFlights tables) {
@@ -243,7 +248,7 @@ OptimisedTrajectory optimiseTrajectory(const Mission& mission, KnotPlan knots, c
       if (world.world) {
         // Stopping at every knot is collision-free by construction but slow: while repair
         // rounds remain, faster candidates that came too close get their knots first.
-        if (candidate.name == kStopAtEveryKnot && !colliding_pieces.empty() && round < kMaxRepairRounds) continue;
+        if (candidate.name.starts_with(kStopAtEveryKnot) && !colliding_pieces.empty() && round < kMaxRepairRounds) continue;
         say("certifying clearance");
         const Clearance c = clearanceOf(snap, candidate.result, *world.world, required);
         if (!c.clear || !c.colliding_pieces.empty()) {

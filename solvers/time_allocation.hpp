@@ -151,6 +151,10 @@ struct StretchOptions {
   double scale_tolerance = 1e-3;     ///< the bracket's relative width when the search stops
   double max_scale = 1e3;
   int max_evaluations = 60;          ///< oracle calls
+  /// stretchEachRunUntilFeasible only: a run of more than 4 pieces is also stretched in
+  /// parts of up to 4, each at its own scale, and the shorter result kept. The path then
+  /// changes near the parts' joins (a plain stretch keeps it): check clearance again.
+  bool in_parts = false;
 };
 
 struct StretchResult {
@@ -191,7 +195,8 @@ MinSnapProblem windowProblem(const MinSnapProblem& problem, PieceRange range);
 
 /// stretchUntilFeasible run by run (restDelimitedRuns): each run is played at the smallest
 /// scale the oracle accepts for it, so that one hard corner slows its own run and not the
-/// whole flight. `scale` of the result is the moving duration's ratio to the input's.
+/// whole flight (and with options.in_parts each part of a long run its own). `scale` of
+/// the result is the moving duration's ratio to the input's.
 /// With `fallback` (a feasible result through the same knots with the same states at the
 /// rests, e.g. the start of a windowed NLP), a run that no scale makes feasible is taken
 /// from it instead.

@@ -51,9 +51,10 @@ bool sameRests(const StretchResult& fallback, const std::vector<KnotState>& stat
   return fallback.knot_states[run.first] == states[run.first] && fallback.knot_states[run.end] == states[run.end];
 }
 
-// A run longer than this many pieces is also stretched in parts of at most this many, each
-// with a scale of its own: without rests (a CSV flight, no holds) one run is the whole
-// flight, and one hard corner slowed all of it (a 1000-waypoint warehouse by 1.4).
+// With StretchOptions::in_parts, a run longer than this many pieces is also stretched in
+// parts of at most this many, each with a scale of its own: without rests (a CSV flight, no
+// holds) one run is the whole flight, and one hard corner slowed all of it (a
+// 1000-waypoint warehouse by 1.4).
 constexpr std::size_t kStretchPartPieces = 4;
 
 // The scale search of one part: lo the largest scale seen infeasible, hi the smallest seen
@@ -193,7 +194,7 @@ StretchResult stretchEachRunUntilFeasible(const MinSnapProblem& problem, std::sp
     const std::vector<KnotState> run_states = slice(knot_states, run.first, run.end + 1);
     // In parts, and as a whole: the whole may shrink further where no part can alone.
     StretchResult s = stretchUntilFeasible(sub, run_durations, run_states, oracle, options);
-    if (run.size() > kStretchPartPieces) {
+    if (options.in_parts && run.size() > kStretchPartPieces) {
       StretchResult parts = stretchRunInParts(sub, run_durations, run_states, oracle, options);
       if (parts.feasible && (!s.feasible || total(parts.durations_s) < total(s.durations_s))) s = std::move(parts);
     }

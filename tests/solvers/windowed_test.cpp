@@ -87,7 +87,8 @@ TEST(StretchEachRun, SlowsOnlyTheRunThatNeedsItAndKeepsTheRestsAtRest) {
 }
 
 // One run of 40 pieces (no rest inside, as a CSV flight without holds), too fast only at
-// pieces 20..23: it is stretched in parts, so the far pieces are not slowed with them.
+// pieces 20..23: stretched in parts, the far pieces are not slowed with them; without
+// parts the run is one stretch.
 TEST(StretchEachRun, SlowsALongRunOnlyWhereItNeedsIt) {
   const MinSnapProblem problem(zigzag(41, 0, 5));
   ASSERT_EQ(restDelimitedRuns(problem).size(), 1u);
@@ -96,8 +97,10 @@ TEST(StretchEachRun, SlowsALongRunOnlyWhereItNeedsIt) {
   const std::vector<KnotState> states = problem.knotStates(durations);
   const FeasibilityOracle oracle = sampledOracle(testing::demoLimits().limits, 60);
   ASSERT_GT(oracle(problem.buildTrajectory(durations, states)), 1.5);
-  const StretchResult local = stretchEachRunUntilFeasible(problem, durations, states, oracle);
-  const StretchResult uniform = stretchUntilFeasible(problem, durations, states, oracle);
+  StretchOptions in_parts;
+  in_parts.in_parts = true;
+  const StretchResult local = stretchEachRunUntilFeasible(problem, durations, states, oracle, in_parts);
+  const StretchResult uniform = stretchEachRunUntilFeasible(problem, durations, states, oracle);
   ASSERT_TRUE(local.feasible);
   ASSERT_TRUE(uniform.feasible);
   EXPECT_LE(oracle(local.trajectory), 1.0);
