@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "core/error.hpp"
@@ -101,7 +102,6 @@ StretchResult stretchRunInParts(const MinSnapProblem& sub, const std::vector<dou
       for (int d = 0; d < 4; ++d) states[k].col(d) = knot_states[k].col(d) / std::pow(knot_scale[k], d);
     }
     const Trajectory t = sub.buildTrajectory(durations, states, &segment_of_piece);
-    ++out.evaluations;
     bool all_feasible = true, all_settled = true;
     for (std::size_t p = 0; p < parts.size(); ++p) {
       PartSearch& ps = search[p];
@@ -110,7 +110,9 @@ StretchResult stretchRunInParts(const MinSnapProblem& sub, const std::vector<dou
         const std::size_t first = segment_of_piece[parts[p].first], last = segment_of_piece[parts[p].end - 1];
         ps.ratio = oracle(Trajectory(std::vector<Segment>(t.segments().begin() + static_cast<std::ptrdiff_t>(first),
                                                           t.segments().begin() + static_cast<std::ptrdiff_t>(last) + 1)));
+        if (std::isnan(ps.ratio)) ps.ratio = std::numeric_limits<double>::infinity();  // grows, never settles
         ps.checked_at = at;
+        ++out.evaluations;
       }
       const bool feasible = ps.ratio <= 1.0;
       all_feasible = all_feasible && feasible;
