@@ -206,8 +206,8 @@ bool compressedTableFails(const Trajectory& t, const Mission& compressed) {
 // non-convex in the positions; the time allocation stays a problem in durations and
 // derivatives only, and uniform stretching (which the certification uses) never changes
 // the path, so clearance is checked once per candidate (a candidate stretched in parts
-// changes it near the parts' joins, and is a candidate of its own). The cost is more knots than a
-// corridor method needs on cluttered maps.
+// changes it near the parts' joins, and is a candidate of its own). The cost is more knots
+// than a corridor method needs on cluttered maps.
 OptimisedTrajectory optimiseTrajectory(const Mission& mission, KnotPlan knots, const MissionWorld& world,
                                        const ProgressFn& progress, TableFlights tables) {
   OptimisedTrajectory out;

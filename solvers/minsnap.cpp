@@ -90,8 +90,9 @@ struct HermitePiece {
 // then the piece, and after the last piece the last knot's hover. Inlined, and the piece
 // built in a local before it joins `segments`: as a call writing through a reference into
 // the vector, it made a 10-piece solve 30 % slower (bench_minsnap).
-[[gnu::always_inline]] inline void appendPiece(const std::vector<Knot>& knots, std::size_t k, const std::vector<KnotState>& states, double duration_s,
-                 const HermitePiece& piece, std::vector<Segment>& segments, std::vector<std::size_t>* segment_of_piece) {
+[[gnu::always_inline]] inline void appendPiece(const std::vector<Knot>& knots, std::size_t k, const std::vector<KnotState>& states,
+                                               double duration_s, const HermitePiece& piece, std::vector<Segment>& segments,
+                                               std::vector<std::size_t>* segment_of_piece) {
   auto hover = [&](std::size_t knot) {
     Segment& h = segments.emplace_back();
     h.duration_s = knots[knot].hold_s;
