@@ -117,10 +117,10 @@ std::vector<Candidate> trajectoryCandidates(const Mission& mission, const solver
       in_parts.in_parts = true;
       solvers::StretchResult p = solvers::stretchEachRunUntilFeasible(snap, durations, states, oracle, in_parts, fallback);
       if (p.feasible && (!s.feasible || p.trajectory.duration_s() < s.trajectory.duration_s())) {
-        candidates.push_back({name + kStretchedInParts, std::move(p)});
+        candidates.push_back({name + kStretchedInParts, std::move(p), true});
       }
     }
-    if (s.feasible) candidates.push_back({name, std::move(s)});
+    if (s.feasible) candidates.push_back({name, std::move(s), false});
   };
   if (ts.objective == TrajectoryObjective::kFastest) {
     // Segment-wise refinement of min-snap times: milliseconds, a good start for the NLP.
@@ -144,7 +144,7 @@ std::vector<Candidate> trajectoryCandidates(const Mission& mission, const solver
         solvers::StretchResult r;
         r.durations_s = refined.durations_s;
         r.knot_states = refined.solution.knot_states;
-        starts.insert(starts.begin(), {kRefinedMinSnap, std::move(r)});
+        starts.insert(starts.begin(), {kRefinedMinSnap, std::move(r), false});
       }
       for (const Candidate& start : starts) {
         const solvers::TimeAllocationResult nlp =

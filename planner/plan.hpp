@@ -70,6 +70,7 @@ struct KnotPlan {
 struct Candidate {
   std::string name;
   solvers::StretchResult result;
+  bool in_parts = false;  ///< its long runs stretched part by part (the name then ends so)
 };
 
 /// The chosen flight slowed for one table format alone (the same path and knots).

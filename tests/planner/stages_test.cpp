@@ -1,6 +1,8 @@
 // Each stage of planner/ on its own, on missions built in code (no YAML).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 
 #include "core/error.hpp"
@@ -199,6 +201,35 @@ TEST(Candidates, AboveNlpMaxKnotsTheNlpRunsInWindowsCloseToTheWholeNlp) {
   Mission whole = room();
   const Plan plan = planMission(whole, {});
   EXPECT_LT(c.front().result.trajectory.duration_s(), 1.15 * plan.trajectory().duration_s());
+}
+
+// Above nlp_max_knots, a candidate stretched in parts (its path changes near the parts'
+// joins) is an extra candidate, only where it is shorter, with the plain stretch behind it.
+TEST(Candidates, AStretchInPartsComesWithItsPlainStretchBehindIt) {
+  Mission m = room();
+  m.solver.trajectory.nlp_max_knots = 4;
+  m.output.formats = {OutputFormat::kCsv};  // no blob hand-overs: one run between the ends
+  const MissionWorld world = prepareWorld(m, 1);
+  const KnotPlan k = planKnots(m, orderWaypoints(m, world, std::nullopt), world);
+  const solvers::MinSnapProblem snap(k.knots);
+  ASSERT_GT(snap.pieceCount(), 8u);
+  std::vector<std::string> warnings;
+  const std::vector<Candidate> c = trajectoryCandidates(m, snap, certifiedOracle(m), {}, warnings);
+  int in_parts = 0;
+  for (const Candidate& candidate : c) {
+    EXPECT_TRUE(checkFeasibility(candidate.result.trajectory, m.vehicle, m.limits, m.flightVolume()).feasible()) << candidate.name;
+    if (!candidate.in_parts) continue;
+    ++in_parts;
+    EXPECT_TRUE(candidate.name.ends_with(kStretchedInParts)) << candidate.name;
+    const auto behind = std::find_if(c.begin(), c.end(), [&](const Candidate& o) {
+      return !o.in_parts && o.name + kStretchedInParts == candidate.name;
+    });
+    ASSERT_NE(behind, c.end()) << candidate.name;
+    EXPECT_LT(candidate.result.trajectory.duration_s(), behind->result.trajectory.duration_s()) << candidate.name;
+    // The same knots, joined as smoothly as inside a piece.
+    EXPECT_LT(candidate.result.trajectory.maxContinuityError(3), 1e-8) << candidate.name;
+  }
+  EXPECT_GE(in_parts, 1);
 }
 
 TEST(Repair, AddsKnotsUntilTheCurveClearsAnObstacle) {
