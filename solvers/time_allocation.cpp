@@ -162,7 +162,8 @@ StretchResult stretchUntilFeasible(const MinSnapProblem& problem, std::span<cons
       for (int d = 0; d < 4; ++d) states[k].col(d) = knot_states[k].col(d) / std::pow(scale, d);
     }
     Trajectory t = problem.buildTrajectory(durations, states);
-    const double ratio = oracle(t);
+    double ratio = oracle(t);
+    if (std::isnan(ratio)) ratio = std::numeric_limits<double>::infinity();  // not accepted; scales stay finite
     ++best.evaluations;
     if (ratio <= 1.0 && (!best.feasible || scale < best.scale)) {
       best.feasible = true;

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <numeric>
 #include <random>
 
@@ -115,6 +117,23 @@ TEST(StretchEachRun, SlowsALongRunOnlyWhereItNeedsIt) {
     EXPECT_LT((local.knot_states[k].block<3, 1>(0, 0) - problem.knots()[k].position_W).norm(), 1e-12) << k;
   }
   EXPECT_LT((local.knot_states.back().block<4, 3>(0, 1)).norm(), 1e-12);
+}
+
+// An oracle that never accepts (NaN, as a broken check might give, or infinity) ends the
+// stretch, plain or in parts, not feasible, instead of scaling the durations by NaN (the
+// plain one threw an input error from the min-snap solve).
+TEST(StretchEachRun, GivesUpOnAnOracleThatNeverAccepts) {
+  const MinSnapProblem problem(zigzag(21, 0, 6));
+  const std::vector<double> durations(problem.pieceCount(), 1.0);
+  const std::vector<KnotState> states = problem.knotStates(durations);
+  StretchOptions in_parts;
+  in_parts.in_parts = true;
+  for (const double answer : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    const FeasibilityOracle never = [answer](const Trajectory&) { return answer; };
+    const StretchResult r = stretchEachRunUntilFeasible(problem, durations, states, never, in_parts);
+    EXPECT_FALSE(r.feasible) << answer;
+    for (const double d : r.durations_s) EXPECT_TRUE(std::isfinite(d)) << answer;
+  }
 }
 
 TEST(FastestWindowed, ShortensAFeasibleStartAndKeepsItContinuousAtEveryWindowJoin) {
