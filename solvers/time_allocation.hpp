@@ -159,7 +159,7 @@ struct StretchOptions {
 
 struct StretchResult {
   bool feasible = false;
-  double scale = 1.0;                ///< every moving piece's duration is multiplied by this
+  double scale = 1.0;                ///< moving duration over the input's (a plain stretch: every piece's factor)
   double worst_ratio = 0.0;          ///< the oracle's value at `scale`
   int evaluations = 0;
   std::vector<double> durations_s;
