@@ -342,6 +342,7 @@ MinSnapProblem::MinSnapProblem(std::vector<Knot> knots, MinSnapOptions options)
   // Only the first knot fixes a yaw value, and fixed derivatives are rests: the constant
   // yaw meets every constraint at zero cost, so it is the optimum (no chain to solve).
   yaw_held_ = std::none_of(free_.begin() + 1, free_.end(), [](const Eigen::Matrix4d& f) { return f(kYaw, 0) == 0.0; });
+  if (yaw_held_) return;
   for (const std::size_t k : yaw_nodes_) {
     yaw_free_.push_back(free_[k].row(kYaw).transpose());
     Eigen::Matrix4d f = Eigen::Matrix4d::Zero();
