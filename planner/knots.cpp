@@ -4,6 +4,8 @@
 #include <cmath>
 #include <queue>
 
+#include <Eigen/Geometry>
+
 #include "export/memory_plan.hpp"
 #include "solvers/tsp_mission.hpp"
 
@@ -78,40 +80,83 @@ std::vector<solvers::Knot> splitLongLegs(const std::vector<solvers::Knot>& knots
   return out;
 }
 
+// The speed a point mass under the limits could carry through each knot, as the price of
+// a stop there (stopping from v and starting again costs about v / a seconds): each corner
+// rounded on the largest arc its shorter half-leg allows (v = sqrt(a r)), never faster
+// than it can brake to a rest ahead or have gathered from one behind. Rests, holds, the
+// ends and turns on the spot are at 0.
+std::vector<double> throughSpeeds_mps(const std::vector<solvers::Knot>& knots, const Limits& limits) {
+  const double v_max = limits.velocity_mps, a = limits.acceleration_mps2;
+  const std::size_t n = knots.size();
+  std::vector<double> leg_m(n > 0 ? n - 1 : 0), v(n, 0.0);
+  for (std::size_t k = 0; k + 1 < n; ++k) leg_m[k] = (knots[k + 1].position_W - knots[k].position_W).norm();
+  for (std::size_t k = 1; k + 1 < n; ++k) {
+    const double in = leg_m[k - 1], out = leg_m[k];
+    if (knots[k].stops() || in < 1e-9 || out < 1e-9) continue;
+    const Eigen::Vector3d d_in = (knots[k].position_W - knots[k - 1].position_W) / in;
+    const Eigen::Vector3d d_out = (knots[k + 1].position_W - knots[k].position_W) / out;
+    // tan of half the turn: |sin| / (1 + cos); a reversal (1 + cos = 0) is a stop.
+    const double sine = d_in.cross(d_out).norm(), one_plus_cosine = 1.0 + d_in.dot(d_out);
+    if (one_plus_cosine <= 1e-12) continue;
+    const double radius_m = 0.5 * std::min(in, out) * one_plus_cosine / sine;  // +inf when straight
+    v[k] = std::min(v_max, std::sqrt(a * radius_m));
+  }
+  for (std::size_t k = 1; k < n; ++k) v[k] = std::min(v[k], std::sqrt(v[k - 1] * v[k - 1] + 2.0 * a * leg_m[k - 1]));
+  for (std::size_t k = n - 1; k-- > 0;) v[k] = std::min(v[k], std::sqrt(v[k + 1] * v[k + 1] + 2.0 * a * leg_m[k]));
+  return v;
+}
+
 // Flights longer than one table are flown blob by blob (export/memory_plan), and every
 // hand-over must be at rest, so that a start late by radio latency adds a hover, never a
-// jump. Walking along the flight, each blob ends at the furthest stop within one region:
-// an existing rest or hold in the region's second half if there is one (free), else the
-// furthest waypoint (a turn, where the flight is slow anyway), else the furthest knot.
-// Regions hold `region_pieces` pieces; nothing changes when all of them fit `whole_pieces`.
-std::size_t addHandOverStops(std::vector<solvers::Knot>& knots, std::size_t region_pieces, std::size_t whole_pieces) {
-  // first[k]: the index of the piece that leaves knot k (a hold's hover piece comes first).
-  std::vector<std::size_t> first(knots.size(), 0);
+// jump. The cuts are chosen together (dynamic programming over the knots) to cost the least
+// flight time: a rest or hold already there is free, any other knot costs its through-speed
+// over a (about what stopping there costs). Blobs hold at most `region_pieces` pieces and,
+// but for the last, at least half as many, so that each flies long enough for the next
+// upload. Among cuts of equal cost, fewer blobs win. Nothing changes when the flight fits
+// `whole_pieces`.
+std::size_t addHandOverStops(std::vector<solvers::Knot>& knots, std::size_t region_pieces, std::size_t whole_pieces,
+                             const Limits& limits) {
+  // at[k]: where a cut at knot k starts the next blob (the piece leaving k; after a hold's
+  // hover piece, which comes first).
+  std::vector<std::size_t> at(knots.size(), 0);
   std::size_t pieces = 0;
   for (std::size_t k = 0; k < knots.size(); ++k) {
-    first[k] = pieces;
+    at[k] = pieces + (knots[k].hold_s > 0.0 ? 1 : 0);
     if (k + 1 < knots.size()) pieces += 1 + (knots[k].hold_s > 0.0 ? 1 : 0);
   }
-  if (pieces <= whole_pieces || region_pieces == 0) return 0;
-  std::size_t added = 0, blob_start = 0;
-  while (pieces - blob_start > region_pieces) {
-    // A cut at knot k ends the blob before the piece leaving k (after its hover, if any).
-    auto cutAt = [&](std::size_t k) { return first[k] + (knots[k].hold_s > 0.0 ? 1 : 0); };
-    std::size_t best_stop = 0, best_waypoint = 0, best_any = 0;
-    for (std::size_t k = 1; k + 1 < knots.size(); ++k) {
-      const std::size_t at = knots[k].hold_s > 0.0 ? cutAt(k) : first[k];
-      if (first[k] <= blob_start || at - blob_start > region_pieces) continue;
-      if (knots[k].stops() && 2 * (at - blob_start) >= region_pieces) best_stop = k;
-      if (knots[k].mission_point) best_waypoint = k;
-      best_any = k;
+  if (pieces <= whole_pieces || region_pieces == 0 || knots.size() < 3) return 0;
+  const std::vector<double> speed_mps = throughSpeeds_mps(knots, limits);
+  constexpr double kPerBlob_s = 1e-6;  // breaks ties toward fewer blobs
+  const std::size_t fewest = std::max<std::size_t>(1, region_pieces / 2);
+  // cost[k]: the cheapest cuts that end a blob at knot k (k = 0: the take-off, free).
+  std::vector<double> cost(knots.size(), INFINITY);
+  std::vector<std::size_t> previous(knots.size(), 0);
+  cost[0] = 0.0;
+  at[0] = 0;
+  double best = INFINITY;
+  std::size_t last = 0;
+  for (std::size_t k = 0; k + 1 < knots.size(); ++k) {
+    if (!std::isfinite(cost[k])) continue;
+    if (pieces - at[k] <= region_pieces && cost[k] < best) {
+      best = cost[k];  // the rest of the flight is the last blob
+      last = k;
     }
-    const std::size_t k = best_stop ? best_stop : best_waypoint ? best_waypoint : best_any;
-    if (k == 0) break;  // cannot happen: every piece ends at a knot
+    for (std::size_t j = k + 1; j + 1 < knots.size() && at[j] <= at[k] + region_pieces; ++j) {
+      if (at[j] < at[k] + fewest) continue;
+      const double c = cost[k] + kPerBlob_s + (knots[j].stops() ? 0.0 : speed_mps[j] / limits.acceleration_mps2);
+      if (c < cost[j]) {
+        cost[j] = c;
+        previous[j] = k;
+      }
+    }
+  }
+  if (!std::isfinite(best)) return 0;  // no cut fits (a one-piece region and holds): the export says why
+  std::size_t added = 0;
+  for (std::size_t k = last; k != 0; k = previous[k]) {
     if (!knots[k].stops()) {
       knots[k].rest = true;
       ++added;
     }
-    blob_start = knots[k].hold_s > 0.0 ? cutAt(k) : first[k];
   }
   return added;
 }
@@ -199,7 +244,7 @@ KnotPlan planKnots(const Mission& mission, const Ordering& ordering, const Missi
   KnotPlan plan;
   plan.knots = flightKnots(mission, ordering.order, world.routes ? &*world.routes : nullptr);
   const auto [region_pieces, whole_pieces] = tablePieceBudget(mission);
-  plan.handover_stops = addHandOverStops(plan.knots, region_pieces, whole_pieces);
+  plan.handover_stops = addHandOverStops(plan.knots, region_pieces, whole_pieces, mission.limits);
   return plan;
 }
 

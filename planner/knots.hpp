@@ -27,8 +27,14 @@ std::vector<solvers::Knot> splitLongLegs(const std::vector<solvers::Knot>& knots
                                          std::size_t other_pieces = 0);
 
 /// Makes knots rests so that a flight longer than `whole_pieces` can be cut into blobs of
-/// at most `region_pieces` pieces at rest. Returns how many knots it made rests.
-std::size_t addHandOverStops(std::vector<solvers::Knot>& knots, std::size_t region_pieces, std::size_t whole_pieces);
+/// at most `region_pieces` pieces at rest, where stopping costs the least time under
+/// `limits` (existing rests are free). Returns how many knots it made rests.
+std::size_t addHandOverStops(std::vector<solvers::Knot>& knots, std::size_t region_pieces, std::size_t whole_pieces,
+                             const Limits& limits);
+
+/// The speed a point mass under `limits` could carry through each knot: corners rounded on
+/// the largest arc their legs allow, 0 at rests, holds and the ends.
+std::vector<double> throughSpeeds_mps(const std::vector<solvers::Knot>& knots, const Limits& limits);
 
 /// Pieces per region and in the whole memory for the firmware tables the mission writes;
 /// zeros when it writes none.

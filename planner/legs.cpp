@@ -440,7 +440,7 @@ Plan planMissionWithLegs(const Mission& mission, const PlanOptions& options) {
       if (leg.trajectory.size() > region_pieces) splitIntoParts(mission, leg, region_pieces);
     }
     for (Planned& p : parts) {
-      if (!p.empty) p.knots.handover_stops = addHandOverStops(p.knots.knots, region_pieces, 0);
+      if (!p.empty) p.knots.handover_stops = addHandOverStops(p.knots.knots, region_pieces, 0, mission.limits);
     }
   }
 

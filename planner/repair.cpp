@@ -228,7 +228,7 @@ OptimisedTrajectory optimiseTrajectory(const Mission& mission, KnotPlan knots, c
   for (std::size_t round = 0; round <= kMaxRepairRounds; ++round) {
     // Hand-overs at rest where the flight needs several blobs (again after each repair
     // round: added knots move the pieces).
-    out.knots.handover_stops += addHandOverStops(k, region_pieces, whole_pieces);
+    out.knots.handover_stops += addHandOverStops(k, region_pieces, whole_pieces, mission.limits);
     const solvers::MinSnapProblem snap(k);
     out.warnings.clear();  // the last round's knots are the ones flown
     std::vector<Candidate> candidates = trajectoryCandidates(mission, snap, oracle, progress, out.warnings);

@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include <cmath>
+#include <random>
 
 #include "core/error.hpp"
 #include "export/memory_plan.hpp"
@@ -109,7 +110,7 @@ TEST(Knots, HandOverStopsCutEveryBlobWithinARegion) {
   }
   knots.front().rest = knots.back().rest = true;
   const std::size_t region = 15;
-  const std::size_t added = addHandOverStops(knots, region, 31);
+  const std::size_t added = addHandOverStops(knots, region, 31, room().limits);
   EXPECT_GT(added, 0u);
   // Walk the rests: no stretch between consecutive stops is longer than a region.
   std::size_t last = 0;
@@ -121,7 +122,132 @@ TEST(Knots, HandOverStopsCutEveryBlobWithinARegion) {
   // Fewer pieces than the whole memory holds: nothing changes.
   std::vector<solvers::Knot> few(knots.begin(), knots.begin() + 20);
   for (auto& k : few) k.rest = false;
-  EXPECT_EQ(addHandOverStops(few, region, 31), 0u);
+  EXPECT_EQ(addHandOverStops(few, region, 31, room().limits), 0u);
+}
+
+// What a stop costs, per knot: a point mass on a straight line from rest to rest reaches
+// sqrt(2 a s) at s from either end, a right-angle corner between 1 m legs is rounded on a
+// 0.5 m arc (sqrt(0.5 a)), a reversal and a turn on the spot are stops.
+TEST(Knots, ThroughSpeedsOfAPointMass) {
+  Limits limits;
+  limits.velocity_mps = 1.5;
+  limits.acceleration_mps2 = 2.0;
+  std::vector<solvers::Knot> line;
+  for (int i = 0; i <= 10; ++i) {
+    solvers::Knot k;
+    k.position_W = {0.2 * i, 0, 1};
+    line.push_back(k);
+  }
+  line.front().rest = line.back().rest = true;
+  const std::vector<double> v = throughSpeeds_mps(line, limits);
+  for (int i = 0; i <= 10; ++i) {
+    const double s = 0.2 * std::min(i, 10 - i);
+    EXPECT_NEAR(v[i], std::min(1.5, std::sqrt(2.0 * 2.0 * s)), 1e-12) << i;
+  }
+  auto knotsAt = [](const std::vector<Eigen::Vector3d>& points) {
+    std::vector<solvers::Knot> out;
+    for (const auto& p : points) {
+      solvers::Knot k;
+      k.position_W = p;
+      out.push_back(k);
+    }
+    return out;
+  };
+  // Long approaches (10 m) so that only the corner limits.
+  const auto corner = throughSpeeds_mps(knotsAt({{-10, 0, 1}, {-1, 0, 1}, {0, 0, 1}, {0, 1, 1}, {0, 10, 1}}), limits);
+  EXPECT_NEAR(corner[2], std::sqrt(0.5 * 2.0), 1e-9);
+  const auto reversal = throughSpeeds_mps(knotsAt({{-10, 0, 1}, {0, 0, 1}, {-10, 0, 1}}), limits);
+  EXPECT_EQ(reversal[1], 0.0);
+  const auto spot = throughSpeeds_mps(knotsAt({{-10, 0, 1}, {0, 0, 1}, {0, 0, 1}, {10, 0, 1}}), limits);
+  EXPECT_EQ(spot[1], 0.0);
+  EXPECT_EQ(spot[2], 0.0);
+}
+
+// Straight aisles of nine pieces joined by reversals: the cuts go to the reversals, where
+// the flight stops anyway, not to the furthest knot (mid-aisle, at full speed).
+TEST(Knots, HandOverStopsGoWhereTheFlightIsSlow) {
+  Limits limits;
+  limits.velocity_mps = 1.5;
+  limits.acceleration_mps2 = 2.5;
+  std::vector<solvers::Knot> knots;
+  for (int aisle = 0; aisle < 8; ++aisle) {
+    for (int i = 0; i < 9; ++i) {
+      solvers::Knot k;
+      const int along = aisle % 2 == 0 ? i : 9 - i;
+      k.position_W = {0.5 * along, 0.01 * aisle, 1.0};  // a reversal: the next aisle runs back
+      knots.push_back(k);
+    }
+  }
+  knots.front().rest = knots.back().rest = true;
+  const std::vector<double> speed = throughSpeeds_mps(knots, limits);
+  const std::size_t added = addHandOverStops(knots, 15, 31, limits);
+  EXPECT_GT(added, 0u);
+  std::size_t last = 0;
+  for (std::size_t i = 1; i + 1 < knots.size(); ++i) {
+    if (!knots[i].rest) continue;
+    EXPECT_EQ(i % 9, 0u) << "a stop at knot " << i << ", " << speed[i] << " m/s, not at a reversal";
+    EXPECT_LE(i - last, 15u);
+    last = i;
+  }
+  EXPECT_LE(knots.size() - 1 - last, 15u);
+}
+
+// Against every choice of cuts on small flights (random zigzags, some knots already rests):
+// the chosen cuts cost the least, each blob within a region and, but for the last, at least
+// half of one.
+TEST(Knots, HandOverStopsCostTheLeastOfAllCuts) {
+  Limits limits;
+  limits.velocity_mps = 1.5;
+  limits.acceleration_mps2 = 2.5;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 40; ++trial) {
+    std::vector<solvers::Knot> knots(14);
+    for (std::size_t i = 0; i < knots.size(); ++i) {
+      knots[i].position_W = {0.8 * static_cast<double>(i), u(rng), 1.0 + 0.3 * u(rng)};
+      knots[i].rest = i > 0 && u(rng) > 0.85;
+    }
+    knots.front().rest = knots.back().rest = true;
+    const std::size_t region = 4, pieces = knots.size() - 1;
+    const std::vector<double> speed = throughSpeeds_mps(knots, limits);
+    auto cost = [&](const std::vector<std::size_t>& cuts) {
+      double c = 0.0;
+      for (std::size_t k : cuts) c += knots[k].rest ? 0.0 : speed[k] / limits.acceleration_mps2;
+      return c;
+    };
+    auto valid = [&](const std::vector<std::size_t>& cuts) {
+      std::size_t from = 0;
+      for (std::size_t k : cuts) {
+        if (k - from > region || k - from < region / 2) return false;
+        from = k;
+      }
+      return pieces - from <= region;
+    };
+    double best = INFINITY;
+    for (unsigned mask = 0; mask < (1u << (pieces - 1)); ++mask) {
+      std::vector<std::size_t> cuts;
+      for (std::size_t k = 1; k < pieces; ++k) {
+        if (mask & (1u << (k - 1))) cuts.push_back(k);
+      }
+      if (valid(cuts)) best = std::min(best, cost(cuts));
+    }
+    std::vector<solvers::Knot> cut = knots;
+    addHandOverStops(cut, region, 0, limits);
+    // The blobs as the export would cut them: at the furthest rest within a region.
+    std::vector<std::size_t> chosen;
+    for (std::size_t k = 1; k < pieces; ++k) {
+      if (cut[k].rest && !knots[k].rest) chosen.push_back(k);
+    }
+    double c = 0.0;
+    for (std::size_t k : chosen) c += speed[k] / limits.acceleration_mps2;
+    EXPECT_NEAR(c, best, 1e-5) << "trial " << trial;  // ties go to fewer blobs (1e-6 s each)
+    std::size_t from = 0;
+    for (std::size_t k = 1; k <= pieces; ++k) {
+      if (!cut[k].rest) continue;
+      EXPECT_LE(k - from, region) << "trial " << trial;
+      from = k;
+    }
+  }
 }
 
 TEST(Knots, LongLegsGetPassThroughKnotsOnTheirChord) {
