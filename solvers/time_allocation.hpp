@@ -209,6 +209,9 @@ struct WindowedOptions {
   /// Pieces per NLP. Runs between rests that fit are solved whole; longer ones in windows
   /// of this many pieces overlapping by half, one after the other.
   std::size_t window_pieces = 40;
+  /// Runs between rests are solved at once on this many threads (0: one per core; always
+  /// one with Ipopt). The result does not depend on it.
+  unsigned threads = 0;
 };
 
 /// The fastest NLP of allocateTimeFastest for a flight of any length: a sequence of small

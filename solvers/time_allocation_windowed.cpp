@@ -1,9 +1,14 @@
 // Run-by-run stretching and the windowed fastest NLP (declared in time_allocation.hpp).
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
+#include <exception>
 #include <limits>
+#include <mutex>
 #include <numeric>
+#include <optional>
+#include <thread>
 
 #include "core/error.hpp"
 #include "solvers/time_allocation.hpp"
@@ -232,22 +237,63 @@ TimeAllocationResult allocateTimeFastestWindowed(const MinSnapProblem& problem, 
   TimeAllocationResult result;
   result.summary.backend = fo.backend;
   result.summary.termination = NlpTermination::kConverged;
+  // Runs between rests are independent (their end knots are rests, which no window
+  // moves): each run's windows are solved in order, one run per thread at a time, each
+  // writing only its own pieces and inner knots. The flight is the same on any number of
+  // threads.
+  const std::vector<PieceRange> runs = restDelimitedRuns(problem);
+  struct RunOutcome {
+    std::size_t windows = 0, kept = 0;
+    std::optional<NlpTermination> unconverged;  // of its last kept window that did not converge
+  };
+  std::vector<RunOutcome> outcomes(runs.size());
+  auto solveRun = [&](std::size_t run) {
+    RunOutcome& out = outcomes[run];
+    for (const PieceRange& w : windowsOf({runs[run]}, options.window_pieces)) {
+      ++out.windows;
+      const MinSnapProblem sub = windowProblem(problem, w);
+      const std::vector<double> before_d = slice(durations, w.first, w.end);
+      const std::vector<KnotState> before_s = slice(states, w.first, w.end + 1);
+      const TimeAllocationResult r = allocateTimeFastest(sub, before_d, fo, &before_s);
+      if (r.summary.termination == NlpTermination::kFailed) continue;
+      const double before = sampled(sub.buildTrajectory(before_d, before_s));
+      const double after = 1.0 + r.summary.max_sampled_violation;
+      const bool no_less_feasible = after <= std::max(before, 1.0 + kAcceptedViolation);
+      if (!no_less_feasible || total(r.durations_s) >= total(before_d)) continue;
+      if (r.summary.termination != NlpTermination::kConverged) out.unconverged = r.summary.termination;
+      std::copy(r.durations_s.begin(), r.durations_s.end(), durations.begin() + static_cast<std::ptrdiff_t>(w.first));
+      std::copy(r.knot_states.begin() + 1, r.knot_states.end() - 1, states.begin() + static_cast<std::ptrdiff_t>(w.first) + 1);
+      ++out.kept;
+    }
+  };
+  // Ipopt's linear solver (MUMPS) is not known to be thread-safe: its runs go one at a time.
+  unsigned threads = options.threads > 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+  if (fo.backend == NlpBackend::kIpopt) threads = 1;
+  threads = std::min<unsigned>(threads, static_cast<unsigned>(std::max<std::size_t>(1, runs.size())));
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto work = [&] {
+    for (std::size_t run = next++; run < runs.size(); run = next++) {
+      try {
+        solveRun(run);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        next = runs.size();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
   std::size_t kept = 0, windows = 0;
-  for (const PieceRange& w : windowsOf(restDelimitedRuns(problem), options.window_pieces)) {
-    ++windows;
-    const MinSnapProblem sub = windowProblem(problem, w);
-    const std::vector<double> before_d = slice(durations, w.first, w.end);
-    const std::vector<KnotState> before_s = slice(states, w.first, w.end + 1);
-    const TimeAllocationResult r = allocateTimeFastest(sub, before_d, fo, &before_s);
-    if (r.summary.termination == NlpTermination::kFailed) continue;
-    const double before = sampled(sub.buildTrajectory(before_d, before_s));
-    const double after = 1.0 + r.summary.max_sampled_violation;
-    const bool no_less_feasible = after <= std::max(before, 1.0 + kAcceptedViolation);
-    if (!no_less_feasible || total(r.durations_s) >= total(before_d)) continue;
-    if (r.summary.termination != NlpTermination::kConverged) result.summary.termination = r.summary.termination;
-    std::copy(r.durations_s.begin(), r.durations_s.end(), durations.begin() + static_cast<std::ptrdiff_t>(w.first));
-    std::copy(r.knot_states.begin() + 1, r.knot_states.end() - 1, states.begin() + static_cast<std::ptrdiff_t>(w.first) + 1);
-    ++kept;
+  for (const RunOutcome& o : outcomes) {
+    kept += o.kept;
+    windows += o.windows;
+    if (o.unconverged) result.summary.termination = *o.unconverged;
   }
   result.durations_s = std::move(durations);
   result.knot_states = std::move(states);

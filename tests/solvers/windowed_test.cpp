@@ -162,6 +162,31 @@ TEST(FastestWindowed, ShortensAFeasibleStartAndKeepsItContinuousAtEveryWindowJoi
   }
 }
 
+// Runs between rests are solved on threads of their own: the same flight, to the bit, on
+// one thread and on three.
+TEST(FastestWindowed, TheSameFlightOnAnyNumberOfThreads) {
+  const MinSnapProblem problem(zigzag(61, 25, 4));  // runs of 25, 25 and 10 pieces
+  FastestOptions fastest = testing::demoLimits();
+  fastest.backend = NlpBackend::kNlopt;
+  const std::vector<double> start = heuristicDurations(problem.knots(), 1.0, 2.0);
+  const StretchResult feasible = stretchEachRunUntilFeasible(problem, start, stopAtEveryKnot(problem, start),
+                                                             sampledOracle(fastest.limits, fastest.samples_per_piece));
+  ASSERT_TRUE(feasible.feasible);
+  WindowedOptions options;
+  options.fastest = fastest;
+  options.window_pieces = 12;
+  options.threads = 1;
+  const TimeAllocationResult one = allocateTimeFastestWindowed(problem, feasible.durations_s, feasible.knot_states, options);
+  options.threads = 3;
+  const TimeAllocationResult three = allocateTimeFastestWindowed(problem, feasible.durations_s, feasible.knot_states, options);
+  EXPECT_LT(sum(one.durations_s), 0.8 * sum(feasible.durations_s));
+  EXPECT_EQ(one.durations_s, three.durations_s);
+  ASSERT_EQ(one.knot_states.size(), three.knot_states.size());
+  for (std::size_t k = 0; k < one.knot_states.size(); ++k) EXPECT_EQ(one.knot_states[k], three.knot_states[k]) << k;
+  EXPECT_EQ(one.summary.message, three.summary.message);
+  EXPECT_EQ(one.summary.termination, three.summary.termination);
+}
+
 TEST(FastestWindowed, OneWindowPerShortRunMatchesTheWholeNlpThere) {
   const MinSnapProblem problem(zigzag(9, 0, 5));
   FastestOptions fastest = testing::demoLimits();
