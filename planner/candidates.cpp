@@ -4,6 +4,7 @@
 
 #include "core/feasibility.hpp"
 #include "planner/detail/check_ratio.hpp"
+#include "solvers/parallel.hpp"
 #include "solvers/time_refinement.hpp"
 
 namespace cfplan::planner {
@@ -146,12 +147,18 @@ std::vector<Candidate> trajectoryCandidates(const Mission& mission, const solver
         r.knot_states = refined.solution.knot_states;
         starts.insert(starts.begin(), {kRefinedMinSnap, std::move(r), false});
       }
-      for (const Candidate& start : starts) {
-        const solvers::TimeAllocationResult nlp =
-            solvers::allocateTimeFastest(snap, start.result.durations_s, fo, &start.result.knot_states);
-        certify(std::string("fastest NLP, ") + backendName(ts.backend) + " (" + solvers::terminationName(nlp.summary.termination) +
-                    ") from " + start.name,
-                nlp.durations_s, nlp.knot_states);
+      // The starts are independent: solved at once, each on its own copy of the problem
+      // (its solves reuse buffers inside it), then certified in order. Ipopt's linear
+      // solver is not known to be thread-safe: one at a time.
+      std::vector<solvers::TimeAllocationResult> nlps(starts.size());
+      solvers::forEachIndex(starts.size(), fo.backend == solvers::NlpBackend::kIpopt ? 1 : 0, [&](std::size_t i) {
+        const solvers::MinSnapProblem own = snap;
+        nlps[i] = solvers::allocateTimeFastest(own, starts[i].result.durations_s, fo, &starts[i].result.knot_states);
+      });
+      for (std::size_t i = 0; i < starts.size(); ++i) {
+        certify(std::string("fastest NLP, ") + backendName(ts.backend) + " (" + solvers::terminationName(nlps[i].summary.termination) +
+                    ") from " + starts[i].name,
+                nlps[i].durations_s, nlps[i].knot_states);
       }
     } else if (ts.nlp_max_knots > 0 && !candidates.empty()) {
       // Too large for one NLP: windows of pieces with pinned ends, from the shortest

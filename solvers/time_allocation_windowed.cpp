@@ -1,16 +1,13 @@
 // Run-by-run stretching and the windowed fastest NLP (declared in time_allocation.hpp).
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cmath>
-#include <exception>
 #include <limits>
-#include <mutex>
 #include <numeric>
 #include <optional>
-#include <thread>
 
 #include "core/error.hpp"
+#include "solvers/parallel.hpp"
 #include "solvers/time_allocation.hpp"
 
 namespace cfplan::solvers {
@@ -267,28 +264,8 @@ TimeAllocationResult allocateTimeFastestWindowed(const MinSnapProblem& problem, 
     }
   };
   // Ipopt's linear solver (MUMPS) is not known to be thread-safe: its runs go one at a time.
-  unsigned threads = options.threads > 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
-  if (fo.backend == NlpBackend::kIpopt) threads = 1;
-  threads = std::min<unsigned>(threads, static_cast<unsigned>(std::max<std::size_t>(1, runs.size())));
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  auto work = [&] {
-    for (std::size_t run = next++; run < runs.size(); run = next++) {
-      try {
-        solveRun(run);
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-        next = runs.size();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+  const unsigned threads = fo.backend == NlpBackend::kIpopt ? 1 : options.threads;
+  forEachIndex(runs.size(), threads, solveRun);
   std::size_t kept = 0, windows = 0;
   for (const RunOutcome& o : outcomes) {
     kept += o.kept;
