@@ -4,6 +4,7 @@
 #include <atomic>
 #include <exception>
 #include <mutex>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -27,7 +28,13 @@ void forEachIndex(std::size_t count, unsigned threads, const std::function<void(
     }
   };
   std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(loop);
+  for (unsigned t = 1; t < threads; ++t) {
+    try {
+      pool.emplace_back(loop);
+    } catch (const std::system_error&) {
+      break;  // no thread left to start: the ones running, and this one, do the work
+    }
+  }
   loop();
   for (std::thread& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
