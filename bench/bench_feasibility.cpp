@@ -6,11 +6,14 @@
 
 #include <Eigen/Dense>
 #include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <cstdio>
 #include <random>
 
 #include "core/feasibility.hpp"
 #include "core/flatness.hpp"
+#include "export/csv.hpp"
 
 namespace {
 
@@ -237,13 +240,30 @@ void agreementTable() {
               total_false, per_segment_us);
 }
 
+// The 200 random 10-piece files of BM_CheckTenPieceFiles as CSV (f0000.csv, ...), so that
+// bench/check_cli.py --files=DIR measures the CLI on the same flights as the library.
+int writeFiles(const std::string& folder) {
+  std::filesystem::create_directories(folder);
+  const std::vector<Trajectory> files = randomFiles(200, 10, 7);
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "f%04zu.csv", i);
+    std::ofstream(std::filesystem::path(folder) / name) << firmware::writeCsv(files[i]);
+  }
+  std::printf("%zu files in %s\n", files.size(), folder.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  // --no-agreement skips the (slow) dense-sampling comparison, e.g. for profiling.
+  // --no-agreement skips the (slow) dense-sampling comparison, e.g. for profiling;
+  // --write-files=DIR writes the 10-piece files and exits.
   bool agreement = true;
   for (int i = 1; i < argc; ++i) {
-    if (std::string(argv[i]) == "--no-agreement") agreement = false;
+    const std::string arg = argv[i];
+    if (arg == "--no-agreement") agreement = false;
+    if (arg.rfind("--write-files=", 0) == 0) return writeFiles(arg.substr(14));
   }
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
