@@ -130,48 +130,7 @@ void shiftToUnit(double* q, std::size_t n1, double t0, double h) {
   }
 }
 
-}  // namespace
-
-Interval bernsteinRange(const PowerPolynomial& p, double t0, double t1) {
-  const std::size_t n1 = p.c.size();
-  if (n1 == 0) return {0.0, 0.0};
-  if (n1 == 1) return {p.c[0], p.c[0]};
-  std::array<double, CoefficientList::kCapacity> q;
-  std::copy(p.c.begin(), p.c.end(), q.begin());
-  shiftToUnit(q.data(), n1, t0, t1 - t0);
-  return bernsteinOfUnitPolynomial(q.data(), n1);
-}
-
-std::optional<Interval> rationalBernsteinRange(const PowerPolynomial& num, const PowerPolynomial& den, double t0, double t1) {
-  // Both in the degree of the larger (zero power coefficients elevate the other's degree).
-  const std::size_t n1 = std::max<std::size_t>({num.c.size(), den.c.size(), 1});
-  std::array<double, CoefficientList::kCapacity> p{}, q{};
-  std::copy(num.c.begin(), num.c.end(), p.begin());
-  std::copy(den.c.begin(), den.c.end(), q.begin());
-  for (double* x : {p.data(), q.data()}) {
-    shiftToUnit(x, n1, t0, t1 - t0);
-    toBernstein(x, n1);
-  }
-  Interval r(std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity());
-  for (std::size_t i = 0; i < n1; ++i) {
-    if (!(q[i] > 0.0)) return std::nullopt;
-    const double ratio = p[i] / q[i];
-    r = Interval(std::min(r.lo, ratio), std::max(r.hi, ratio));
-  }
-  return r;
-}
-
-namespace {
-
-// bernsteinDerivativeRanges with its orders known at compile time (the checker's four
-// combinations). Written as independent sums with constant weights instead of the general
-// case's running sums, whose chains of dependent additions (and a division per
-// coefficient) the processor must wait on: the same terms, all with positive weights, so
-// the same accuracy, in about half the time.
-//   shift:  s_j = h^j sum_{k>=j} C(k, j) t0^(k-j) c_k   (p(t0 + h u) = sum_j s_j u^j)
-//   order e of p's derivatives in u has Bernstein coefficients (degree m - 1 = n1 - 1 - e)
-//           b_i = sum_{j<=i} C(i, j) / C(m - 1, j) * (j + e)! / j! * s_{j+e},
-//   and its range in t is h^-e [min b, max b].
+// C(k, j) for k, j < N1.
 template <std::size_t N1>
 constexpr std::array<std::array<double, N1>, N1> kPascal = [] {
   std::array<std::array<double, N1>, N1> c{};
@@ -197,6 +156,108 @@ constexpr std::array<std::array<double, M>, M> kDerivativeToBernstein = [] {
   return w;
 }();
 
+// The Bernstein coefficients b (degree N1 - 1, on [0, 1]) of p(t0 + h u), p = sum_k c_k t^k:
+// the Taylor shift by repeated synthetic division (as shiftToUnit: numerically the stable
+// order, which the expanded sums of binomial terms are not at degree 20), then
+// b_i = sum_{j<=i} C(i, j) / C(N1 - 1, j) s_j as independent sums with constant positive
+// weights: the same terms as toBernstein's running sums, without their chains of dependent
+// additions. Count polynomials at once (the rational range's numerator and denominator):
+// their shifts' chains interleave.
+template <std::size_t N1, std::size_t Count>
+void unitBernsteinFixed(const std::array<const double*, Count>& c, double t0, double h, const std::array<double*, Count>& b) {
+  std::array<std::array<double, Count>, N1> s;
+  for (std::size_t k = 0; k < N1; ++k) {
+    for (std::size_t m = 0; m < Count; ++m) s[k][m] = c[m][k];
+  }
+  if (t0 != 0.0) {
+    for (std::size_t i = 0; i < N1; ++i) {
+      for (std::size_t k = N1 - 1; k > i; --k) {
+        for (std::size_t m = 0; m < Count; ++m) s[k - 1][m] += t0 * s[k][m];
+      }
+    }
+  }
+  double hk = 1.0;
+  for (std::size_t k = 0; k < N1; ++k) {
+    for (std::size_t m = 0; m < Count; ++m) s[k][m] *= hk;
+    hk *= h;
+  }
+  const auto& w = kDerivativeToBernstein<N1, 0>;
+  for (std::size_t i = 0; i < N1; ++i) {
+    std::array<double, Count> sum{};
+    for (std::size_t j = 0; j <= i; ++j) {
+      for (std::size_t m = 0; m < Count; ++m) sum[m] += w[i][j] * s[j][m];
+    }
+    for (std::size_t m = 0; m < Count; ++m) b[m][i] = sum[m];
+  }
+}
+
+// unitBernsteinFixed for the sizes the checker's polynomials have (the position, a_z + g,
+// the squared magnitudes, the roll/pitch rate's numerator and |a + g e3|^4); false otherwise.
+template <std::size_t Count>
+bool unitBernstein(const std::array<const double*, Count>& c, std::size_t n1, double t0, double h, const std::array<double*, Count>& b) {
+  switch (n1) {
+    case 6: unitBernsteinFixed<6>(c, t0, h, b); return true;
+    case 8: unitBernsteinFixed<8>(c, t0, h, b); return true;
+    case 11: unitBernsteinFixed<11>(c, t0, h, b); return true;
+    case 13: unitBernsteinFixed<13>(c, t0, h, b); return true;
+    case 19: unitBernsteinFixed<19>(c, t0, h, b); return true;
+    case 21: unitBernsteinFixed<21>(c, t0, h, b); return true;
+    default: return false;
+  }
+}
+
+}  // namespace
+
+Interval bernsteinRange(const PowerPolynomial& p, double t0, double t1) {
+  const std::size_t n1 = p.c.size();
+  if (n1 == 0) return {0.0, 0.0};
+  if (n1 == 1) return {p.c[0], p.c[0]};
+  std::array<double, CoefficientList::kCapacity> q;
+  if (unitBernstein<1>({p.c.begin()}, n1, t0, t1 - t0, {q.data()})) {
+    const auto [lo, hi] = std::minmax_element(q.begin(), q.begin() + static_cast<std::ptrdiff_t>(n1));
+    return {*lo, *hi};
+  }
+  std::copy(p.c.begin(), p.c.end(), q.begin());
+  shiftToUnit(q.data(), n1, t0, t1 - t0);
+  return bernsteinOfUnitPolynomial(q.data(), n1);
+}
+
+std::optional<Interval> rationalBernsteinRange(const PowerPolynomial& num, const PowerPolynomial& den, double t0, double t1) {
+  // Both in the degree of the larger (zero power coefficients elevate the other's degree).
+  const std::size_t n1 = std::max<std::size_t>({num.c.size(), den.c.size(), 1});
+  std::array<double, CoefficientList::kCapacity> p{}, q{};
+  std::copy(num.c.begin(), num.c.end(), p.begin());
+  std::copy(den.c.begin(), den.c.end(), q.begin());
+  std::array<double, CoefficientList::kCapacity> bp, bq;
+  if (unitBernstein<2>({p.data(), q.data()}, n1, t0, t1 - t0, {bp.data(), bq.data()})) {
+    p = bp;
+    q = bq;
+  } else {
+    for (double* x : {p.data(), q.data()}) {
+      shiftToUnit(x, n1, t0, t1 - t0);
+      toBernstein(x, n1);
+    }
+  }
+  Interval r(std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < n1; ++i) {
+    if (!(q[i] > 0.0)) return std::nullopt;
+    const double ratio = p[i] / q[i];
+    r = Interval(std::min(r.lo, ratio), std::max(r.hi, ratio));
+  }
+  return r;
+}
+
+namespace {
+
+// bernsteinDerivativeRanges with its orders known at compile time (the checker's four
+// combinations). Written as independent sums with constant weights instead of the general
+// case's running sums, whose chains of dependent additions (and a division per
+// coefficient) the processor must wait on: the same terms, all with positive weights, so
+// the same accuracy, in about half the time.
+//   shift:  s_j = h^j sum_{k>=j} C(k, j) t0^(k-j) c_k   (p(t0 + h u) = sum_j s_j u^j)
+//   order e of p's derivatives in u has Bernstein coefficients (degree m - 1 = n1 - 1 - e)
+//           b_i = sum_{j<=i} C(i, j) / C(m - 1, j) * (j + e)! / j! * s_{j+e},
+//   and its range in t is h^-e [min b, max b].
 template <int Skip, int MaxOrder>
 void derivativeRangesFixed(const Polynomial& p, double t0, double h, Interval* out) {
   constexpr std::size_t n1 = kPolynomialCoefficients - Skip;
