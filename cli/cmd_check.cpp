@@ -25,6 +25,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/feasibility.hpp"
+#include "export/memory_plan.hpp"
 #include "export/trajectory_io.hpp"
 #include "geometry/clearance.hpp"
 #include "geometry/world.hpp"
@@ -192,6 +193,9 @@ FileResult checkOne(const std::string& path, const Setting& setting, const Check
     if (loaded.manifest) {
       // Manifest times are at its recorded timescale.
       for (const auto& b : loaded.manifest->blobs) r.blob_starts_s.push_back(b.start_time_s / loaded.manifest->timescale * timescale);
+      const std::string late = firmware::lateStartNote(firmware::lateStarts(r.blob_starts_s, loaded.manifest->upload_margin_s),
+                                                       loaded.manifest->upload_margin_s);
+      if (!late.empty()) r.warnings.push_back(late);
     }
     if (setting.world) r.report.checks.push_back(geometry::certifyClearance(flown, *setting.world, setting.required_clearance_m));
     if (loaded.manifest) {

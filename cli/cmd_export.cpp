@@ -13,6 +13,7 @@
 
 #include "cli/app.hpp"
 #include "cli/json_util.hpp"
+#include "cli/terminal.hpp"
 #include "core/error.hpp"
 #include "core/firmware_version.hpp"
 #include "export/c_header.hpp"
@@ -47,7 +48,7 @@ std::string number(double v) {
   return buf;
 }
 
-int runExport(const ExportOptions& o, const GlobalOptions& g, std::ostream& out) {
+int runExport(const ExportOptions& o, const GlobalOptions& g, std::ostream& out, std::ostream& err) {
   const OutputFormat to = parseFormatFlag(o.to, "--to");
   std::optional<OutputFormat> from;
   if (!o.from.empty()) from = parseFormatFlag(o.from, "--from");
@@ -73,6 +74,8 @@ int runExport(const ExportOptions& o, const GlobalOptions& g, std::ostream& out)
   const firmware::WriteResult r =
       withFileContext(o.input, o.output, [&] { return firmware::writeTrajectoryFile(o.output, in.trajectory, to, w); });
 
+  // On stderr in either mode, as every warning (and in the JSON's "warnings").
+  if (!r.upload_note.empty()) err << warningText(r.upload_note);
   if (g.json) {
     Json outputs = Json::array();
     for (const auto& f : r.files) outputs.push_back({{"format", formatName(f.format)}, {"path", f.path}, {"bytes", f.bytes}});
@@ -86,7 +89,8 @@ int runExport(const ExportOptions& o, const GlobalOptions& g, std::ostream& out)
                 {"manifest", r.manifest_path ? Json(*r.manifest_path) : Json(nullptr)},
                 {"timescale", o.timescale},
                 {"firmware_target", target->text()},
-                {"requires_firmware", r.requires_firmware ? Json(r.requires_firmware->text()) : Json(nullptr)}};
+                {"requires_firmware", r.requires_firmware ? Json(r.requires_firmware->text()) : Json(nullptr)},
+                {"warnings", r.upload_note.empty() ? Json::array() : Json::array({r.upload_note})}};
     if (r.position_deviation_bound_m) {
       doc["compressed"] = {{"position_deviation_bound_m", *r.position_deviation_bound_m},
                            {"yaw_deviation_bound_rad", *r.yaw_deviation_bound_rad},
@@ -115,7 +119,6 @@ int runExport(const ExportOptions& o, const GlobalOptions& g, std::ostream& out)
 }  // namespace
 
 void setupExport(CLI::App& app, RunState& state, std::ostream& out, std::ostream& err) {
-  (void)err;  // errors travel as exceptions to runMain, which prints them
   auto o = std::make_shared<ExportOptions>();
   CLI::App* cmd = app.add_subcommand("export", "convert a trajectory file (csv, poly4d, compressed, json) to another format");
   cmd->add_option("TRAJ", o->input, "trajectory file: .csv, .bin/.poly4d, .cbin (compressed), .json, or a blob manifest (.manifest.json)")->required();
@@ -137,7 +140,7 @@ void setupExport(CLI::App& app, RunState& state, std::ostream& out, std::ostream
   cmd->add_option("--timescale", o->timescale,
                   "poly4d: the startTrajectory timescale the host will use (> 1 slower); the manifest's times are flight times "
                   "at it (default 1)");
-  cmd->callback([o, &state, &out] { state.exit_code = runExport(*o, state.global, out); });
+  cmd->callback([o, &state, &out, &err] { state.exit_code = runExport(*o, state.global, out, err); });
 }
 
 }  // namespace cfplan::cli

@@ -261,6 +261,7 @@ int runFit(const FitOptions& o, const GlobalOptions& g, std::ostream& out, std::
   if (written.format_advice) out << "\n  choice     " << *written.format_advice;
   for (const auto& r : written.written) {
     if (r.requires_firmware) out << "\n  firmware   " << formatName(r.files.front().format) << " " << r.firmware_note;
+    if (!r.upload_note.empty()) out << "\n  warning    " << formatName(r.files.front().format) << ": " << r.upload_note;
   }
   if (written.simulation) {
     out << "\n  simulation " << sim::flightStatusName(written.simulation->result.status) << " (mellinger, " << written.simulation->table

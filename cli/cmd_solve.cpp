@@ -274,6 +274,12 @@ int runFleetSolve(Mission mission, const SolveOptions& o, const GlobalOptions& g
       const firmware::WriteResult r =
           asPlanningFailure([&] { return withFileContext(o.mission, path, [&] { return firmware::stageTrajectoryFile(staged, path, d.plan->trajectoryFor(f), f, w); }); });
       for (const auto& file : r.files) outputs.push_back({{"format", formatName(f)}, {"path", file.path}, {"bytes", file.bytes}});
+      if (!r.upload_note.empty()) {
+        // A late start shifts this drone's flight against the others' certified timeline.
+        const std::string note = d.id + " (" + formatName(f) + "): " + r.upload_note;
+        err << warningText(note);
+        e["warnings"].push_back(note);
+      }
       if (f != OutputFormat::kHeader) {
         const std::string named_file = r.manifest_path ? *r.manifest_path : r.files.front().path;
         fd.files[formatName(f)] = std::filesystem::path(named_file).filename().string();
@@ -640,6 +646,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
   if (advice) out << "\n" << wrapText("  choice     ", *advice);
   for (const auto& r : written) {
     if (r.requires_firmware) out << "\n" << wrapText("  firmware   ", std::string(formatName(r.files.front().format)) + " " + r.firmware_note);
+    if (!r.upload_note.empty()) out << "\n" << wrapText("  warning    ", std::string(formatName(r.files.front().format)) + ": " + r.upload_note);
   }
   if (simulation) {
     std::string line = paintStatus(sim::flightStatusName(simulation->result.status), term) + " (mellinger, " + simulation->table +

@@ -105,6 +105,32 @@ double MemoryPlan::yawDeviationBound_rad() const {
   return worst;
 }
 
+std::vector<LateStart> lateStarts(const std::vector<double>& blob_starts_s, double upload_margin_s) {
+  std::vector<LateStart> late;
+  for (std::size_t k = 2; k < blob_starts_s.size(); ++k) {  // blobs 0 and 1: regions free before take-off
+    const double opens = blob_starts_s[k - 1] + upload_margin_s;
+    // (A microsecond of slack: the times are sums of piece durations, rounded.)
+    if (opens > blob_starts_s[k] + 1e-6) late.push_back({k, blob_starts_s[k], opens});
+  }
+  return late;
+}
+
+std::string lateStartNote(const std::vector<LateStart>& late, double upload_margin_s) {
+  if (late.empty()) return "";
+  const LateStart* worst = &late.front();
+  for (const LateStart& l : late) {
+    if (l.late_s() > worst->late_s()) worst = &l;
+  }
+  std::string blobs;
+  for (std::size_t i = 0; i < late.size() && i < 5; ++i) blobs += (i ? ", " : "") + std::to_string(late[i].blob);
+  if (late.size() > 5) blobs += ", ...";
+  return std::to_string(late.size()) + (late.size() == 1 ? " blob (" : " blobs (") + blobs +
+         ") cannot be uploaded before it starts: the blob before it flies for less than the " + seconds(upload_margin_s) +
+         " s upload margin, so the host starts it late, hovering at the hand-over (at rest) up to " + seconds(worst->late_s()) +
+         " s longer (blob " + std::to_string(worst->blob) + " at t = " + seconds(worst->start_s) +
+         " s) and flying everything after it that much later than planned; longer blobs (fewer rests, or slower pieces) avoid it";
+}
+
 std::size_t poly4dPiecesPerBlob(std::size_t memory_bytes) { return memory_bytes / kPoly4dPieceBytes; }
 
 std::size_t poly4dPiecesPerRegion(std::size_t memory_bytes) { return poly4dPiecesPerBlob(memory_bytes / kDoubleBufferRegions); }

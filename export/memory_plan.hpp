@@ -113,6 +113,24 @@ struct MemoryPlan {
   double yawDeviationBound_rad() const;
 };
 
+/// A blob whose upload window is empty: the blob before it flies for less than the upload
+/// margin, so its region is free only after it should start. The host then uploads it and
+/// starts it late: the vehicle hovers at the hand-over (at rest, so it is safe) `late_s`
+/// longer than planned, and the rest of the flight comes that much later than the plan's
+/// times (which a fleet's certified separation is about).
+struct LateStart {
+  std::size_t blob = 0;
+  double start_s = 0.0;         ///< when the plan starts it
+  double window_opens_s = 0.0;  ///< when its region is free: the previous blob's start plus the margin
+  double late_s() const { return window_opens_s - start_s; }
+};
+
+/// The blobs (of starts `blob_starts_s`, in flight time) whose upload window is empty.
+std::vector<LateStart> lateStarts(const std::vector<double>& blob_starts_s, double upload_margin_s);
+
+/// One sentence on them for a warning; empty when there are none.
+std::string lateStartNote(const std::vector<LateStart>& late, double upload_margin_s);
+
 /// Pieces of 132 bytes that fit `memory_bytes` (31 for 4096).
 std::size_t poly4dPiecesPerBlob(std::size_t memory_bytes);
 

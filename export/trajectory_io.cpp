@@ -168,6 +168,7 @@ WriteResult stageTrajectoryFile(StagedFiles& staged, const std::string& path, co
   const MemoryPlan plan = planMemory(trajectory, format, memory, options.compressed);
   result.blobs = plan.blobs.size();
   for (const auto& b : plan.blobs) result.blob_starts_s.push_back(b.start_time_s);
+  result.upload_note = lateStartNote(lateStarts(result.blob_starts_s, memory.upload_margin_s), memory.upload_margin_s);
   if (format == OutputFormat::kCompressed) {
     result.position_deviation_bound_m = plan.positionDeviationBound_m();
     result.yaw_deviation_bound_rad = plan.yawDeviationBound_rad();

@@ -65,6 +65,8 @@ struct WriteResult {
   /// a one-line note saying why; nothing when every release does.
   std::optional<FirmwareVersion> requires_firmware;
   std::string firmware_note;
+  /// Blobs whose upload window is empty (see LateStart), in one sentence; empty when none.
+  std::string upload_note;
 };
 
 /// The content of `format` for the whole trajectory in one file (poly4d and compressed:

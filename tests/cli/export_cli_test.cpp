@@ -114,6 +114,41 @@ TEST_F(ExportCli, LongFlightsWithoutRestsAreRefusedNotCutWhileMoving) {
   EXPECT_TRUE(fs::is_empty(dir_));
 }
 
+// 40 hovering pieces of 50 ms, every join at rest: blobs of 15 pieces fly 0.75 s, less
+// than the 1 s upload margin, so blob 2 can be written only 0.25 s after it should start.
+// The export, its JSON and a check of the manifest say so; the blobs are written anyway
+// (a late start is a hover at rest).
+TEST_F(ExportCli, BlobsShorterThanTheUploadMarginAreWarnedAbout) {
+  std::string csv = "duration";
+  for (const char* axis : {"x", "y", "z", "yaw"}) {
+    for (int k = 0; k < 8; ++k) csv += std::string(",") + axis + "^" + std::to_string(k);
+  }
+  csv += "\n";
+  for (int piece = 0; piece < 40; ++piece) {
+    csv += "0.05";
+    for (int c = 0; c < 32; ++c) csv += c == 16 ? ",1" : ",0";  // z = 1 m
+    csv += "\n";
+  }
+  writeFileAtomically(path("hover.csv"), csv);
+  const auto text = runCfplan("export '" + path("hover.csv") + "' --to poly4d -o '" + path("h.bin") + "'");
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.err.find("warning: 1 blob (2) cannot be uploaded before it starts"), std::string::npos) << text.err;
+  EXPECT_NE(text.err.find("up to 0.25 s longer (blob 2 at t = 1.5 s)"), std::string::npos) << text.err;
+  const auto json = runCfplan("--json export '" + path("hover.csv") + "' --to poly4d -o '" + path("h.bin") + "'");
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  const auto doc = nlohmann::json::parse(json.out);
+  ASSERT_EQ(doc["warnings"].size(), 1u);
+  EXPECT_NE(doc["warnings"][0].get<std::string>().find("blob (2)"), std::string::npos);
+  const auto check = runCfplan("--json check '" + path("h.poly4d.manifest.json") + "'");
+  const auto report = nlohmann::json::parse(check.out);
+  ASSERT_EQ(report["files"][0]["warnings"].size(), 1u) << check.out;
+  EXPECT_NE(report["files"][0]["warnings"][0].get<std::string>().find("cannot be uploaded before it starts"), std::string::npos);
+  // Slower pieces make longer blobs: no warning.
+  const auto slow = runCfplan("export '" + path("hover.csv") + "' --to poly4d --timescale 2 -o '" + path("s.bin") + "'");
+  ASSERT_EQ(slow.exit_code, 0) << slow.err;
+  EXPECT_EQ(slow.err.find("warning"), std::string::npos) << slow.err;
+}
+
 TEST_F(ExportCli, CompressedRefusalExitsTwoWithTheFigure) {
   const auto r = runCfplan("export '" + kFigure8 + "' --to compressed --tolerance-mm 0.01 -o '" + path("f8.cbin") + "'");
   EXPECT_EQ(r.exit_code, 2);

@@ -243,6 +243,23 @@ TEST(BlobSequence, ShortBlobsWaitForTheUploadInsteadOfOverwriting) {
   const MemoryPlan plan = planMemory(t, OutputFormat::kPoly4d, slow);
   ASSERT_GE(plan.blobs.size(), 3u);
   EXPECT_GT(*plan.blobs[2].upload_after_s, plan.blobs[2].upload_before_s);
+  // lateStarts names exactly the blobs whose window closes before it opens, and by how much.
+  std::vector<double> starts;
+  for (const Blob& b : plan.blobs) starts.push_back(b.start_time_s);
+  const std::vector<LateStart> late = lateStarts(starts, slow.upload_margin_s);
+  std::size_t listed = 0;
+  for (std::size_t k = 2; k < plan.blobs.size(); ++k) {
+    const Blob& b = plan.blobs[k];
+    if (!(*b.upload_after_s > b.upload_before_s)) continue;
+    ASSERT_LT(listed, late.size());
+    EXPECT_EQ(late[listed].blob, k);
+    EXPECT_NEAR(late[listed].late_s(), *b.upload_after_s - b.upload_before_s, 1e-9);
+    ++listed;
+  }
+  EXPECT_EQ(listed, late.size());
+  EXPECT_NE(lateStartNote(late, slow.upload_margin_s).find("cannot be uploaded before it starts"), std::string::npos);
+  EXPECT_TRUE(lateStarts(starts, 0.0).empty());
+  EXPECT_EQ(lateStartNote({}, 1.0), "");
   const Flight f = fly(plan, t, 0.0, 0.5);
   EXPECT_LE(f.position_jump_m, kPositionJumpLimit_m);
   EXPECT_LE(f.velocity_jump_mps, kVelocityJumpLimit_mps);
