@@ -7,16 +7,15 @@
 #include "geometry/routes.hpp"
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "geometry/detail/passage_search.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <functional>
 #include <limits>
 #include <numeric>
 #include <queue>
-#include <thread>
 #include <unordered_map>
 
 namespace cfplan::geometry {
@@ -525,39 +524,30 @@ RouteMap buildRoutes(const CollisionWorld& world, std::vector<Eigen::Vector3d> p
   out.distances_ = Eigen::MatrixXd::Constant(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n), kInf);
   out.paths_.assign(n * n, {});
   const auto comp = map.components();
-  unsigned threads = options.threads > 0 ? static_cast<unsigned>(options.threads) : std::max(1u, std::thread::hardware_concurrency());
-  threads = std::min<unsigned>(threads, static_cast<unsigned>(std::max<std::size_t>(1, n)));
-  std::vector<Counters> counters(threads);
-  std::vector<std::unordered_map<std::uint64_t, bool>> seen(threads);
-  std::atomic<std::size_t> next_row{0};
-  auto work = [&](unsigned worker) {
-    for (std::size_t i = next_row++; i < n; i = next_row++) {
-      out.distances_(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)) = 0.0;
-      bool any = false;
-      for (std::size_t j = i + 1; j < n; ++j) any = any || comp[j] == comp[i];
-      if (!any) continue;
-      const auto prev = map.dijkstra(i);
-      for (std::size_t j = i + 1; j < n; ++j) {
-        if (comp[j] != comp[i]) continue;
-        std::vector<std::size_t> nodes;
-        for (std::size_t v = j; v != Roadmap::kNone && nodes.size() <= prev.size(); v = prev[v]) nodes.push_back(v);
-        if (nodes.size() > prev.size()) throw LogicError("buildRoutes: the shortest-path tree has a cycle");
-        std::reverse(nodes.begin(), nodes.end());
-        auto line = map.relax(map.shortcut(nodes, counters[worker], seen[worker]), counters[worker]);
-        const double length = polylineLength(line);
-        out.distances_(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = length;
-        out.distances_(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(i)) = length;
-        out.paths_[i * n + j] = std::move(line);
-      }
+  // Rows on the shared pool; each worker keeps its own counters and cache of segment tests.
+  const unsigned threads = options.threads > 0 ? static_cast<unsigned>(options.threads) : 0u;
+  const unsigned workers = workerCount(n, threads);
+  std::vector<Counters> counters(workers);
+  std::vector<std::unordered_map<std::uint64_t, bool>> seen(workers);
+  forEachIndexOnWorkers(n, threads, [&](std::size_t i, unsigned worker) {
+    out.distances_(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)) = 0.0;
+    bool any = false;
+    for (std::size_t j = i + 1; j < n; ++j) any = any || comp[j] == comp[i];
+    if (!any) return;
+    const auto prev = map.dijkstra(i);
+    for (std::size_t j = i + 1; j < n; ++j) {
+      if (comp[j] != comp[i]) continue;
+      std::vector<std::size_t> nodes;
+      for (std::size_t v = j; v != Roadmap::kNone && nodes.size() <= prev.size(); v = prev[v]) nodes.push_back(v);
+      if (nodes.size() > prev.size()) throw LogicError("buildRoutes: the shortest-path tree has a cycle");
+      std::reverse(nodes.begin(), nodes.end());
+      auto line = map.relax(map.shortcut(nodes, counters[worker], seen[worker]), counters[worker]);
+      const double length = polylineLength(line);
+      out.distances_(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = length;
+      out.distances_(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(i)) = length;
+      out.paths_[i * n + j] = std::move(line);
     }
-  };
-  if (threads <= 1) {
-    work(0);
-  } else {
-    std::vector<std::thread> pool;
-    for (unsigned w = 0; w < threads; ++w) pool.emplace_back(work, w);
-    for (auto& t : pool) t.join();
-  }
+  });
   out.stats_.nodes = map.nodeCount();
   out.stats_.edges = map.edgeCount();
   out.stats_.roadmap_queries = map.counters().distance_queries;

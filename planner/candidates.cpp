@@ -4,7 +4,7 @@
 
 #include "core/feasibility.hpp"
 #include "planner/detail/check_ratio.hpp"
-#include "solvers/parallel.hpp"
+#include "core/parallel.hpp"
 #include "solvers/time_refinement.hpp"
 
 namespace cfplan::planner {
@@ -151,7 +151,7 @@ std::vector<Candidate> trajectoryCandidates(const Mission& mission, const solver
       // (its solves reuse buffers inside it), then certified in order. Ipopt's linear
       // solver is not known to be thread-safe: one at a time.
       std::vector<solvers::TimeAllocationResult> nlps(starts.size());
-      solvers::forEachIndex(starts.size(), fo.backend == solvers::NlpBackend::kIpopt ? 1 : 0, [&](std::size_t i) {
+      forEachIndex(starts.size(), fo.backend == solvers::NlpBackend::kIpopt ? 1 : 0, [&](std::size_t i) {
         const solvers::MinSnapProblem own = snap;
         nlps[i] = solvers::allocateTimeFastest(own, starts[i].result.durations_s, fo, &starts[i].result.knot_states);
       });

@@ -7,7 +7,7 @@
 #include <optional>
 
 #include "core/error.hpp"
-#include "solvers/parallel.hpp"
+#include "core/parallel.hpp"
 #include "solvers/time_allocation.hpp"
 
 namespace cfplan::solvers {

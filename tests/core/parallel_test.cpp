@@ -1,14 +1,15 @@
 // forEachIndex: every index once, whatever the number of threads; the first failure is
-// rethrown after all threads have stopped.
+// rethrown after all threads have stopped; with workers, each worker makes one call at a
+// time (per-worker state needs no lock).
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <stdexcept>
 #include <vector>
 
-#include "solvers/parallel.hpp"
+#include "core/parallel.hpp"
 
-namespace cfplan::solvers {
+namespace cfplan {
 namespace {
 
 TEST(ForEachIndex, CallsEveryIndexOnceOnAnyNumberOfThreads) {
@@ -39,5 +40,29 @@ TEST(ForEachIndex, RethrowsTheFailureAfterEveryThreadHasStopped) {
   EXPECT_EQ(finished.load(), 3);
 }
 
+TEST(ForEachIndex, EachWorkerMakesOneCallAtATime) {
+  EXPECT_EQ(workerCount(0, 4), 1u);
+  EXPECT_EQ(workerCount(3, 8), 3u);
+  EXPECT_EQ(workerCount(100, 2), 2u);
+  EXPECT_GE(workerCount(100, 0), 1u);
+  for (unsigned threads : {1u, 2u, 5u}) {
+    const unsigned workers = workerCount(200, threads);
+    std::vector<std::atomic<int>> busy(workers), calls(200);
+    std::atomic<bool> overlapped{false}, out_of_range{false};
+    forEachIndexOnWorkers(200, threads, [&](std::size_t i, unsigned worker) {
+      if (worker >= workers) {
+        out_of_range = true;
+        return;
+      }
+      if (busy[worker]++ != 0) overlapped = true;
+      ++calls[i];
+      --busy[worker];
+    });
+    EXPECT_FALSE(out_of_range) << threads << " threads";
+    EXPECT_FALSE(overlapped) << threads << " threads";
+    for (std::size_t i = 0; i < calls.size(); ++i) EXPECT_EQ(calls[i].load(), 1) << "index " << i;
+  }
+}
+
 }  // namespace
-}  // namespace cfplan::solvers
+}  // namespace cfplan

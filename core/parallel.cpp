@@ -1,4 +1,4 @@
-#include "solvers/parallel.hpp"
+#include "core/parallel.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -8,18 +8,22 @@
 #include <thread>
 #include <vector>
 
-namespace cfplan::solvers {
+namespace cfplan {
 
-void forEachIndex(std::size_t count, unsigned threads, const std::function<void(std::size_t)>& work) {
+unsigned workerCount(std::size_t count, unsigned threads) {
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-  threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(count, 1)));
+  return static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(count, 1)));
+}
+
+void forEachIndexOnWorkers(std::size_t count, unsigned threads, const std::function<void(std::size_t, unsigned)>& work) {
+  const unsigned workers = workerCount(count, threads);
   std::atomic<std::size_t> next{0};
   std::exception_ptr failure;
   std::mutex failure_mutex;
-  auto loop = [&] {
+  auto loop = [&](unsigned worker) {
     for (std::size_t i = next++; i < count; i = next++) {
       try {
-        work(i);
+        work(i, worker);
       } catch (...) {
         const std::lock_guard<std::mutex> lock(failure_mutex);
         if (!failure) failure = std::current_exception();
@@ -28,16 +32,20 @@ void forEachIndex(std::size_t count, unsigned threads, const std::function<void(
     }
   };
   std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) {
+  for (unsigned w = 1; w < workers; ++w) {
     try {
-      pool.emplace_back(loop);
+      pool.emplace_back(loop, w);
     } catch (const std::system_error&) {
       break;  // no thread left to start: the ones running, and this one, do the work
     }
   }
-  loop();
+  loop(0);
   for (std::thread& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
 }
 
-}  // namespace cfplan::solvers
+void forEachIndex(std::size_t count, unsigned threads, const std::function<void(std::size_t)>& work) {
+  forEachIndexOnWorkers(count, threads, [&work](std::size_t i, unsigned) { work(i); });
+}
+
+}  // namespace cfplan
