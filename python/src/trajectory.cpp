@@ -311,14 +311,22 @@ void bindTrajectory(py::module_& m) {
                       std::optional<std::size_t> memory_bytes) {
         std::optional<OutputFormat> f = format ? parseFormatArg(*format, false) : firmware::formatFromExtension(path);
         if (!f) throw InputError(path + ": unknown extension; pass format='poly4d', 'compressed', 'csv', 'json' or 'header'");
-        py::gil_scoped_release release;
-        const firmware::WriteResult r = firmware::writeTrajectoryFile(path, h.trajectory, *f, writeOptions(h, memory_bytes));
+        firmware::WriteResult r;
+        {
+          py::gil_scoped_release release;
+          r = firmware::writeTrajectoryFile(path, h.trajectory, *f, writeOptions(h, memory_bytes));
+        }
+        // As the CLI's warning on stderr: a UserWarning (the files are written).
+        if (!r.upload_note.empty() && PyErr_WarnEx(PyExc_UserWarning, (path + ": " + r.upload_note).c_str(), 1) != 0) {
+          throw py::error_already_set();  // warnings turned into errors
+        }
         std::vector<std::string> files;
         for (const auto& x : r.files) files.push_back(x.path);
         if (r.manifest_path) files.push_back(*r.manifest_path);
         return files;
       }, py::arg("path"), py::arg("format") = py::none(), py::arg("memory_bytes") = py::none(),
-           "Writes the file(s) as `cfplan export` does (blobs and a manifest when the flight needs several); returns the paths.")
+           "Writes the file(s) as `cfplan export` does (blobs and a manifest when the flight needs several); returns the paths.\n"
+           "Warns (UserWarning) when a blob cannot be uploaded before it starts, as the CLI does.")
       .def("stretched", [](const TrajectoryHandle& h, double scale) {
         if (!(std::isfinite(scale) && scale > 0)) throw InputError("stretched: expected a positive timescale");
         TrajectoryHandle o = h;

@@ -183,6 +183,16 @@ def test_save_writes_what_the_cli_writes(figure8_plan, solved, tmp_path):
     assert (tmp_path / "figure8.poly4d").read_bytes() == cli.file("figure8.poly4d")
 
 
+def test_save_warns_about_blobs_that_cannot_be_uploaded_in_time(tmp_path):
+    # 40 hovering pieces of 50 ms: blobs of 15 pieces fly 0.75 s, less than the 1 s margin.
+    header = "duration," + ",".join(f"{a}^{i}" for a in ("x", "y", "z", "yaw") for i in range(8))
+    row = ",".join(["0.05"] + ["1" if c == 16 else "0" for c in range(32)])
+    traj = cfplan.Trajectory.from_csv(header + "\n" + "\n".join([row] * 40) + "\n")
+    with pytest.warns(UserWarning, match="cannot be uploaded before it starts"):
+        paths = traj.save(str(tmp_path / "hover.poly4d"))
+    assert len(paths) == 4  # three blobs and the manifest, written all the same
+
+
 def test_repr_and_docstrings(figure8_plan):
     traj = figure8_plan.trajectory
     assert "pieces" in repr(traj) and "figure8" in repr(traj)
