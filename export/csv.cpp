@@ -23,14 +23,17 @@ std::string columnName(int column) {
   return std::string(kAxisPrefixes[a]) + "^" + std::to_string((column - 1) % 8);
 }
 
-bool isBlank(std::string_view s) { return s.find_first_not_of(" \t\r\n") == std::string_view::npos; }
-
+// (A plain loop: find_first_not_of's search of a character set cost more than the number
+// it trims, at 33 fields per line.)
 std::string_view trim(std::string_view s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string_view::npos) return {};
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
+  auto space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
+  std::size_t b = 0, e = s.size();
+  while (b < e && space(s[b])) ++b;
+  while (e > b && space(s[e - 1])) --e;
+  return s.substr(b, e - b);
 }
+
+bool isBlank(std::string_view s) { return trim(s).empty(); }
 
 bool looksLikeHeader(std::string_view line) {
   std::string_view s = trim(line);
@@ -70,6 +73,7 @@ Trajectory readCsv(std::string_view text, const std::string& source) {
   if (isBlank(text)) throw InputError(source + ": empty file, expected a header line and one row per piece");
   bool header_seen = false;
   std::size_t line_start = 0;
+  std::vector<std::pair<std::string_view, std::size_t>> fields;  // of one line: text, byte offset in the line (reused)
   for (int line_number = 1; line_start < text.size(); ++line_number) {
     std::size_t line_end = text.find('\n', line_start);
     if (line_end == std::string_view::npos) line_end = text.size();
@@ -92,7 +96,7 @@ Trajectory readCsv(std::string_view text, const std::string& source) {
 
     // Split on commas; trailing empty fields (a trailing comma, as in crazyswarm2's
     // figure8.csv) are dropped, empty fields in between are errors.
-    std::vector<std::pair<std::string_view, std::size_t>> fields;  // text, byte offset in line
+    fields.clear();
     std::size_t pos = 0;
     while (true) {
       const std::size_t comma = line.find(',', pos);
