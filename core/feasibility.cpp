@@ -16,7 +16,6 @@
 #include "core/feasibility.hpp"
 
 #include <algorithm>
-#include <initializer_list>
 #include <cmath>
 #include <numbers>
 #include <string_view>
@@ -138,44 +137,51 @@ PeakResult certifyMaximum(Enclose&& enclose, Value&& value, double T, double lim
   return r;
 }
 
-// The products the checker builds for every segment, written straight into coefficient
-// lists: temporaries of the generic operators cost more than the arithmetic.
+// The products the checker builds for every segment, on coefficient arrays whose sizes are
+// known at compile time (the derivatives of a degree-7 piece): unrolled, with no list to
+// grow, then stored once. Temporaries of the generic operators cost more than the arithmetic.
+template <std::size_t N>
+using Coefficients = std::array<double, N>;
+
 // x^2 from the products on and above the diagonal (those below are the same): half the
 // multiplications of x * x.
-PowerPolynomial square(const PowerPolynomial& x) {
-  const std::size_t n = x.c.size();
-  PowerPolynomial r;
-  r.c.assign(2 * n - 1, 0.0);
-  for (std::size_t i = 0; i < n; ++i) {
-    r.c[2 * i] += x.c[i] * x.c[i];
-    const double twice = 2.0 * x.c[i];
-    for (std::size_t k = i + 1; k < n; ++k) r.c[i + k] += twice * x.c[k];
+template <std::size_t N>
+Coefficients<2 * N - 1> square(const Coefficients<N>& x) {
+  Coefficients<2 * N - 1> r{};
+  for (std::size_t i = 0; i < N; ++i) {
+    r[2 * i] += x[i] * x[i];
+    const double twice = 2.0 * x[i];
+    for (std::size_t k = i + 1; k < N; ++k) r[i + k] += twice * x[k];
   }
   return r;
 }
 
 // x y - u w (the components of a cross product).
-PowerPolynomial productDifference(const PowerPolynomial& x, const PowerPolynomial& y, const PowerPolynomial& u, const PowerPolynomial& w) {
-  PowerPolynomial r;
-  r.c.assign(std::max(x.c.size() + y.c.size(), u.c.size() + w.c.size()) - 1, 0.0);
-  for (std::size_t i = 0; i < x.c.size(); ++i) {
-    for (std::size_t k = 0; k < y.c.size(); ++k) r.c[i + k] += x.c[i] * y.c[k];
+template <std::size_t A, std::size_t B>
+Coefficients<A + B - 1> productDifference(const Coefficients<A>& x, const Coefficients<B>& y, const Coefficients<A>& u,
+                                          const Coefficients<B>& w) {
+  Coefficients<A + B - 1> r{};
+  for (std::size_t i = 0; i < A; ++i) {
+    for (std::size_t k = 0; k < B; ++k) r[i + k] += x[i] * y[k];
   }
-  for (std::size_t i = 0; i < u.c.size(); ++i) {
-    for (std::size_t k = 0; k < w.c.size(); ++k) r.c[i + k] -= u.c[i] * w.c[k];
+  for (std::size_t i = 0; i < A; ++i) {
+    for (std::size_t k = 0; k < B; ++k) r[i + k] -= u[i] * w[k];
   }
   return r;
 }
 
-PowerPolynomial sum(std::initializer_list<const PowerPolynomial*> terms) {
-  std::size_t n = 0;
-  for (const PowerPolynomial* t : terms) n = std::max(n, t->c.size());
-  PowerPolynomial r;
-  r.c.assign(n, 0.0);
-  for (const PowerPolynomial* t : terms) {
-    for (std::size_t i = 0; i < t->c.size(); ++i) r.c[i] += t->c[i];
-  }
+template <std::size_t N>
+Coefficients<N> operator+(const Coefficients<N>& a, const Coefficients<N>& b) {
+  Coefficients<N> r;
+  for (std::size_t i = 0; i < N; ++i) r[i] = a[i] + b[i];
   return r;
+}
+
+template <std::size_t N>
+PowerPolynomial stored(const Coefficients<N>& c) {
+  PowerPolynomial p;
+  p.c.assign(c.begin(), c.end());
+  return p;
 }
 
 // The slot for a new entry of a small ring cache, grown on demand up to `capacity`: most
@@ -201,41 +207,38 @@ struct SegmentPolys {
   const Segment& segment;
 
   explicit SegmentPolys(const Segment& seg) : segment(seg) {
-    // Derivative k of a degree-7 piece has degree 7 - k: drop its zero tail, which keeps
-    // the products (speed^2 has degree 12, not 14) and every Bernstein range small.
-    auto d = [](PowerPolynomial& out, const Polynomial& q, std::size_t order) {
-      const std::size_t n = static_cast<std::size_t>(kPolynomialCoefficients) - order;
-      out.c.assign(n, 0.0);
-      for (std::size_t k = 0; k < n; ++k) {
-        double factor = 1.0;  // (k + order)! / k!, exact
-        for (std::size_t m = 1; m <= order; ++m) factor *= static_cast<double>(k + m);
-        out.c[k] = factor * q.c[k + order];
-      }
-    };
-    std::array<PowerPolynomial, 3> v, a, j;  // only the products below need these
-    for (std::size_t k = 0; k < 3; ++k) {
-      const Polynomial& q = seg.axes[k];
-      d(p[k], q, 0);
-      d(v[k], q, 1);
-      d(a[k], q, 2);
-      d(j[k], q, 3);
+    // Derivative k of a degree-7 piece has degree 7 - k: its zero tail is dropped, which
+    // keeps the products (speed^2 has degree 12, not 14) and every Bernstein range small.
+    constexpr std::size_t n = kPolynomialCoefficients;
+    std::array<Coefficients<n>, 3> q;
+    std::array<Coefficients<n - 1>, 3> v;
+    std::array<Coefficients<n - 2>, 3> a;
+    std::array<Coefficients<n - 3>, 3> j;
+    for (std::size_t axis = 0; axis < 3; ++axis) {
+      const Polynomial& poly = seg.axes[axis];
+      for (std::size_t k = 0; k < n; ++k) q[axis][k] = poly.c[k];
+      // (k + order)! / k!, exact in doubles
+      for (std::size_t k = 0; k + 1 < n; ++k) v[axis][k] = static_cast<double>(k + 1) * poly.c[k + 1];
+      for (std::size_t k = 0; k + 2 < n; ++k) a[axis][k] = static_cast<double>((k + 1) * (k + 2)) * poly.c[k + 2];
+      for (std::size_t k = 0; k + 3 < n; ++k) j[axis][k] = static_cast<double>((k + 1) * (k + 2) * (k + 3)) * poly.c[k + 3];
+      p[axis] = stored(q[axis]);
     }
-    const PowerPolynomial vx2 = square(v[0]), vy2 = square(v[1]), vz2 = square(v[2]);
-    speed2 = sum({&vx2, &vy2, &vz2});
-    tz = a[2];
-    tz.c[0] += kGravity_mps2;
-    const PowerPolynomial ax2 = square(a[0]), ay2 = square(a[1]), az2 = square(a[2]);
-    horizontal2 = sum({&ax2, &ay2});
-    tz2 = square(tz);
-    accel2 = sum({&horizontal2, &az2});
-    thrust2 = sum({&horizontal2, &tz2});
+    speed2 = stored(square(v[0]) + square(v[1]) + square(v[2]));
+    Coefficients<n - 2> t = a[2];  // a_z + g
+    t[0] += kGravity_mps2;
+    tz = stored(t);
+    const Coefficients<2 * (n - 2) - 1> horizontal = square(a[0]) + square(a[1]), vertical = square(t);
+    horizontal2 = stored(horizontal);
+    tz2 = stored(vertical);
+    accel2 = stored(horizontal + square(a[2]));
+    const Coefficients<2 * (n - 2) - 1> thrust = horizontal + vertical;
+    thrust2 = stored(thrust);
     // j x t with t = (a_x, a_y, a_z + g)
-    const PowerPolynomial cx = productDifference(j[1], tz, j[2], a[1]);
-    const PowerPolynomial cy = productDifference(j[2], a[0], j[0], tz);
-    const PowerPolynomial cz = productDifference(j[0], a[1], j[1], a[0]);
-    const PowerPolynomial cx2 = square(cx), cy2 = square(cy), cz2 = square(cz);
-    rate_num = sum({&cx2, &cy2, &cz2});
-    thrust4 = square(thrust2);
+    const auto cx = productDifference(j[1], t, j[2], a[1]);
+    const auto cy = productDifference(j[2], a[0], j[0], t);
+    const auto cz = productDifference(j[0], a[1], j[1], a[0]);
+    rate_num = stored(square(cx) + square(cy) + square(cz));
+    thrust4 = stored(square(thrust));
   }
 
   /// The flatness map's inputs over [t0, t1], each with its time derivative's range (the
