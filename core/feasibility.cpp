@@ -180,7 +180,7 @@ Coefficients<N> operator+(const Coefficients<N>& a, const Coefficients<N>& b) {
 template <std::size_t N>
 PowerPolynomial stored(const Coefficients<N>& c) {
   PowerPolynomial p;
-  p.c.assign(c.begin(), c.end());
+  p.c.assign(c.data(), c.data() + N);
   return p;
 }
 

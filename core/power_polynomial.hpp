@@ -28,6 +28,14 @@ class CoefficientList {
     n_ = 0;
     for (; first != last; ++first) push_back(*first);
   }
+  /// From a contiguous array: one size check, one copy (the checker stores some ten per
+  /// segment).
+  void assign(const double* first, const double* last) {
+    const auto n = static_cast<std::size_t>(last - first);
+    if (n > kCapacity) tooLong(n);
+    n_ = n;
+    for (std::size_t i = 0; i < n; ++i) d_[i] = first[i];
+  }
   // Inline: the checker fills some twenty lists per segment. (Beyond the capacity: a
   // LogicError, thrown out of line.)
   void assign(std::size_t n, double value) {
