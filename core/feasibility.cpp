@@ -196,6 +196,25 @@ T& ringSlot(std::vector<T>& ring, std::size_t& next, std::size_t capacity) {
   return ring[next++ % capacity];
 }
 
+// p's derivative of order Order at t, Horner on the differentiated coefficients with the
+// factors known at compile time: Polynomial::evaluate(t, order) (the same sums, so the same
+// bits), inlined where the checker evaluates the flatness map at a point.
+template <int Order>
+double derivativeAt(const Polynomial& p, double t) {
+  constexpr auto factors = [] {
+    std::array<double, kPolynomialCoefficients> f{};
+    for (int k = Order; k < kPolynomialCoefficients; ++k) {
+      double factor = 1.0;
+      for (int m = 0; m < Order; ++m) factor *= static_cast<double>(k - m);
+      f[static_cast<std::size_t>(k)] = factor;
+    }
+    return f;
+  }();
+  double result = 0.0;
+  for (int k = kPolynomialDegree; k >= Order; --k) result = result * t + factors[static_cast<std::size_t>(k)] * p.c[static_cast<std::size_t>(k)];
+  return result;
+}
+
 // Polynomials of one segment, built once.
 struct SegmentPolys {
   std::array<PowerPolynomial, 3> p;         // position (the workspace check's)
@@ -261,9 +280,13 @@ struct SegmentPolys {
 
   // The midpoint of the mean-value form, in plain doubles (the same map at a point).
   detail::FlatInputs<double> at(double t) const {
-    auto value = [&](std::size_t axis, int order) { return segment.axes[axis].evaluate(t, order); };
-    return {{value(0, 2), value(1, 2), value(2, 2)}, {value(0, 3), value(1, 3), value(2, 3)}, {value(0, 4), value(1, 4), value(2, 4)},
-            value(3, 0),  value(3, 1),  value(3, 2)};
+    const auto& [x, y, z, yaw] = segment.axes;
+    return {{derivativeAt<2>(x, t), derivativeAt<2>(y, t), derivativeAt<2>(z, t)},
+            {derivativeAt<3>(x, t), derivativeAt<3>(y, t), derivativeAt<3>(z, t)},
+            {derivativeAt<4>(x, t), derivativeAt<4>(y, t), derivativeAt<4>(z, t)},
+            derivativeAt<0>(yaw, t),
+            derivativeAt<1>(yaw, t),
+            derivativeAt<2>(yaw, t)};
   }
 
   /// The yaw rate alone in the mean-value form, as flatness(t0, t1, v, true).omega_z gives
