@@ -117,18 +117,25 @@ std::vector<LateStart> lateStarts(const std::vector<double>& blob_starts_s, doub
 
 std::string lateStartNote(const std::vector<LateStart>& late, double upload_margin_s) {
   if (late.empty()) return "";
+  // Each hand-over's extra hover is the margin less the blob before it, whatever came
+  // before (every later time moves by the same amount): the delays add up.
   const LateStart* worst = &late.front();
+  double total_s = 0.0;
   for (const LateStart& l : late) {
     if (l.late_s() > worst->late_s()) worst = &l;
+    total_s += l.late_s();
   }
   std::string blobs;
   for (std::size_t i = 0; i < late.size() && i < 5; ++i) blobs += (i ? ", " : "") + std::to_string(late[i].blob);
   if (late.size() > 5) blobs += ", ...";
-  return std::to_string(late.size()) + (late.size() == 1 ? " blob (" : " blobs (") + blobs +
-         ") cannot be uploaded before it starts: the blob before it flies for less than the " + seconds(upload_margin_s) +
-         " s upload margin, so the host starts it late, hovering at the hand-over (at rest) up to " + seconds(worst->late_s()) +
-         " s longer (blob " + std::to_string(worst->blob) + " at t = " + seconds(worst->start_s) +
-         " s) and flying everything after it that much later than planned; longer blobs (fewer rests, or slower pieces) avoid it";
+  const bool one = late.size() == 1;
+  return std::to_string(late.size()) + (one ? " blob (" : " blobs (") + blobs + ") cannot be uploaded before " +
+         (one ? "it starts" : "they start") + ": the blob before " + (one ? "it" : "each") + " flies for less than the " +
+         seconds(upload_margin_s) + " s upload margin, so the host starts " + (one ? "it" : "them") +
+         " late, hovering at the hand-over (at rest) up to " + seconds(worst->late_s()) + " s longer (blob " +
+         std::to_string(worst->blob) + " at t = " + seconds(worst->start_s) +
+         " s); everything after flies later than planned, the end by " + seconds(total_s) +
+         " s. Longer blobs (fewer rests, or slower pieces) avoid it";
 }
 
 std::size_t poly4dPiecesPerBlob(std::size_t memory_bytes) { return memory_bytes / kPoly4dPieceBytes; }

@@ -128,7 +128,8 @@ struct LateStart {
 /// The blobs (of starts `blob_starts_s`, in flight time) whose upload window is empty.
 std::vector<LateStart> lateStarts(const std::vector<double>& blob_starts_s, double upload_margin_s);
 
-/// One sentence on them for a warning; empty when there are none.
+/// One sentence on them for a warning (the longest extra hover, and how much later the
+/// flight ends: the sum of them); empty when there are none.
 std::string lateStartNote(const std::vector<LateStart>& late, double upload_margin_s);
 
 /// Pieces of 132 bytes that fit `memory_bytes` (31 for 4096).

@@ -134,6 +134,7 @@ TEST_F(ExportCli, BlobsShorterThanTheUploadMarginAreWarnedAbout) {
   ASSERT_EQ(text.exit_code, 0) << text.err;
   EXPECT_NE(text.err.find("warning: 1 blob (2) cannot be uploaded before it starts"), std::string::npos) << text.err;
   EXPECT_NE(text.err.find("up to 0.25 s longer (blob 2 at t = 1.5 s)"), std::string::npos) << text.err;
+  EXPECT_NE(text.err.find("the end by 0.25 s"), std::string::npos) << text.err;
   const auto json = runCfplan("--json export '" + path("hover.csv") + "' --to poly4d -o '" + path("h.bin") + "'");
   ASSERT_EQ(json.exit_code, 0) << json.err;
   const auto doc = nlohmann::json::parse(json.out);

@@ -257,7 +257,16 @@ TEST(BlobSequence, ShortBlobsWaitForTheUploadInsteadOfOverwriting) {
     ++listed;
   }
   EXPECT_EQ(listed, late.size());
-  EXPECT_NE(lateStartNote(late, slow.upload_margin_s).find("cannot be uploaded before it starts"), std::string::npos);
+  // Each hand-over hovers the margin less the blob before it; the end comes by their sum.
+  double total_s = 0.0;
+  for (const LateStart& l : late) total_s += l.late_s();
+  EXPECT_NEAR(total_s, [&] {
+    double sum = 0.0;
+    for (std::size_t k = 2; k < plan.blobs.size(); ++k) sum += std::max(0.0, slow.upload_margin_s - plan.blobs[k - 1].duration_s);
+    return sum;
+  }(), 1e-9);
+  const std::string note = lateStartNote(late, slow.upload_margin_s);
+  EXPECT_NE(note.find(late.size() == 1 ? "cannot be uploaded before it starts" : "cannot be uploaded before they start"), std::string::npos) << note;
   EXPECT_TRUE(lateStarts(starts, 0.0).empty());
   EXPECT_EQ(lateStartNote({}, 1.0), "");
   const Flight f = fly(plan, t, 0.0, 0.5);
