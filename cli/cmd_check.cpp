@@ -10,7 +10,6 @@
 #include <mutex>
 #include <ostream>
 #include <sstream>
-#include <thread>
 
 #include "cli/app.hpp"
 #include "cli/check_text.hpp"
@@ -25,6 +24,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/feasibility.hpp"
+#include "core/parallel.hpp"
 #include "export/memory_plan.hpp"
 #include "export/trajectory_io.hpp"
 #include "geometry/clearance.hpp"
@@ -461,25 +461,18 @@ int runCheck(const CheckOptions& options, const GlobalOptions& g, std::ostream& 
   }
 
   std::vector<FileResult> results(o.files.size());
-  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  const unsigned jobs = std::min<unsigned>(o.jobs > 0 ? static_cast<unsigned>(o.jobs) : hw, static_cast<unsigned>(std::max<std::size_t>(1, o.files.size())));
-  std::atomic<std::size_t> next{0}, done{0};
+  // Files on the shared pool (-j 0 or none: one per available core).
+  std::atomic<std::size_t> done{0};
   std::mutex progress_mutex;
   const bool progress = progressAllowed(g) && o.files.size() > 1;
-  auto worker = [&] {
-    for (std::size_t i = next++; i < o.files.size(); i = next++) {
-      results[i] = checkOne(o.files[i], setting, per_file[i]);
-      const std::size_t d = ++done;
-      if (progress) {
-        std::lock_guard<std::mutex> lock(progress_mutex);
-        err << "\rchecked " << d << "/" << o.files.size() << " files" << std::flush;
-      }
+  forEachIndex(o.files.size(), o.jobs > 0 ? static_cast<unsigned>(o.jobs) : 0u, [&](std::size_t i) {
+    results[i] = checkOne(o.files[i], setting, per_file[i]);
+    const std::size_t d = ++done;
+    if (progress) {
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      err << "\rchecked " << d << "/" << o.files.size() << " files" << std::flush;
     }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned k = 1; k < jobs; ++k) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+  });
   if (progress) err << "\r\033[K" << std::flush;
 
   int feasible = 0, infeasible = 0, indeterminate = 0, errors = 0;
@@ -641,7 +634,7 @@ void setupCheck(CLI::App& app, RunState& state, std::ostream& out, std::ostream&
   cmd->add_option("--report", o->report, "also write an HTML report of the batch (failing files first), or an SVG picture (.svg)")
       ->check(CLI::Validator(checkFileName, "FILE"));
   cmd->add_option("--from", o->from, "read every file in this format: poly4d, compressed, csv or json");
-  cmd->add_option("-j,--jobs", o->jobs, "files checked in parallel (default: all cores)")->check(CLI::Validator(checkNonNegativeInteger, "N"));
+  cmd->add_option("-j,--jobs", o->jobs, "files checked in parallel (default: one per core it may use, as nproc counts them)")->check(CLI::Validator(checkNonNegativeInteger, "N"));
   CLI::Option* timescale = cmd->add_option(
       "--timescale", o->timescale,
       "check as flown with the firmware's timescale (> 1 slower, < 1 faster; default 1, or a manifest's recorded timescale)");

@@ -7,12 +7,16 @@
 
 namespace cfplan {
 
+/// The cores this process may run on: those of its CPU affinity mask (what `taskset` and a
+/// container's cpuset allow, as `nproc` counts them), else every core the system reports.
+unsigned availableCores();
+
 /// The number of workers forEachIndex uses for `count` items on `threads` (0: one per
-/// core): at least 1, at most `count`. Fewer may run if threads cannot be started.
+/// available core): at least 1, at most `count`. Fewer may run if threads cannot be started.
 unsigned workerCount(std::size_t count, unsigned threads);
 
 /// Calls `work(i)` once for every i in [0, count), on up to `threads` threads (0: one per
-/// core), and returns when all have returned. Each call must touch only its own data. The
+/// available core), and returns when all have returned. Each call must touch only its own data. The
 /// first exception thrown is rethrown here, after every thread has stopped; indices not
 /// started by then are skipped. A thread that cannot be started leaves its share to the
 /// others (the calling thread always works).

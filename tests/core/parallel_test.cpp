@@ -9,6 +9,10 @@
 
 #include "core/parallel.hpp"
 
+#ifdef __linux__
+#include <sched.h>
+#endif
+
 namespace cfplan {
 namespace {
 
@@ -63,6 +67,26 @@ TEST(ForEachIndex, EachWorkerMakesOneCallAtATime) {
     for (std::size_t i = 0; i < calls.size(); ++i) EXPECT_EQ(calls[i].load(), 1) << "index " << i;
   }
 }
+
+#ifdef __linux__
+// Held to one core (as `taskset -c` does), the default is one worker.
+TEST(ForEachIndex, OneWorkerPerCoreTheProcessMayUse) {
+  cpu_set_t before;
+  CPU_ZERO(&before);
+  ASSERT_EQ(sched_getaffinity(0, sizeof before, &before), 0);
+  EXPECT_EQ(availableCores(), static_cast<unsigned>(CPU_COUNT(&before)));
+  int first = 0;
+  while (!CPU_ISSET(first, &before)) ++first;
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  CPU_SET(first, &one);
+  ASSERT_EQ(sched_setaffinity(0, sizeof one, &one), 0);
+  const unsigned cores = availableCores(), workers = workerCount(100, 0);
+  ASSERT_EQ(sched_setaffinity(0, sizeof before, &before), 0);
+  EXPECT_EQ(cores, 1u);
+  EXPECT_EQ(workers, 1u);
+}
+#endif
 
 }  // namespace
 }  // namespace cfplan
