@@ -198,6 +198,9 @@ int runFit(const FitOptions& o, const GlobalOptions& g, std::ostream& out, std::
       if (r.manifest_path) outputs.push_back({{"format", "manifest"}, {"path", *r.manifest_path}, {"bytes", std::filesystem::file_size(*r.manifest_path)}});
     }
     if (written.report_path) outputs.push_back({{"format", "report"}, {"path", *written.report_path}, {"bytes", std::filesystem::file_size(*written.report_path)}});
+    for (const firmware::WriteResult& r : written.written) {
+      if (!r.upload_note.empty()) warnings.push_back(std::string(formatName(r.files.front().format)) + ": " + r.upload_note);
+    }
     Json doc = {{"input", o.points},
                 {"points", points.points.size()},
                 {"has_yaw", points.has_yaw},

@@ -459,6 +459,14 @@ void keepFlownClearance(Plan& plan, const Mission& mission) {
   }
 }
 
+// The plan's warnings and each written table's late blob starts (as the summary prints them).
+std::vector<std::string> warningsWithUploads(std::vector<std::string> warnings, const std::vector<firmware::WriteResult>& written) {
+  for (const auto& r : written) {
+    if (!r.upload_note.empty()) warnings.push_back(std::string(formatName(r.files.front().format)) + ": " + r.upload_note);
+  }
+  return warnings;
+}
+
 int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, std::ostream& err) {
   const auto t0 = std::chrono::steady_clock::now();
   // The mission's warnings (a yaw in degrees, a mesh in millimetres) are said here too, not
@@ -555,7 +563,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
                 {"knots", plan.optimised.knots.knots.size()},
                 {"handover_stops", plan.optimised.knots.handover_stops},
                 {"repair_rounds", plan.optimised.repair_rounds},
-                {"warnings", plan.warnings},
+                {"warnings", warningsWithUploads(plan.warnings, written)},
                 {"timings_s",
                  {{"routes", plan.times.routes_s},
                   {"order", plan.times.order_s},
