@@ -199,7 +199,7 @@ int runFit(const FitOptions& o, const GlobalOptions& g, std::ostream& out, std::
     }
     if (written.report_path) outputs.push_back({{"format", "report"}, {"path", *written.report_path}, {"bytes", std::filesystem::file_size(*written.report_path)}});
     for (const firmware::WriteResult& r : written.written) {
-      if (!r.upload_note.empty()) warnings.push_back(std::string(formatName(r.files.front().format)) + ": " + r.upload_note);
+      if (const std::string w = uploadWarning(r); !w.empty()) warnings.push_back(w);
     }
     Json doc = {{"input", o.points},
                 {"points", points.points.size()},
@@ -264,7 +264,7 @@ int runFit(const FitOptions& o, const GlobalOptions& g, std::ostream& out, std::
   if (written.format_advice) out << "\n  choice     " << *written.format_advice;
   for (const auto& r : written.written) {
     if (r.requires_firmware) out << "\n  firmware   " << formatName(r.files.front().format) << " " << r.firmware_note;
-    if (!r.upload_note.empty()) out << "\n  warning    " << formatName(r.files.front().format) << ": " << r.upload_note;
+    if (const std::string w = uploadWarning(r); !w.empty()) out << "\n  warning    " << w;
   }
   if (written.simulation) {
     out << "\n  simulation " << sim::flightStatusName(written.simulation->result.status) << " (mellinger, " << written.simulation->table

@@ -459,14 +459,6 @@ void keepFlownClearance(Plan& plan, const Mission& mission) {
   }
 }
 
-// The plan's warnings and each written table's late blob starts (as the summary prints them).
-std::vector<std::string> warningsWithUploads(std::vector<std::string> warnings, const std::vector<firmware::WriteResult>& written) {
-  for (const auto& r : written) {
-    if (!r.upload_note.empty()) warnings.push_back(std::string(formatName(r.files.front().format)) + ": " + r.upload_note);
-  }
-  return warnings;
-}
-
 int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, std::ostream& err) {
   const auto t0 = std::chrono::steady_clock::now();
   // The mission's warnings (a yaw in degrees, a mesh in millimetres) are said here too, not
@@ -532,6 +524,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
     }
     Json checks = Json::array();
     for (const auto& c : plan.certificate.report.checks) checks.push_back(toJson(c));
+    std::vector<std::string> warnings = plan.warnings;  // and each table's late blob starts
     Json outputs = Json::array();
     for (std::size_t k = 0; k < written.size(); ++k) {
       for (const auto& f : written[k].files) {
@@ -545,6 +538,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
       if (written[k].manifest_path) {
         outputs.push_back({{"format", "manifest"}, {"path", *written[k].manifest_path}, {"bytes", std::filesystem::file_size(*written[k].manifest_path)}});
       }
+      if (const std::string w = uploadWarning(written[k]); !w.empty()) warnings.push_back(w);
     }
     if (report_path) outputs.push_back({{"format", "report"}, {"path", *report_path}, {"bytes", std::filesystem::file_size(*report_path)}});
     Json doc = {{"mission", mission.name},
@@ -563,7 +557,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
                 {"knots", plan.optimised.knots.knots.size()},
                 {"handover_stops", plan.optimised.knots.handover_stops},
                 {"repair_rounds", plan.optimised.repair_rounds},
-                {"warnings", warningsWithUploads(plan.warnings, written)},
+                {"warnings", warnings},
                 {"timings_s",
                  {{"routes", plan.times.routes_s},
                   {"order", plan.times.order_s},
@@ -654,7 +648,7 @@ int runSolve(const SolveOptions& o, const GlobalOptions& g, std::ostream& out, s
   if (advice) out << "\n" << wrapText("  choice     ", *advice);
   for (const auto& r : written) {
     if (r.requires_firmware) out << "\n" << wrapText("  firmware   ", std::string(formatName(r.files.front().format)) + " " + r.firmware_note);
-    if (!r.upload_note.empty()) out << "\n" << wrapText("  warning    ", std::string(formatName(r.files.front().format)) + ": " + r.upload_note);
+    if (const std::string w = uploadWarning(r); !w.empty()) out << "\n" << wrapText("  warning    ", w);
   }
   if (simulation) {
     std::string line = paintStatus(sim::flightStatusName(simulation->result.status), term) + " (mellinger, " + simulation->table +

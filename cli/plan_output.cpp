@@ -92,6 +92,10 @@ void requireOutputFolder(const std::string& dir, const std::string& what) {
   }
 }
 
+std::string uploadWarning(const firmware::WriteResult& written) {
+  return written.upload_note.empty() ? std::string() : std::string(formatName(written.files.front().format)) + ": " + written.upload_note;
+}
+
 PlanOutputs writePlanOutputs(const Plan& plan, const Mission& mission, const std::string& source, const std::string& dir, std::uint64_t seed,
                              bool simulate, const PlanReportScene& scene, bool planner_flight) {
   // A planned flight the formats cannot hold (longer than the firmware's clock, no rest to

@@ -39,6 +39,10 @@ struct PlanOutputs {
   double simulate_s = 0.0;                     ///< the simulation's time: not export, "other"
 };
 
+/// A written table's late blob starts (firmware::lateStartNote) as "FORMAT: note", what solve
+/// and fit print in their summary and JSON warnings; empty when there are none.
+std::string uploadWarning(const firmware::WriteResult& written);
+
 /// What the report shows beside the flight (the route, the points a fit follows).
 struct PlanReportScene {
   std::vector<std::size_t> order;        ///< waypoint indices in flight order
