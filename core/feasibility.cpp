@@ -229,18 +229,16 @@ struct SegmentPolys {
     // Derivative k of a degree-7 piece has degree 7 - k: its zero tail is dropped, which
     // keeps the products (speed^2 has degree 12, not 14) and every Bernstein range small.
     constexpr std::size_t n = kPolynomialCoefficients;
-    std::array<Coefficients<n>, 3> q;
     std::array<Coefficients<n - 1>, 3> v;
     std::array<Coefficients<n - 2>, 3> a;
     std::array<Coefficients<n - 3>, 3> j;
     for (std::size_t axis = 0; axis < 3; ++axis) {
       const Polynomial& poly = seg.axes[axis];
-      for (std::size_t k = 0; k < n; ++k) q[axis][k] = poly.c[k];
       // (k + order)! / k!, exact in doubles
       for (std::size_t k = 0; k + 1 < n; ++k) v[axis][k] = static_cast<double>(k + 1) * poly.c[k + 1];
       for (std::size_t k = 0; k + 2 < n; ++k) a[axis][k] = static_cast<double>((k + 1) * (k + 2)) * poly.c[k + 2];
       for (std::size_t k = 0; k + 3 < n; ++k) j[axis][k] = static_cast<double>((k + 1) * (k + 2) * (k + 3)) * poly.c[k + 3];
-      p[axis] = stored(q[axis]);
+      p[axis] = stored(poly.c);
     }
     speed2 = stored(square(v[0]) + square(v[1]) + square(v[2]));
     Coefficients<n - 2> t = a[2];  // a_z + g

@@ -3,8 +3,8 @@
 #include <algorithm>
 
 #include "core/feasibility.hpp"
-#include "planner/detail/check_ratio.hpp"
 #include "core/parallel.hpp"
+#include "planner/detail/check_ratio.hpp"
 #include "solvers/time_refinement.hpp"
 
 namespace cfplan::planner {
